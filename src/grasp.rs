@@ -1,0 +1,280 @@
+//! Grasp quantities of MODEL.md section 1: contact frames, the grasp matrix G and its
+//! null space, the hand Jacobian J in contact frames, the contact compliance
+//! C = C_obj + C_tip + J C_q J^T, K = C^-1 and the object stiffness K_O = G K G^T.
+//!
+//! Contact i is touched by finger `fingers[i]`; its frame C_i has its origin on the
+//! object's surface and z along the inward normal (the direction the finger pushes).
+//! Contact forces f (3n) are those of the fingers on the object, contact i expressed in
+//! C_i. Wrenches are (force; moment) about O's origin, in O.
+
+use nalgebra::{DMatrix, Isometry3, Matrix3, Matrix3xX, Matrix6, Point3, Rotation3, Unit, Vector3};
+
+use crate::error::{Error, Result};
+use crate::hand::{HandData, HandModel, IkSettings, IkTarget, inverse_kinematics, point_jacobian};
+
+/// Contact frame from a point and an inward normal: z = `z_oc`, x = `x_hint` made
+/// orthogonal to z (if `x_hint` is nearly parallel to z, another axis is used), y = z x x.
+/// Frames in O (any frame works the same way).
+pub fn contact_frame(
+    p_oc: Point3<f64>,
+    z_oc: &Vector3<f64>,
+    x_hint: &Vector3<f64>,
+) -> Isometry3<f64> {
+    let z = z_oc.normalize();
+    let mut x = x_hint - z * z.dot(x_hint);
+    if x.norm() < 1e-9 * x_hint.norm().max(1e-300) {
+        let alt = if z.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        x = alt - z * z.dot(&alt);
+    }
+    let x = x.normalize();
+    let y = z.cross(&x);
+    let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
+    Isometry3::from_parts(p_oc.coords.into(), r.into())
+}
+
+/// Skew-symmetric matrix [p]x with [p]x v = p x v.
+#[inline]
+pub fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -p.z, p.y, p.z, 0.0, -p.x, -p.y, p.x, 0.0)
+}
+
+/// Grasp matrix G (6 x 3n) of contacts with frames `x_oc` in O: block i is
+/// G_i = [R_OCi ; [p_OCi]x R_OCi] (MODEL.md section 1), so that G f is the wrench of the
+/// contact forces on the object about O's origin, in O.
+pub fn grasp_matrix(x_oc: &[Isometry3<f64>], g: &mut DMatrix<f64>) {
+    debug_assert_eq!(g.shape(), (6, 3 * x_oc.len()));
+    for (i, x) in x_oc.iter().enumerate() {
+        let r = x.rotation.to_rotation_matrix().into_inner();
+        let p = x.translation.vector;
+        g.fixed_view_mut::<3, 3>(0, 3 * i).copy_from(&r);
+        g.fixed_view_mut::<3, 3>(3, 3 * i)
+            .copy_from(&(skew(&p) * r));
+    }
+}
+
+/// Orthonormal basis of null(G) (3n x (3n - rank G)) and rank of G, by a full SVD
+/// (faer). Singular values below `rel_tol` times the largest count as zero. Allocates:
+/// call it when the contact layout changes, not per step.
+pub fn null_space(g: &DMatrix<f64>, rel_tol: f64) -> Result<(DMatrix<f64>, usize)> {
+    let (m, n) = g.shape();
+    let gf = faer::Mat::<f64>::from_fn(m, n, |i, j| g[(i, j)]);
+    let svd = gf
+        .svd()
+        .map_err(|e| Error::Numerical(format!("SVD of the grasp matrix failed: {e:?}")))?;
+    let s = svd.S().column_vector();
+    let smax = (0..s.nrows()).map(|i| s[i]).fold(0.0, f64::max);
+    let rank = (0..s.nrows()).filter(|&i| s[i] > rel_tol * smax).count();
+    let v = svd.V();
+    let basis = DMatrix::from_fn(n, n - rank, |i, j| v[(i, rank + j)]);
+    Ok((basis, rank))
+}
+
+/// The material point of the pad that touches the contact (MODEL.md section 1), in the
+/// tip link T: p_TC = tip_offset + rho R_TW z_WC, with z_WC the contact's inward normal
+/// in W and the tip pose of the current `data` (the placement configuration).
+pub fn pad_contact_point(
+    model: &HandModel,
+    data: &HandData,
+    finger: usize,
+    z_wc: &Vector3<f64>,
+) -> Vector3<f64> {
+    let pad = &model.fingers[finger].pad;
+    let r_tw = data.x_wt[finger].rotation.inverse();
+    Vector3::from(pad.p_tpad) + (r_tw * z_wc.normalize()) * pad.radius
+}
+
+/// Place each finger on its contact: inverse kinematics puts finger `fingers[i]`'s pad
+/// centre at p_WCi - rho z_WCi (W), starting from `q`, which receives the solution.
+/// Errors name the unreachable finger and its residual.
+pub fn place_fingers(
+    model: &HandModel,
+    data: &mut HandData,
+    x_wo: &Isometry3<f64>,
+    fingers: &[usize],
+    x_oc: &[Isometry3<f64>],
+    q: &mut [f64],
+    settings: &IkSettings,
+) -> Result<f64> {
+    let targets: Vec<IkTarget> = fingers
+        .iter()
+        .zip(x_oc)
+        .map(|(&k, x)| {
+            let x_wc = x_wo * x;
+            let z_wc = x_wc.rotation * Vector3::z();
+            IkTarget {
+                finger: k,
+                p_w: Point3::from(x_wc.translation.vector - z_wc * model.fingers[k].pad.radius),
+            }
+        })
+        .collect();
+    inverse_kinematics(model, data, &targets, q, settings)
+}
+
+/// Workspace of the grasp quantities for one hand and a fixed number of contacts.
+#[derive(Debug, Clone)]
+pub struct GraspData {
+    /// G, 6 x 3n.
+    pub g: DMatrix<f64>,
+    /// J, 3n x n_q: contact i's rows give the velocity of its pad material point in C_i.
+    pub j: DMatrix<f64>,
+    /// C = C_obj + C_tip + J C_q J^T, 3n x 3n (m/N).
+    pub c: DMatrix<f64>,
+    /// K = C^-1, 3n x 3n (N/m).
+    pub k: DMatrix<f64>,
+    /// K_O = G K G^T, 6 x 6.
+    pub k_o: Matrix6<f64>,
+    jac_w: Matrix3xX<f64>,
+    gk: DMatrix<f64>,
+    chol: DMatrix<f64>,
+}
+
+impl GraspData {
+    /// Buffers for `n_contacts` contacts on `model`.
+    pub fn new(model: &HandModel, n_contacts: usize) -> Self {
+        let m = 3 * n_contacts;
+        GraspData {
+            g: DMatrix::zeros(6, m),
+            j: DMatrix::zeros(m, model.nq()),
+            c: DMatrix::zeros(m, m),
+            k: DMatrix::zeros(m, m),
+            k_o: Matrix6::zeros(),
+            jac_w: Matrix3xX::zeros(model.nq()),
+            gk: DMatrix::zeros(6, m),
+            chol: DMatrix::zeros(m, m),
+        }
+    }
+}
+
+/// Hand Jacobian in contact frames (3n x n_q): rows of contact i are R_CiW times the
+/// positional Jacobian in W of the material point `p_tc[i]` of finger `fingers[i]`'s
+/// tip link, with R_WCi = R_WO R_OCi from the object pose `x_wo` and contact frames
+/// `x_oc`.
+///
+/// Prerequisite: [`crate::hand::forward_kinematics`] at the current q.
+pub fn hand_jacobian(
+    model: &HandModel,
+    data: &HandData,
+    x_wo: &Isometry3<f64>,
+    fingers: &[usize],
+    x_oc: &[Isometry3<f64>],
+    p_tc: &[Vector3<f64>],
+    gd: &mut GraspData,
+) {
+    for (i, &k) in fingers.iter().enumerate() {
+        point_jacobian(model, data, k, &p_tc[i], &mut gd.jac_w);
+        let r_cw = (x_wo.rotation * x_oc[i].rotation)
+            .inverse()
+            .to_rotation_matrix();
+        let mut rows = gd.j.fixed_rows_mut::<3>(3 * i);
+        rows.gemm(1.0, r_cw.matrix(), &gd.jac_w, 0.0);
+    }
+}
+
+/// Contact compliance C = C_obj + C_tip + J C_q J^T (MODEL.md section 1) into `gd.c`.
+///
+/// `kp` holds the servo gain of every joint variable (C_q = diag(1/kp)); C_tip is
+/// diag(c_t, c_t, c_n) per contact from each finger's pad; `c_obj` (3n x 3n, m/N) is the
+/// object's local compliance, `None` for a rigid object.
+/// Prerequisite: [`hand_jacobian`] filled `gd.j`.
+pub fn contact_compliance(
+    model: &HandModel,
+    fingers: &[usize],
+    kp: &[f64],
+    c_obj: Option<&DMatrix<f64>>,
+    gd: &mut GraspData,
+) {
+    let m = gd.c.nrows();
+    match c_obj {
+        Some(co) => gd.c.copy_from(co),
+        None => gd.c.fill(0.0),
+    }
+    for (i, &k) in fingers.iter().enumerate() {
+        let pad = &model.fingers[k].pad;
+        gd.c[(3 * i, 3 * i)] += pad.c_tangential;
+        gd.c[(3 * i + 1, 3 * i + 1)] += pad.c_tangential;
+        gd.c[(3 * i + 2, 3 * i + 2)] += pad.c_normal;
+    }
+    for r in 0..m {
+        for s in r..m {
+            let mut acc = 0.0;
+            for (v, &kv) in kp.iter().enumerate() {
+                let a = gd.j[(r, v)];
+                if a != 0.0 {
+                    acc += a * gd.j[(s, v)] / kv;
+                }
+            }
+            gd.c[(r, s)] += acc;
+            if s != r {
+                gd.c[(s, r)] += acc;
+            }
+        }
+    }
+}
+
+/// K = C^-1 into `gd.k` and K_O = G K G^T into `gd.k_o`.
+///
+/// Errors when C is not symmetric positive definite (the grasp then has no finite
+/// stiffness: a zero compliance everywhere along some contact direction, or a negative
+/// one). Prerequisites: [`grasp_matrix`] into `gd.g`, [`contact_compliance`].
+pub fn stiffness(gd: &mut GraspData) -> Result<()> {
+    let m = gd.c.nrows();
+    gd.chol.copy_from(&gd.c);
+    if !crate::linalg::cholesky_in_place(&mut gd.chol, 1e-13) {
+        return Err(Error::Numerical(
+            "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: some contact direction has zero or negative compliance".into(),
+        ));
+    }
+    gd.k.fill(0.0);
+    for c in 0..m {
+        gd.k[(c, c)] = 1.0;
+        let mut col = gd.k.column_mut(c);
+        crate::linalg::cholesky_solve_in_place(&gd.chol, &mut col);
+    }
+    // Symmetrise away round-off so K_O is exactly symmetric.
+    for r in 0..m {
+        for c in r + 1..m {
+            let v = 0.5 * (gd.k[(r, c)] + gd.k[(c, r)]);
+            gd.k[(r, c)] = v;
+            gd.k[(c, r)] = v;
+        }
+    }
+    gd.gk.gemm(1.0, &gd.g, &gd.k, 0.0);
+    for r in 0..6 {
+        for c in 0..6 {
+            gd.k_o[(r, c)] = (0..m).map(|i| gd.gk[(r, i)] * gd.g[(c, i)]).sum();
+        }
+    }
+    let k_o_t = gd.k_o.transpose();
+    gd.k_o = (gd.k_o + k_o_t) * 0.5;
+    Ok(())
+}
+
+/// Every grasp quantity at once for contacts `x_oc` (frames in O) touched by `fingers`,
+/// with the object at `x_wo`, the hand at the configuration of `data` and material
+/// points `p_tc`: G, J, C, K and K_O into `gd`.
+#[allow(clippy::too_many_arguments)]
+pub fn compute_grasp(
+    model: &HandModel,
+    data: &HandData,
+    x_wo: &Isometry3<f64>,
+    fingers: &[usize],
+    x_oc: &[Isometry3<f64>],
+    p_tc: &[Vector3<f64>],
+    kp: &[f64],
+    c_obj: Option<&DMatrix<f64>>,
+    gd: &mut GraspData,
+) -> Result<()> {
+    grasp_matrix(x_oc, &mut gd.g);
+    hand_jacobian(model, data, x_wo, fingers, x_oc, p_tc, gd);
+    contact_compliance(model, fingers, kp, c_obj, gd);
+    stiffness(gd)
+}
+
+/// Unit inward normal of a contact frame (its z axis) in the frame it is given in.
+pub fn normal(x: &Isometry3<f64>) -> Unit<Vector3<f64>> {
+    Unit::new_unchecked(x.rotation * Vector3::z())
+}

@@ -1,0 +1,218 @@
+//! The hand description file: a small TOML sidecar next to a URDF that names the URDF
+//! and, per finger, what URDF cannot say (pad geometry and compliance, servo gains,
+//! friction). Units are SI.
+//!
+//! ```toml
+//! name = "paper_hand"
+//! urdf = "paper_hand.urdf"             # relative to this file
+//!
+//! [[finger]]
+//! name = "f1"
+//! base = "palm"                        # link the finger is mounted on
+//! tip = "f1_distal"                    # link the pad is fixed in
+//! tip_offset = [0.0, 0.0, 0.03]        # pad centre in the tip link, m
+//! pad_radius = 0.008                   # m
+//! pad_compliance = { normal = 2.0e-5, tangential = 1.0e-5 }   # m/N
+//! kp = [3.0, 3.0, 3.0]                 # N m/rad (N/m for prismatic), one per joint of the finger
+//! mu = 0.8
+//! ```
+//!
+//! `kp` has one gain per movable, non-mimic joint of the finger's chain, base to tip. A
+//! mimic joint follows its source and has no gain of its own.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::model::{HandModel, Pad};
+use super::urdf::{FingerSpec, build_hand, read_urdf};
+use crate::error::{Error, Result, Source};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HandFile {
+    name: String,
+    urdf: PathBuf,
+    #[serde(rename = "finger")]
+    fingers: Vec<FingerEntry>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FingerEntry {
+    name: String,
+    base: String,
+    tip: String,
+    tip_offset: [f64; 3],
+    pad_radius: f64,
+    pad_compliance: PadCompliance,
+    kp: Vec<f64>,
+    mu: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PadCompliance {
+    normal: f64,
+    tangential: f64,
+}
+
+/// A loaded hand: the model, and where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedHand {
+    pub model: HandModel,
+    /// The hand description file.
+    pub path: PathBuf,
+    /// The URDF it names.
+    pub urdf_path: PathBuf,
+}
+
+/// Read a TOML file into `T`, with errors naming the file, the line and the field.
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    toml::from_str(&text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| {
+                format!(
+                    "line {}",
+                    text[..s.start.min(text.len())].lines().count().max(1)
+                )
+            })
+            .unwrap_or_else(|| "TOML".to_string());
+        Error::input(path, line, e.message().trim().to_string())
+    })
+}
+
+/// Load a hand description file and the URDF it names, validating every value.
+pub fn load_hand(path: &Path) -> Result<LoadedHand> {
+    let file: HandFile = read_toml(path)?;
+    let src = Source::from(path);
+    let bad = |field: String, msg: String| Error::input(src.clone(), field, msg);
+    if file.fingers.is_empty() {
+        return Err(bad(
+            "finger".into(),
+            "the hand has no [[finger]] entries".into(),
+        ));
+    }
+    let mut specs = Vec::with_capacity(file.fingers.len());
+    for (i, f) in file.fingers.iter().enumerate() {
+        let ff = format!("finger[{i}]");
+        for (name, v) in [
+            ("tip_offset[0]", f.tip_offset[0]),
+            ("tip_offset[1]", f.tip_offset[1]),
+            ("tip_offset[2]", f.tip_offset[2]),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!("{v} is not a finite length (m)"),
+                ));
+            }
+        }
+        for (name, v, unit) in [
+            ("pad_radius", f.pad_radius, "m"),
+            ("pad_compliance.normal", f.pad_compliance.normal, "m/N"),
+            (
+                "pad_compliance.tangential",
+                f.pad_compliance.tangential,
+                "m/N",
+            ),
+            ("mu", f.mu, "(dimensionless)"),
+        ] {
+            if !v.is_finite() || v < 0.0 {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!("{v} must be finite and >= 0 {unit}"),
+                ));
+            }
+        }
+        specs.push(FingerSpec {
+            name: f.name.clone(),
+            base_link: f.base.clone(),
+            tip_link: f.tip.clone(),
+            pad: Pad {
+                p_tpad: f.tip_offset,
+                radius: f.pad_radius,
+                c_normal: f.pad_compliance.normal,
+                c_tangential: f.pad_compliance.tangential,
+                mu: f.mu,
+            },
+        });
+    }
+    let urdf_path = path.parent().unwrap_or(Path::new(".")).join(&file.urdf);
+    let robot = read_urdf(&urdf_path)?;
+    let mut model = build_hand(
+        &file.name,
+        &robot,
+        &Source::from(urdf_path.as_path()),
+        &specs,
+        &|i| {
+            format!(
+                "finger[{i}] ({} in {})",
+                file.fingers[i].name,
+                path.display()
+            )
+        },
+    )?;
+    // Gains: one per owned variable, in chain order.
+    let mut owner: Vec<Option<usize>> = vec![None; model.nq()];
+    for (i, (f, entry)) in model.fingers.iter().zip(&file.fingers).enumerate() {
+        let ff = format!("finger[{i}].kp");
+        if entry.kp.len() != f.own_vars.len() {
+            let names: Vec<&str> = f
+                .own_vars
+                .iter()
+                .map(|&v| model.joints[v].name.as_str())
+                .collect();
+            return Err(bad(
+                ff,
+                format!(
+                    "expected {} gains (one per movable non-mimic joint: {:?}), got {}",
+                    f.own_vars.len(),
+                    names,
+                    entry.kp.len()
+                ),
+            ));
+        }
+        for (j, (&v, &kp)) in f.own_vars.iter().zip(&entry.kp).enumerate() {
+            if !kp.is_finite() || kp <= 0.0 {
+                return Err(bad(
+                    format!("{ff}[{j}]"),
+                    format!(
+                        "gain {kp} of joint '{}' must be finite and > 0 (N m/rad or N/m)",
+                        model.joints[v].name
+                    ),
+                ));
+            }
+            if let Some(prev) = owner[v] {
+                return Err(bad(
+                    ff,
+                    format!(
+                        "joint '{}' is on the chains of fingers '{}' and '{}'; give each joint to one finger",
+                        model.joints[v].name, file.fingers[prev].name, entry.name
+                    ),
+                ));
+            }
+            owner[v] = Some(i);
+            model.kp[v] = kp;
+        }
+    }
+    if let Some(v) = owner.iter().position(|o| o.is_none()) {
+        return Err(bad(
+            "finger".into(),
+            format!(
+                "joint '{}' drives a finger (through a mimic joint) but lies on no finger's chain, so it has no gain",
+                model.joints[v].name
+            ),
+        ));
+    }
+    Ok(LoadedHand {
+        model,
+        path: path.to_path_buf(),
+        urdf_path,
+    })
+}

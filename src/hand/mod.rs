@@ -1,0 +1,15 @@
+//! Hand models: loading (URDF plus the hand description file), the constant model, and
+//! kinematics on a preallocated workspace.
+
+pub mod description;
+pub mod kinematics;
+pub mod model;
+pub mod urdf;
+
+pub use description::{LoadedHand, load_hand, read_toml};
+pub use kinematics::{
+    HandData, IkSettings, IkTarget, angular_jacobian, check_configuration, forward_kinematics,
+    inverse_kinematics, point_jacobian,
+};
+pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
+pub use urdf::{FingerSpec, build_hand, read_urdf};

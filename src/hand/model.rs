@@ -1,0 +1,162 @@
+//! The constant kinematic model of a hand: fingers as serial chains from the URDF root
+//! (frame W, the palm) to a tip link, and the independent joint variables q.
+//!
+//! Built once from a URDF ([`crate::hand::urdf`]) and never changed by the algorithms;
+//! the per-configuration quantities live in [`crate::hand::HandData`].
+
+use nalgebra::{Isometry3, Unit, Vector3};
+
+/// How a joint moves its child link.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// Rotation about the axis by the joint value (rad). URDF `revolute` and
+    /// `continuous` (the latter with infinite limits).
+    Revolute,
+    /// Translation along the axis by the joint value (m).
+    Prismatic,
+}
+
+/// One independent joint variable: an entry of q. A URDF joint that mimics another is
+/// not a variable of its own; it follows its source's variable.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct JointVar {
+    /// URDF name of the (source) joint.
+    pub name: String,
+    pub kind: JointKind,
+    /// Lower and upper limit (rad or m); infinite for a continuous joint. Where mimic
+    /// joints follow this variable, their own limits are intersected in.
+    pub lower: f64,
+    pub upper: f64,
+    /// URDF effort limit (N m or N); infinite when the URDF gives none.
+    pub effort: f64,
+    /// URDF velocity limit (rad/s or m/s), informative only.
+    pub velocity: f64,
+}
+
+impl JointVar {
+    /// Whether `value` lies within the limits, with a tolerance `tol` (rad or m).
+    pub fn within_limits(&self, value: f64, tol: f64) -> bool {
+        value >= self.lower - tol && value <= self.upper + tol
+    }
+}
+
+/// A movable URDF joint on a finger's chain.
+#[derive(Debug, Clone)]
+pub struct ChainJoint {
+    /// URDF joint name (for a mimic joint, its own name, not the source's).
+    pub name: String,
+    /// Fixed transform from the previous chain frame (W for the first joint, else the
+    /// child frame of the previous movable joint) to this joint's frame, including every
+    /// fixed joint in between.
+    pub x_prev_j: Isometry3<f64>,
+    /// Unit joint axis in the joint frame.
+    pub axis_j: Unit<Vector3<f64>>,
+    pub kind: JointKind,
+    /// Index of the variable in q that drives this joint.
+    pub var: usize,
+    /// Joint value = multiplier * q[var] + offset (1 and 0 unless the joint is a mimic).
+    pub multiplier: f64,
+    pub offset: f64,
+}
+
+/// The pad at the end of a finger: a sphere fixed in the tip link.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Pad {
+    /// Pad centre in the tip-link frame T (m).
+    pub p_tpad: [f64; 3],
+    /// Pad radius rho (m).
+    pub radius: f64,
+    /// Structural compliance of the pad along the contact normal, c_n (m/N).
+    pub c_normal: f64,
+    /// Structural compliance of the pad along each tangent, c_t (m/N).
+    pub c_tangential: f64,
+    /// Coulomb friction coefficient mu at the pad.
+    pub mu: f64,
+}
+
+impl Default for Pad {
+    fn default() -> Self {
+        Pad {
+            p_tpad: [0.0; 3],
+            radius: 0.0,
+            c_normal: 0.0,
+            c_tangential: 0.0,
+            mu: 0.0,
+        }
+    }
+}
+
+/// A finger: the serial chain from W to its tip link, and its pad.
+#[derive(Debug, Clone)]
+pub struct Finger {
+    pub name: String,
+    /// URDF link the finger is mounted on (S_k).
+    pub base_link: String,
+    /// URDF tip link (T_k).
+    pub tip_link: String,
+    /// Movable joints from W to the tip, in chain order (base to tip).
+    pub joints: Vec<ChainJoint>,
+    /// Fixed transform from the last movable joint's child frame (or W when the chain
+    /// has none) to the tip link frame.
+    pub x_last_t: Isometry3<f64>,
+    /// Variables whose source joint lies on this finger's chain below the base, in chain
+    /// order: the joints this finger's servo gains belong to.
+    pub own_vars: Vec<usize>,
+    pub pad: Pad,
+}
+
+/// A hand: fingers and joint variables. Frame W is the URDF root link.
+#[derive(Debug, Clone)]
+pub struct HandModel {
+    pub name: String,
+    pub fingers: Vec<Finger>,
+    /// The independent joint variables, in the order of q: finger by finger in the
+    /// hand's finger order, each finger's joints from base to tip, each variable at its
+    /// first occurrence.
+    pub joints: Vec<JointVar>,
+    /// Default servo gain k_p of each variable (N m/rad, or N/m for prismatic);
+    /// NaN where no gain was given (a bare URDF).
+    pub kp: Vec<f64>,
+    /// Largest number of movable joints on one finger's chain (workspace sizing).
+    pub max_chain_len: usize,
+}
+
+impl HandModel {
+    /// Number of joint variables, n_q.
+    pub fn nq(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Index of the finger called `name`.
+    pub fn finger_index(&self, name: &str) -> Option<usize> {
+        self.fingers.iter().position(|f| f.name == name)
+    }
+
+    /// Index of the joint variable called `name` (a mimic joint's name resolves to its
+    /// source's variable).
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        if let Some(i) = self.joints.iter().position(|j| j.name == name) {
+            return Some(i);
+        }
+        self.fingers
+            .iter()
+            .flat_map(|f| f.joints.iter())
+            .find(|j| j.name == name)
+            .map(|j| j.var)
+    }
+
+    /// The centre of every joint's range (0 for an unbounded side), a configuration
+    /// safely inside the limits.
+    pub fn mid_configuration(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| match (j.lower.is_finite(), j.upper.is_finite()) {
+                (true, true) => 0.5 * (j.lower + j.upper),
+                (true, false) => j.lower.max(0.0),
+                (false, true) => j.upper.min(0.0),
+                (false, false) => 0.0,
+            })
+            .collect()
+    }
+}

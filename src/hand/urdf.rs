@@ -1,0 +1,363 @@
+//! Building a [`HandModel`] from a URDF file and a list of fingers.
+//!
+//! W is the URDF root link. Each finger is the serial chain from W to its tip link; the
+//! joints between W and the finger's base link must be fixed (the palm is fixed in W),
+//! the movable joints between base and tip are the finger's. Revolute, continuous,
+//! prismatic and fixed joints are supported; a mimic joint follows its source joint
+//! (value = multiplier * source + offset, URDF defaults 1 and 0) and is not a variable of
+//! its own. Floating, planar and spherical joints on a finger's chain are refused.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use super::model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
+use crate::error::{Error, Result, Source};
+
+/// What the caller says about one finger before the URDF is read.
+#[derive(Debug, Clone)]
+pub struct FingerSpec {
+    pub name: String,
+    pub base_link: String,
+    pub tip_link: String,
+    pub pad: Pad,
+}
+
+/// Read and parse a URDF file. Errors name the file.
+pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    urdf_rs::read_from_string(&text)
+        .map_err(|e| Error::input(path, "URDF", format!("malformed URDF: {e}")))
+}
+
+/// Pose of a URDF `<origin>` as an isometry (URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll)).
+fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = pose.xyz.0;
+    let [r, p, yaw] = pose.rpy.0;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, yaw),
+    )
+}
+
+/// Build the hand model for `fingers` on `robot`. `source` names the URDF in errors;
+/// `finger_field` gives the field prefix used for finger `i` in errors (for example
+/// `finger[0]` in a hand file or `--tips` on the command line).
+pub fn build_hand(
+    name: &str,
+    robot: &urdf_rs::Robot,
+    source: &Source,
+    fingers: &[FingerSpec],
+    finger_field: &dyn Fn(usize) -> String,
+) -> Result<HandModel> {
+    let err = |field: String, msg: String| Error::input(source.clone(), field, msg);
+
+    // Index the tree: each link's parent joint.
+    let mut link_set: HashMap<&str, ()> = HashMap::new();
+    for l in &robot.links {
+        if link_set.insert(l.name.as_str(), ()).is_some() {
+            return Err(err(
+                format!("link '{}'", l.name),
+                "link declared twice".into(),
+            ));
+        }
+    }
+    let mut parent_joint: HashMap<&str, usize> = HashMap::new();
+    let mut joint_by_name: HashMap<&str, usize> = HashMap::new();
+    for (i, j) in robot.joints.iter().enumerate() {
+        let field = format!("joint '{}'", j.name);
+        if joint_by_name.insert(j.name.as_str(), i).is_some() {
+            return Err(err(field, "joint declared twice".into()));
+        }
+        for l in [&j.parent.link, &j.child.link] {
+            if !link_set.contains_key(l.as_str()) {
+                return Err(err(
+                    field.clone(),
+                    format!("refers to link '{l}', which does not exist"),
+                ));
+            }
+        }
+        if parent_joint.insert(j.child.link.as_str(), i).is_some() {
+            return Err(err(
+                field,
+                format!("link '{}' has two parent joints", j.child.link),
+            ));
+        }
+        validate_joint(j).map_err(|m| err(field, m))?;
+    }
+    let roots: Vec<&str> = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !parent_joint.contains_key(l))
+        .collect();
+    if roots.len() != 1 {
+        return Err(err(
+            "links".into(),
+            format!(
+                "expected exactly one root link, found {}: {:?}",
+                roots.len(),
+                roots
+            ),
+        ));
+    }
+
+    // Resolve a joint to (source joint index, multiplier, offset), following mimics.
+    let resolve = |start: usize| -> std::result::Result<(usize, f64, f64), String> {
+        let (mut idx, mut m, mut o) = (start, 1.0, 0.0);
+        for _ in 0..=robot.joints.len() {
+            let j = &robot.joints[idx];
+            let Some(mimic) = &j.mimic else {
+                return Ok((idx, m, o));
+            };
+            let Some(&src) = joint_by_name.get(mimic.joint.as_str()) else {
+                return Err(format!(
+                    "mimics joint '{}', which does not exist",
+                    mimic.joint
+                ));
+            };
+            let (mm, mo) = (mimic.multiplier.unwrap_or(1.0), mimic.offset.unwrap_or(0.0));
+            if !mm.is_finite() || !mo.is_finite() {
+                return Err("mimic multiplier and offset must be finite".into());
+            }
+            if kind_of(&robot.joints[src].joint_type) != kind_of(&j.joint_type) {
+                return Err(format!(
+                    "mimics joint '{}', which is of another type",
+                    mimic.joint
+                ));
+            }
+            // value_j = mm * value_src + mo, value_src = m' q + o'.
+            o += m * mo;
+            m *= mm;
+            idx = src;
+        }
+        Err("mimic joints form a cycle".into())
+    };
+
+    let mut var_of: HashMap<usize, usize> = HashMap::new();
+    let mut vars: Vec<JointVar> = Vec::new();
+    let mut out_fingers = Vec::with_capacity(fingers.len());
+    let mut seen_names: HashMap<&str, usize> = HashMap::new();
+
+    for (fi, spec) in fingers.iter().enumerate() {
+        let ff = finger_field(fi);
+        if let Some(prev) = seen_names.insert(spec.name.as_str(), fi) {
+            return Err(err(
+                format!("{ff}.name"),
+                format!(
+                    "finger name '{}' is used twice (also by {})",
+                    spec.name,
+                    finger_field(prev)
+                ),
+            ));
+        }
+        for (field, link) in [("base", &spec.base_link), ("tip", &spec.tip_link)] {
+            if !link_set.contains_key(link.as_str()) {
+                return Err(err(
+                    format!("{ff}.{field}"),
+                    format!("link '{link}' is not in the URDF"),
+                ));
+            }
+        }
+        // Walk from the tip up to the root.
+        let mut path: Vec<usize> = Vec::new(); // joints, tip to root
+        let mut link = spec.tip_link.as_str();
+        let mut base_depth = None;
+        loop {
+            if link == spec.base_link {
+                base_depth = Some(path.len());
+            }
+            match parent_joint.get(link) {
+                Some(&ji) => {
+                    path.push(ji);
+                    link = robot.joints[ji].parent.link.as_str();
+                }
+                None => break,
+            }
+        }
+        let Some(base_depth) = base_depth else {
+            return Err(err(
+                format!("{ff}.tip"),
+                format!(
+                    "tip link '{}' is not below base link '{}': there is no chain from base to tip",
+                    spec.tip_link, spec.base_link
+                ),
+            ));
+        };
+        if base_depth == 0 {
+            return Err(err(
+                format!("{ff}.tip"),
+                format!("tip link '{}' is the base link itself", spec.tip_link),
+            ));
+        }
+        path.reverse(); // root to tip
+        let n_above_base = path.len() - base_depth;
+        for &ji in &path[..n_above_base] {
+            let j = &robot.joints[ji];
+            if !matches!(j.joint_type, urdf_rs::JointType::Fixed) {
+                return Err(err(
+                    format!("{ff}.base"),
+                    format!(
+                        "joint '{}' between the URDF root and base link '{}' is not fixed; a finger's base must be fixed in the palm",
+                        j.name, spec.base_link
+                    ),
+                ));
+            }
+        }
+
+        let mut chain = Vec::new();
+        let mut x_acc = Isometry3::identity();
+        let mut own_vars: Vec<usize> = Vec::new();
+        for &ji in &path {
+            let j = &robot.joints[ji];
+            x_acc *= pose_to_isometry(&j.origin);
+            let Some(kind) = kind_of(&j.joint_type) else {
+                if matches!(j.joint_type, urdf_rs::JointType::Fixed) {
+                    continue;
+                }
+                return Err(err(
+                    format!("joint '{}'", j.name),
+                    format!(
+                        "joint type {:?} is not supported on a finger (revolute, continuous, prismatic, fixed)",
+                        j.joint_type
+                    ),
+                ));
+            };
+            let (src, m, o) =
+                resolve(ji).map_err(|m| err(format!("joint '{}'.mimic", j.name), m))?;
+            let var = match var_of.get(&src) {
+                Some(&v) => v,
+                None => {
+                    let s = &robot.joints[src];
+                    let (lower, upper) = limits_of(s);
+                    let effort = if s.limit.effort > 0.0 {
+                        s.limit.effort
+                    } else {
+                        f64::INFINITY
+                    };
+                    vars.push(JointVar {
+                        name: s.name.clone(),
+                        kind,
+                        lower,
+                        upper,
+                        effort,
+                        velocity: s.limit.velocity,
+                    });
+                    var_of.insert(src, vars.len() - 1);
+                    vars.len() - 1
+                }
+            };
+            if src != ji {
+                // The mimic joint's own limits bound the source variable too.
+                let (lo, hi) = limits_of(j);
+                let (a, b) = ((lo - o) / m, (hi - o) / m);
+                let (a, b) = if m < 0.0 { (b, a) } else { (a, b) };
+                let v = &mut vars[var];
+                v.lower = v.lower.max(a);
+                v.upper = v.upper.min(b);
+                if v.lower > v.upper {
+                    return Err(err(
+                        format!("joint '{}'.limit", j.name),
+                        format!(
+                            "the limits of mimic joint '{}' and of its source '{}' do not overlap",
+                            j.name, v.name
+                        ),
+                    ));
+                }
+            }
+            let axis = Vector3::from(j.axis.xyz.0);
+            chain.push(ChainJoint {
+                name: j.name.clone(),
+                x_prev_j: x_acc,
+                axis_j: Unit::new_normalize(axis),
+                kind,
+                var,
+                multiplier: m,
+                offset: o,
+            });
+            // The finger owns (holds the servo of) a variable whose source joint is on
+            // its own chain; a mimic of another finger's joint is driven from there.
+            if path[n_above_base..].contains(&src) && !own_vars.contains(&var) {
+                own_vars.push(var);
+            }
+            x_acc = Isometry3::identity();
+        }
+        out_fingers.push(Finger {
+            name: spec.name.clone(),
+            base_link: spec.base_link.clone(),
+            tip_link: spec.tip_link.clone(),
+            joints: chain,
+            x_last_t: x_acc,
+            own_vars,
+            pad: spec.pad.clone(),
+        });
+    }
+    let max_chain_len = out_fingers
+        .iter()
+        .map(|f| f.joints.len())
+        .max()
+        .unwrap_or(0);
+    let nq = vars.len();
+    Ok(HandModel {
+        name: name.to_string(),
+        fingers: out_fingers,
+        joints: vars,
+        kp: vec![f64::NAN; nq],
+        max_chain_len,
+    })
+}
+
+fn kind_of(t: &urdf_rs::JointType) -> Option<JointKind> {
+    match t {
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Some(JointKind::Revolute),
+        urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+        _ => None,
+    }
+}
+
+fn limits_of(j: &urdf_rs::Joint) -> (f64, f64) {
+    match j.joint_type {
+        urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        _ => (j.limit.lower, j.limit.upper),
+    }
+}
+
+/// Checks that do not depend on the chain: finite origin, usable axis and limits.
+fn validate_joint(j: &urdf_rs::Joint) -> std::result::Result<(), String> {
+    if j.origin
+        .xyz
+        .0
+        .iter()
+        .chain(j.origin.rpy.0.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err("origin has a non-finite value".into());
+    }
+    if kind_of(&j.joint_type).is_none() {
+        return Ok(());
+    }
+    let a = j.axis.xyz.0;
+    if a.iter().any(|v| !v.is_finite()) || a.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-12 {
+        return Err(format!(
+            "axis ({} {} {}) is zero or not finite",
+            a[0], a[1], a[2]
+        ));
+    }
+    if !matches!(j.joint_type, urdf_rs::JointType::Continuous) {
+        let (lo, hi) = (j.limit.lower, j.limit.upper);
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(format!("limit lower {lo} > upper {hi}, or not a number"));
+        }
+    }
+    if j.limit.effort.is_nan() || j.limit.effort < 0.0 {
+        return Err(format!(
+            "limit effort {} is negative or not a number",
+            j.limit.effort
+        ));
+    }
+    Ok(())
+}
