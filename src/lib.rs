@@ -13,5 +13,6 @@ pub mod error;
 pub mod grasp;
 pub mod hand;
 pub mod linalg;
+pub mod cli;
 
 pub use error::{Error, Result};
