@@ -9,10 +9,12 @@
 //! Layout, in dependency order: [`hand`] (hand models and kinematics) and [`grasp`]
 //! (the grasp quantities G, J, C, K, K_O) are the model; [`cli`] renders it for people.
 
+pub mod analysis;
+pub mod cli;
 pub mod error;
 pub mod grasp;
 pub mod hand;
 pub mod linalg;
-pub mod cli;
+pub mod object;
 
 pub use error::{Error, Result};

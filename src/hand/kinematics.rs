@@ -255,6 +255,25 @@ pub fn inverse_kinematics(
     q: &mut [f64],
     settings: &IkSettings,
 ) -> Result<f64> {
+    let pads: Vec<Vector3<f64>> = targets
+        .iter()
+        .map(|t| Vector3::from(model.fingers[t.finger].pad.p_tpad))
+        .collect();
+    inverse_kinematics_points(model, data, targets, &pads, q, settings)
+}
+
+/// [`inverse_kinematics`] for arbitrary points fixed in the tip links: target `r` puts
+/// the point `points_t[r]` (in finger `targets[r].finger`'s tip-link frame, m) at
+/// `targets[r].p_w`. Used to keep a pad's material contact point on the object.
+pub fn inverse_kinematics_points(
+    model: &HandModel,
+    data: &mut HandData,
+    targets: &[IkTarget],
+    points_t: &[Vector3<f64>],
+    q: &mut [f64],
+    settings: &IkSettings,
+) -> Result<f64> {
+    assert_eq!(points_t.len(), targets.len(), "one point per target");
     let nq = model.nq();
     debug_assert_eq!(q.len(), nq);
     let mut best_res = f64::INFINITY;
@@ -273,7 +292,7 @@ pub fn inverse_kinematics(
                 }
             }
         }
-        let res = lm_solve(model, data, &mut ws, targets, settings);
+        let res = lm_solve(model, data, &mut ws, targets, points_t, settings);
         if res < best_res {
             best_res = res;
             ws.q_best.copy_from_slice(&ws.q_try);
@@ -290,8 +309,8 @@ pub fn inverse_kinematics(
     }
     // Name the finger that misses most.
     let (mut worst, mut worst_res) = (targets[0], 0.0);
-    for t in targets {
-        let r = (data.p_wpad[t.finger] - t.p_w).norm();
+    for (t, p) in targets.iter().zip(points_t) {
+        let r = (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm();
         if r >= worst_res {
             worst_res = r;
             worst = *t;
@@ -339,17 +358,17 @@ fn residual(
     data: &mut HandData,
     ws: &mut IkWorkspace,
     targets: &[IkTarget],
+    points_t: &[Vector3<f64>],
     with_jac: bool,
 ) -> f64 {
     forward_kinematics(model, data, &ws.q_try);
     let mut worst: f64 = 0.0;
     for (r, t) in targets.iter().enumerate() {
-        let e = t.p_w - data.p_wpad[t.finger];
+        let e = t.p_w - data.x_wt[t.finger] * Point3::from(points_t[r]);
         worst = worst.max(e.norm());
         ws.err.fixed_rows_mut::<3>(3 * r).copy_from(&e);
         if with_jac {
-            let p = Vector3::from(model.fingers[t.finger].pad.p_tpad);
-            point_jacobian(model, data, t.finger, &p, &mut ws.jac_finger);
+            point_jacobian(model, data, t.finger, &points_t[r], &mut ws.jac_finger);
             for v in 0..model.nq() {
                 for c in 0..3 {
                     ws.jac_t[(v, 3 * r + c)] = ws.jac_finger[(c, v)];
@@ -367,11 +386,12 @@ fn lm_solve(
     data: &mut HandData,
     ws: &mut IkWorkspace,
     targets: &[IkTarget],
+    points_t: &[Vector3<f64>],
     s: &IkSettings,
 ) -> f64 {
     let m = 3 * targets.len();
     let nq = model.nq();
-    let mut res = residual(model, data, ws, targets, true);
+    let mut res = residual(model, data, ws, targets, points_t, true);
     let mut cost = ws.err.rows(0, m).norm_squared();
     let mut lambda = -1.0;
     for _ in 0..s.max_iterations {
@@ -414,7 +434,7 @@ fn lm_solve(
                 let jv = &model.joints[v];
                 ws.q_try[v] = (ws.q_prev[v] + ws.dq[v]).clamp(jv.lower, jv.upper);
             }
-            let r_new = residual(model, data, ws, targets, false);
+            let r_new = residual(model, data, ws, targets, points_t, false);
             let c_new = ws.err.rows(0, m).norm_squared();
             if c_new < cost {
                 cost = c_new;
@@ -431,7 +451,7 @@ fn lm_solve(
             ws.err.copy_from(&ws.err_prev);
             break;
         }
-        residual(model, data, ws, targets, true);
+        residual(model, data, ws, targets, points_t, true);
     }
     res
 }

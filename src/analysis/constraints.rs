@@ -1,0 +1,206 @@
+//! The constraints of MODEL.md section 5 as margins: each is >= 0 while it holds, is
+//! dimensionless, and is continuous along the path, so the first crossing of any of
+//! them is the root of their minimum.
+
+use super::Grasp;
+use super::evaluate::{Evaluation, joint_torques, object_energy};
+use crate::hand::HandModel;
+
+/// What limits alpha, in the order that breaks ties.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConstraintKind {
+    /// A contact's normal force reaches zero (the finger lets go).
+    Contact,
+    /// A contact force leaves its friction cone (slip).
+    Friction,
+    /// The object stores E_max.
+    Energy,
+    /// K_O loses positive definiteness on range(G) (G loses rank).
+    Stability,
+    /// A joint reaches a URDF limit.
+    JointLimit,
+    /// A joint torque reaches the URDF effort limit.
+    Effort,
+    /// The disturbance has a component G cannot resist (alpha_max = 0).
+    Uncontrollable,
+    /// alpha reached the search ceiling alpha_cap: the limit was not reached.
+    Cap,
+}
+
+impl ConstraintKind {
+    /// A short human-readable name.
+    pub fn describe(self) -> &'static str {
+        match self {
+            ConstraintKind::Contact => "contact lost",
+            ConstraintKind::Friction => "friction",
+            ConstraintKind::Energy => "object energy",
+            ConstraintKind::Stability => "unstable",
+            ConstraintKind::JointLimit => "joint limit",
+            ConstraintKind::Effort => "joint effort",
+            ConstraintKind::Uncontrollable => "uncontrollable direction",
+            ConstraintKind::Cap => "not reached",
+        }
+    }
+}
+
+/// One constraint: its kind and the contact or joint it concerns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Binding {
+    pub kind: ConstraintKind,
+    /// Contact index (contact, friction).
+    pub contact: Option<usize>,
+    /// Joint variable index (joint limit, effort).
+    pub joint: Option<usize>,
+}
+
+impl Binding {
+    pub(crate) fn of(kind: ConstraintKind) -> Self {
+        Binding {
+            kind,
+            contact: None,
+            joint: None,
+        }
+    }
+
+    /// Human-readable label, e.g. "friction at contact 2 (finger f2)".
+    pub fn label(&self, grasp: &Grasp) -> String {
+        label(self, grasp.hand, &grasp.fingers)
+    }
+}
+
+/// Label of a binding for a hand and contact-to-finger map.
+pub fn label(b: &Binding, hand: &HandModel, fingers: &[usize]) -> String {
+    match (b.contact, b.joint) {
+        (Some(c), _) => format!(
+            "{} at contact {c} ({})",
+            b.kind.describe(),
+            hand.fingers[fingers[c]].name
+        ),
+        (_, Some(j)) => format!("{} of joint {}", b.kind.describe(), hand.joints[j].name),
+        _ => b.kind.describe().to_string(),
+    }
+}
+
+/// The constraints that apply to a grasp, in a fixed order, with their margin buffer.
+#[derive(Debug, Clone)]
+pub(crate) struct Constraints {
+    pub ids: Vec<Binding>,
+    pub margin: Vec<f64>,
+    torques: Vec<f64>,
+}
+
+/// Stability margin below which K_O counts as singular.
+const STABILITY_FLOOR: f64 = 1e-10;
+
+impl Constraints {
+    pub fn new(grasp: &Grasp) -> Self {
+        let mut ids = Vec::new();
+        for c in 0..grasp.n_contacts() {
+            ids.push(Binding {
+                contact: Some(c),
+                ..Binding::of(ConstraintKind::Contact)
+            });
+            ids.push(Binding {
+                contact: Some(c),
+                ..Binding::of(ConstraintKind::Friction)
+            });
+        }
+        if grasp.object.e_max.is_finite() {
+            ids.push(Binding::of(ConstraintKind::Energy));
+        }
+        ids.push(Binding::of(ConstraintKind::Stability));
+        let mut used = vec![false; grasp.hand.nq()];
+        for &k in &grasp.fingers {
+            for j in &grasp.hand.fingers[k].joints {
+                used[j.var] = true;
+            }
+        }
+        for (j, jv) in grasp.hand.joints.iter().enumerate() {
+            if used[j] && (jv.lower.is_finite() || jv.upper.is_finite()) {
+                ids.push(Binding {
+                    joint: Some(j),
+                    ..Binding::of(ConstraintKind::JointLimit)
+                });
+            }
+        }
+        for (j, jv) in grasp.hand.joints.iter().enumerate() {
+            if used[j] && jv.effort.is_finite() {
+                ids.push(Binding {
+                    joint: Some(j),
+                    ..Binding::of(ConstraintKind::Effort)
+                });
+            }
+        }
+        let n = ids.len();
+        Constraints {
+            ids,
+            margin: vec![0.0; n],
+            torques: vec![0.0; grasp.hand.nq()],
+        }
+    }
+
+    /// Fill `self.margin` at the evaluated state; returns the smallest margin.
+    /// `f_scale` (N) normalises the force margins and must stay fixed along a path.
+    pub fn evaluate(&mut self, grasp: &Grasp, ws: &Evaluation, q: &[f64], f_scale: f64) -> f64 {
+        joint_torques(ws, &mut self.torques);
+        let mut min = f64::INFINITY;
+        for (k, id) in self.ids.iter().enumerate() {
+            let m = match id.kind {
+                ConstraintKind::Contact => {
+                    let c = id.contact.unwrap_or(0);
+                    ws.f_c[3 * c + 2] / f_scale
+                }
+                ConstraintKind::Friction => {
+                    let c = id.contact.unwrap_or(0);
+                    let (fx, fy, fz) = (ws.f_c[3 * c], ws.f_c[3 * c + 1], ws.f_c[3 * c + 2]);
+                    (grasp.mu[c] * fz - fx.hypot(fy)) / f_scale
+                }
+                ConstraintKind::Energy => 1.0 - object_energy(grasp, ws) / grasp.object.e_max,
+                ConstraintKind::Stability => ws.stability - STABILITY_FLOOR,
+                ConstraintKind::JointLimit => {
+                    let j = id.joint.unwrap_or(0);
+                    let jv = &grasp.hand.joints[j];
+                    let span = if jv.lower.is_finite() && jv.upper.is_finite() {
+                        (jv.upper - jv.lower).max(1e-9)
+                    } else {
+                        1.0
+                    };
+                    ((q[j] - jv.lower).min(jv.upper - q[j])) / span
+                }
+                ConstraintKind::Effort => {
+                    let j = id.joint.unwrap_or(0);
+                    let e = grasp.hand.joints[j].effort;
+                    1.0 - self.torques[j].abs() / e
+                }
+                ConstraintKind::Uncontrollable | ConstraintKind::Cap => f64::INFINITY,
+            };
+            self.margin[k] = m;
+            min = min.min(m);
+        }
+        min
+    }
+
+    /// The binding constraint among the violated ones: first by kind order, then the
+    /// most violated.
+    pub fn binding(&self) -> Option<Binding> {
+        let mut best: Option<(Binding, f64)> = None;
+        for (id, &m) in self.ids.iter().zip(&self.margin) {
+            if m < 0.0 {
+                let better = match best {
+                    None => true,
+                    Some((b, bm)) => id.kind < b.kind || (id.kind == b.kind && m < bm),
+                };
+                if better {
+                    best = Some((*id, m));
+                }
+            }
+        }
+        best.map(|b| b.0)
+    }
+
+    /// Joint torques of the last evaluation (N m or N).
+    pub fn torques(&self) -> &[f64] {
+        &self.torques
+    }
+}

@@ -1,0 +1,487 @@
+//! alpha_max by continuation (MODEL.md sections 2 and 5, the paper's Algorithm 2):
+//! the quasi-static path from the preloaded state under a growing world-fixed load,
+//! integrated by Heun's method under step control, with the equilibrium residual fed
+//! back at every step and the first constraint crossing located by safeguarded
+//! regula falsi on the partial step.
+
+use super::constraints::{Binding, ConstraintKind, Constraints};
+use super::evaluate::{
+    Evaluation, Increment, State, Workspace, apply, evaluate, object_energy, rate, residual,
+    residual_at, respond,
+};
+use super::{Direction, Grasp, Preloaded, Settings};
+use crate::error::{Error, Result};
+
+/// The state at the limit, for reports.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LimitState {
+    /// Contact forces in contact frames (N), per contact (f_x, f_y, f_z).
+    pub f_c: Vec<[f64; 3]>,
+    /// Object displacement from the preloaded pose: translation of O's origin, in the
+    /// initial O frame (m)...
+    pub displacement: [f64; 3],
+    /// ... and rotation vector of R_O0O (rad).
+    pub rotation: [f64; 3],
+    /// Joint values (rad or m).
+    pub q: Vec<f64>,
+    /// Joint torques J^T f (N m or N).
+    pub torques: Vec<f64>,
+    /// Elastic energy stored in the object (J).
+    pub energy: f64,
+    /// Work done by the disturbance along the path (J).
+    pub work: f64,
+    /// Largest equilibrium residual |G f + w_ext,O| along the path (N and N m together).
+    pub max_residual: f64,
+    /// The same relative to the load |w_ext| at that point.
+    pub max_residual_rel: f64,
+}
+
+/// The result of one alpha_max evaluation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AlphaMax {
+    /// The largest alpha with every constraint holding along the path (units of the
+    /// direction times alpha: N for a unit force).
+    pub alpha_max: f64,
+    /// The constraint that binds (ties broken in the order contact, friction, energy,
+    /// stability, joint limit, effort); `Cap` if alpha_cap was reached.
+    pub binding: Binding,
+    /// Every constraint at (or within tolerance of) its bound at the limit.
+    pub active: Vec<Binding>,
+    pub limit: LimitState,
+    /// Accepted steps, and state evaluations in all.
+    pub steps: usize,
+    pub evaluations: usize,
+}
+
+/// How the path is stepped by [`integrate_to`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stepping {
+    /// Step control with `Settings::step_tolerance`.
+    Adaptive,
+    /// This many equal steps, no error control (for convergence studies).
+    Fixed(usize),
+}
+
+/// Force scale (N) that normalises margins and step errors along a path: the largest
+/// preload force.
+pub(crate) fn force_scale(pre: &Preloaded) -> f64 {
+    pre.state
+        .f_o
+        .iter()
+        .map(|f| f.norm())
+        .fold(0.0, f64::max)
+        .max(1e-9)
+}
+
+/// alpha_max = 0 results for a direction G cannot resist or a state already violating
+/// a constraint at alpha = 0. Prerequisite: `ws` evaluated at the preloaded state.
+pub(crate) fn uncontrollable(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    ws: &Evaluation,
+    cons: &mut Constraints,
+    f_scale: f64,
+) -> Option<AlphaMax> {
+    let outside = (ws.a_o - ws.p_range * ws.a_o).norm();
+    let min0 = cons.evaluate(grasp, ws, &pre.state.q, f_scale);
+    let binding = if outside > 1e-9 * ws.a_o.norm() {
+        Binding::of(ConstraintKind::Uncontrollable)
+    } else if min0 < 0.0 {
+        cons.binding().expect("a violated constraint")
+    } else {
+        return None;
+    };
+    let n = grasp.n_contacts();
+    let r = residual(ws, &pre.state);
+    Some(AlphaMax {
+        alpha_max: 0.0,
+        binding,
+        active: vec![binding],
+        limit: LimitState {
+            f_c: (0..n)
+                .map(|i| [ws.f_c[3 * i], ws.f_c[3 * i + 1], ws.f_c[3 * i + 2]])
+                .collect(),
+            displacement: [0.0; 3],
+            rotation: [0.0; 3],
+            q: pre.state.q.clone(),
+            torques: cons.torques().to_vec(),
+            energy: object_energy(grasp, ws),
+            work: 0.0,
+            max_residual: r.norm(),
+            max_residual_rel: 0.0,
+        },
+        steps: 0,
+        evaluations: 1,
+    })
+}
+
+/// One Heun step of size `h` from `y_n` into `y_next`, which is left evaluated in
+/// `eval`. `v1` is the tangent at `y_n` and `corr` the response to its equilibrium
+/// residual (both cached by the caller, since retries of the step share them); `step`
+/// receives the total increment. Returns the local error estimate (the difference
+/// between the Heun and Euler force increments) relative to `f_scale`.
+#[allow(clippy::too_many_arguments)]
+fn heun(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    eval: &mut Evaluation,
+    bufs: (&State, &mut State, &mut State),
+    v1: &Increment,
+    v2: &mut Increment,
+    step: &mut Increment,
+    corr: &Increment,
+    h: f64,
+    f_scale: f64,
+) -> Result<f64> {
+    let (y_n, y_star, y_next) = bufs;
+    let alpha = y_n.alpha + h;
+    step.combine(1.0, corr, h, v1);
+    apply(y_n, step, 1.0, alpha, y_star);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
+    rate(grasp, y_star, eval, v2)?;
+    let mut err: f64 = 0.0;
+    for (a, b) in v1.df_o.iter().zip(&v2.df_o) {
+        err = err.max((b - a).norm() * 0.5 * h);
+    }
+    step.combine(0.5 * h, v1, 0.5 * h, v2);
+    step.add_scaled(1.0, corr);
+    apply(y_n, step, 1.0, alpha, y_next);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
+    Ok(err / f_scale)
+}
+
+/// Smallest step allowed before step control gives up, relative to alpha_cap.
+const H_MIN_REL: f64 = 1e-14;
+
+/// First step: a tenth of the alpha over which the contact forces change by the
+/// preload's size at the initial rate.
+fn first_step(v1: &Increment, f_scale: f64, cap: f64) -> f64 {
+    let rate = v1.df_o.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    if rate > 0.0 {
+        (0.1 * f_scale / rate).min(cap)
+    } else {
+        cap
+    }
+}
+
+/// Step-size factor from an error estimate (the Euler-Heun difference is O(h^2)).
+fn step_factor(err: f64, tol: f64) -> f64 {
+    if err <= 0.0 {
+        4.0
+    } else {
+        (0.9 * (tol / err).sqrt()).clamp(0.2, 4.0)
+    }
+}
+
+/// alpha_max along `dir` from the preloaded state (MODEL.md section 5).
+///
+/// Integrates the quasi-static path with geometry updates (unless
+/// `settings.update_geometry` is false) by Heun's method, step size controlled to
+/// `settings.step_tolerance`; when a step crosses a constraint, the crossing is located
+/// on the partial step from the step's start to `settings.alpha_tolerance` (relative).
+/// The result names the binding constraint and carries the state at the limit.
+pub fn alpha_max(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    dir: &Direction,
+    settings: &Settings,
+    ws: &mut Workspace,
+) -> Result<AlphaMax> {
+    let Workspace { eval, path } = ws;
+    let frozen = !settings.update_geometry;
+    eval.start_path(*dir, frozen);
+    let f_scale = force_scale(pre);
+    let mut cons = Constraints::new(grasp);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
+    if let Some(r) = uncontrollable(grasp, pre, eval, &mut cons, f_scale) {
+        return Ok(r);
+    }
+    let [y_n, y_star, y_next, y_lo] = &mut path.states;
+    let [v1, v2, step, corr] = &mut path.inc;
+    y_n.copy_from(&pre.state);
+    let cap = settings.alpha_cap;
+    let tol = settings.step_tolerance;
+    let (mut steps, mut evaluations) = (0usize, 1usize);
+    let (mut work, mut max_res, mut max_res_rel) = (0.0, 0.0f64, 0.0f64);
+    let mut h = f64::NAN;
+    // Smallest margin at y_n (feasible, so >= 0), for regula falsi.
+    let mut m_n = cons.evaluate(grasp, eval, &y_n.q, f_scale);
+    loop {
+        // Stage 1 at y_n, which `eval` holds.
+        let r = residual_at(grasp, eval, y_n);
+        respond(grasp, eval, &r, corr)?;
+        rate(grasp, y_n, eval, v1)?;
+        let w_n = eval.w_o;
+        if h.is_nan() {
+            h = first_step(v1, f_scale, cap);
+        }
+        loop {
+            let h_eff = h.min(cap - y_n.alpha);
+            let err = heun(
+                grasp,
+                pre,
+                eval,
+                (y_n, y_star, y_next),
+                v1,
+                v2,
+                step,
+                corr,
+                h_eff,
+                f_scale,
+            )?;
+            evaluations += 2;
+            if err > tol && h_eff > H_MIN_REL * cap {
+                h = h_eff * step_factor(err, tol);
+                continue;
+            }
+            let min = cons.evaluate(grasp, eval, &y_next.q, f_scale);
+            if min >= 0.0 {
+                work += 0.5 * (w_n + eval.w_o).dot(&step.dx);
+                // Put the accepted state back on the equilibrium manifold with the
+                // response to its residual (the factorisation at y_next is current).
+                let r = residual(eval, y_next);
+                respond(grasp, eval, &r, corr)?;
+                apply(y_next, corr, 1.0, y_next.alpha, y_n);
+                let rn = residual_at(grasp, eval, y_n).norm();
+                max_res = max_res.max(rn);
+                max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+                m_n = min;
+                steps += 1;
+                if y_n.alpha >= cap {
+                    let binding = Binding::of(ConstraintKind::Cap);
+                    let limit = limit_state(
+                        grasp,
+                        pre,
+                        eval,
+                        &mut cons,
+                        y_n,
+                        f_scale,
+                        work,
+                        max_res,
+                        max_res_rel,
+                    );
+                    return Ok(AlphaMax {
+                        alpha_max: cap,
+                        binding,
+                        active: vec![binding],
+                        limit,
+                        steps,
+                        evaluations,
+                    });
+                }
+                h = h_eff * step_factor(err, tol);
+                break;
+            }
+            // A constraint was crossed within this step: locate it on the partial step.
+            let mut bin = cons
+                .binding()
+                .unwrap_or(Binding::of(ConstraintKind::Stability));
+            let mut margin_hi = cons.margin.clone();
+            let (mut lo, mut hi) = (0.0, h_eff);
+            let (mut m_lo, mut m_hi) = (m_n, min);
+            y_lo.copy_from(y_n);
+            let mut dx_lo = nalgebra::Vector6::zeros();
+            let mut w_lo = w_n;
+            let mut side = 0i8;
+            for it in 0..200 {
+                let width_tol = settings.alpha_tolerance * (y_n.alpha + lo).max(f64::MIN_POSITIVE);
+                if hi - lo <= width_tol {
+                    break;
+                }
+                let mut s = 0.5 * (lo + hi);
+                if it % 3 != 2 && m_lo > m_hi {
+                    let rf = lo + (hi - lo) * m_lo / (m_lo - m_hi);
+                    let w = hi - lo;
+                    if rf > lo + 1e-3 * w && rf < hi - 1e-3 * w {
+                        s = rf;
+                    }
+                }
+                heun(
+                    grasp,
+                    pre,
+                    eval,
+                    (y_n, y_star, y_next),
+                    v1,
+                    v2,
+                    step,
+                    corr,
+                    s,
+                    f_scale,
+                )?;
+                evaluations += 2;
+                let m = cons.evaluate(grasp, eval, &y_next.q, f_scale);
+                if m >= 0.0 {
+                    lo = s;
+                    m_lo = m;
+                    y_lo.copy_from(y_next);
+                    dx_lo = step.dx;
+                    w_lo = eval.w_o;
+                    if side == 1 {
+                        m_hi *= 0.5; // Illinois: the retained end's value is halved
+                    }
+                    side = 1;
+                } else {
+                    hi = s;
+                    m_hi = m;
+                    bin = cons.binding().unwrap_or(bin);
+                    margin_hi.copy_from_slice(&cons.margin);
+                    if side == -1 {
+                        m_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            if lo > 0.0 {
+                work += 0.5 * (w_n + w_lo).dot(&dx_lo);
+            }
+            evaluate(grasp, &pre.p_tc, pre.g_rank, y_lo, eval)?;
+            let rn = residual(eval, y_lo).norm();
+            max_res = max_res.max(rn);
+            max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+            let limit = limit_state(
+                grasp,
+                pre,
+                eval,
+                &mut cons,
+                y_lo,
+                f_scale,
+                work,
+                max_res,
+                max_res_rel,
+            );
+            let near = 1e3 * settings.alpha_tolerance;
+            let mut active: Vec<Binding> = cons
+                .ids
+                .iter()
+                .zip(cons.margin.iter().zip(&margin_hi))
+                .filter(|(_, (m_l, m_h))| **m_h < 0.0 || **m_l <= near)
+                .map(|(b, _)| *b)
+                .collect();
+            active.sort_by_key(|b| b.kind);
+            return Ok(AlphaMax {
+                alpha_max: y_lo.alpha,
+                binding: bin,
+                active,
+                limit,
+                steps,
+                evaluations,
+            });
+        }
+    }
+}
+
+/// The report of the state `s` (evaluated in `eval`).
+#[allow(clippy::too_many_arguments)]
+fn limit_state(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    eval: &Evaluation,
+    cons: &mut Constraints,
+    s: &State,
+    f_scale: f64,
+    work: f64,
+    max_residual: f64,
+    max_residual_rel: f64,
+) -> LimitState {
+    cons.evaluate(grasp, eval, &s.q, f_scale);
+    let n = grasp.n_contacts();
+    let rel = pre.state.x_wo.inverse() * s.x_wo;
+    let rv = rel.rotation.scaled_axis();
+    LimitState {
+        f_c: (0..n)
+            .map(|i| [eval.f_c[3 * i], eval.f_c[3 * i + 1], eval.f_c[3 * i + 2]])
+            .collect(),
+        displacement: [
+            rel.translation.vector.x,
+            rel.translation.vector.y,
+            rel.translation.vector.z,
+        ],
+        rotation: [rv.x, rv.y, rv.z],
+        q: s.q.clone(),
+        torques: cons.torques().to_vec(),
+        energy: object_energy(grasp, eval),
+        work,
+        max_residual,
+        max_residual_rel,
+    }
+}
+
+/// Integrate the path along `dir` from the preloaded state to `alpha_target`, ignoring
+/// the constraints (for convergence and equilibrium studies). Returns the final state
+/// and the largest relative equilibrium residual |G f + w_ext,O| / |w_ext| at the
+/// accepted steps.
+pub fn integrate_to(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    dir: &Direction,
+    alpha_target: f64,
+    settings: &Settings,
+    stepping: Stepping,
+    ws: &mut Workspace,
+) -> Result<(State, f64)> {
+    if !(alpha_target.is_finite() && alpha_target >= 0.0) {
+        return Err(Error::Internal(format!(
+            "integrate_to: alpha_target {alpha_target}"
+        )));
+    }
+    let Workspace { eval, path } = ws;
+    eval.start_path(*dir, !settings.update_geometry);
+    let f_scale = force_scale(pre);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
+    let [y_n, y_star, y_next, _] = &mut path.states;
+    let [v1, v2, step, corr] = &mut path.inc;
+    y_n.copy_from(&pre.state);
+    let tol = settings.step_tolerance;
+    let mut max_rel: f64 = 0.0;
+    let mut h = match stepping {
+        Stepping::Fixed(n) => alpha_target / n.max(1) as f64,
+        Stepping::Adaptive => f64::NAN,
+    };
+    while y_n.alpha < alpha_target {
+        let r = residual_at(grasp, eval, y_n);
+        respond(grasp, eval, &r, corr)?;
+        rate(grasp, y_n, eval, v1)?;
+        if h.is_nan() {
+            h = first_step(v1, f_scale, alpha_target);
+        }
+        loop {
+            let remaining = alpha_target - y_n.alpha;
+            // Fixed stepping lands exactly on the target; avoid a sliver of a last step.
+            let h_eff = if h >= remaining * (1.0 - 1e-12) {
+                remaining
+            } else {
+                h
+            };
+            let err = heun(
+                grasp,
+                pre,
+                eval,
+                (y_n, y_star, y_next),
+                v1,
+                v2,
+                step,
+                corr,
+                h_eff,
+                f_scale,
+            )?;
+            if matches!(stepping, Stepping::Adaptive) {
+                if err > tol && h_eff > H_MIN_REL * alpha_target {
+                    h = h_eff * step_factor(err, tol);
+                    continue;
+                }
+                h = h_eff * step_factor(err, tol);
+            }
+            let r = residual(eval, y_next);
+            respond(grasp, eval, &r, corr)?;
+            apply(y_next, corr, 1.0, y_next.alpha, y_n);
+            let rn = residual_at(grasp, eval, y_n).norm();
+            max_rel = max_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+            let done = h_eff == remaining;
+            if done {
+                y_n.alpha = alpha_target;
+            }
+            break;
+        }
+    }
+    Ok((y_n.clone(), max_rel))
+}

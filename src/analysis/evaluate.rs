@@ -1,0 +1,443 @@
+//! The state along the disturbance path and everything derived from it (MODEL.md
+//! section 2), on a preallocated [`Workspace`]: contact frames, G, J, C, K, K_O and
+//! the tangent of the quasi-static path.
+
+use nalgebra::{Cholesky, DVector, Isometry3, Matrix6, SymmetricEigen, U6, Vector3, Vector6};
+
+use super::{Direction, Grasp};
+use crate::error::{Error, Result};
+use crate::grasp::{GraspData, compute_grasp, skew};
+use crate::hand::{HandData, forward_kinematics};
+
+/// The state of the grasp at one point of the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Load magnitude alpha.
+    pub alpha: f64,
+    /// X_WO, the object's pose in W.
+    pub x_wo: Isometry3<f64>,
+    /// Joint values q (rad or m).
+    pub q: Vec<f64>,
+    /// Contact forces of the fingers on the object, as vectors in O (N). Tracked as
+    /// vectors because the contact frames themselves depend on them (MODEL.md section 3).
+    pub f_o: Vec<Vector3<f64>>,
+}
+
+impl State {
+    /// Copy `other` into `self` without allocating (same sizes).
+    pub fn copy_from(&mut self, other: &State) {
+        self.alpha = other.alpha;
+        self.x_wo = other.x_wo;
+        self.q.copy_from_slice(&other.q);
+        self.f_o.copy_from_slice(&other.f_o);
+    }
+}
+
+/// An increment of the state: object twist (dp; dtheta) in O (m; rad), contact force
+/// increments as vectors in O (N) and in contact frames, and joint increments.
+#[derive(Debug, Clone)]
+pub(crate) struct Increment {
+    pub dx: Vector6<f64>,
+    pub df_o: Vec<Vector3<f64>>,
+    pub df_c: DVector<f64>,
+    pub dq: Vec<f64>,
+}
+
+impl Increment {
+    pub fn new(n: usize, nq: usize) -> Self {
+        Increment {
+            dx: Vector6::zeros(),
+            df_o: vec![Vector3::zeros(); n],
+            df_c: DVector::zeros(3 * n),
+            dq: vec![0.0; nq],
+        }
+    }
+
+    /// self += a * x.
+    pub fn add_scaled(&mut self, a: f64, x: &Increment) {
+        self.dx += x.dx * a;
+        for i in 0..self.df_o.len() {
+            self.df_o[i] += x.df_o[i] * a;
+        }
+        self.df_c.axpy(a, &x.df_c, 1.0);
+        for j in 0..self.dq.len() {
+            self.dq[j] += a * x.dq[j];
+        }
+    }
+
+    /// self = a * x + b * y.
+    pub fn combine(&mut self, a: f64, x: &Increment, b: f64, y: &Increment) {
+        self.dx = x.dx * a + y.dx * b;
+        for i in 0..self.df_o.len() {
+            self.df_o[i] = x.df_o[i] * a + y.df_o[i] * b;
+        }
+        self.df_c.copy_from(&x.df_c);
+        self.df_c *= a;
+        self.df_c.axpy(b, &y.df_c, 1.0);
+        for j in 0..self.dq.len() {
+            self.dq[j] = a * x.dq[j] + b * y.dq[j];
+        }
+    }
+}
+
+/// Apply `scale * inc` to `s` (into `out`): X_WO <- X_WO (dp, exp(dtheta)) (body-frame
+/// increment), q <- q + dq, F <- F + dF, alpha <- `alpha`.
+pub(crate) fn apply(s: &State, inc: &Increment, scale: f64, alpha: f64, out: &mut State) {
+    let dp = inc.dx.fixed_rows::<3>(0) * scale;
+    let dth = inc.dx.fixed_rows::<3>(3) * scale;
+    let r = s.x_wo.rotation;
+    out.x_wo = Isometry3::from_parts(
+        (s.x_wo.translation.vector + r * dp).into(),
+        r * nalgebra::UnitQuaternion::from_scaled_axis(dth),
+    );
+    for j in 0..s.q.len() {
+        out.q[j] = s.q[j] + scale * inc.dq[j];
+    }
+    for i in 0..s.f_o.len() {
+        out.f_o[i] = s.f_o[i] + inc.df_o[i] * scale;
+    }
+    out.alpha = alpha;
+}
+
+/// Preallocated workspace of the analysis of one grasp. Reused across directions and
+/// steps; nothing in the per-step path allocates.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    /// Quantities derived from the last evaluated state.
+    pub eval: Evaluation,
+    /// States and increments of the integrator.
+    pub(crate) path: PathBuffers,
+}
+
+/// Buffers of the integrator: states and increments, allocated once.
+#[derive(Debug, Clone)]
+pub(crate) struct PathBuffers {
+    pub inc: [Increment; 4],
+    pub states: [State; 4],
+}
+
+/// Everything derived from one state (see [`evaluate`]).
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    pub hand: HandData,
+    pub grasp: GraspData,
+    /// Current contact frames X_OC (deformed), in O.
+    pub frames: Vec<Isometry3<f64>>,
+    /// Contact forces in contact frames (3n, N).
+    pub f_c: DVector<f64>,
+    /// Current external wrench in O, w_ext,O (N; N m).
+    pub w_o: Vector6<f64>,
+    /// d w_ext,O / d alpha at the current pose: the direction in O.
+    pub a_o: Vector6<f64>,
+    /// Smallest Cholesky pivot of K_O on range(G) relative to its largest diagonal
+    /// entry, or the r-th eigenvalue of G G^T over the first for a rank-deficient G:
+    /// the stability margin.
+    pub stability: f64,
+    /// Projector on range(G) (identity when G has full rank).
+    pub(crate) p_range: Matrix6<f64>,
+    ko_chol: Option<Cholesky<f64, U6>>,
+    pub(crate) dir: Direction,
+    frozen: bool,
+    evaluated_once: bool,
+    // Scratch.
+    gt_dx: DVector<f64>,
+    frames_tmp: Vec<Isometry3<f64>>,
+    f_o_tmp: Vec<Vector3<f64>>,
+    basis_inc: Increment,
+}
+
+impl Workspace {
+    /// A workspace for `grasp`.
+    pub fn new(grasp: &Grasp) -> Self {
+        let n = grasp.n_contacts();
+        let nq = grasp.hand.nq();
+        let st = State {
+            alpha: 0.0,
+            x_wo: grasp.x_wo,
+            q: vec![0.0; nq],
+            f_o: vec![Vector3::zeros(); n],
+        };
+        let eval = Evaluation {
+            hand: HandData::new(grasp.hand),
+            grasp: GraspData::new(grasp.hand, n),
+            frames: grasp.object.x0_oc.clone(),
+            f_c: DVector::zeros(3 * n),
+            w_o: Vector6::zeros(),
+            a_o: Vector6::zeros(),
+            stability: 0.0,
+            p_range: Matrix6::identity(),
+            ko_chol: None,
+            dir: Direction::force([0.0; 3]),
+            frozen: false,
+            evaluated_once: false,
+            gt_dx: DVector::zeros(3 * n),
+            frames_tmp: grasp.object.x0_oc.clone(),
+            f_o_tmp: vec![Vector3::zeros(); n],
+            basis_inc: Increment::new(n, nq),
+        };
+        Workspace {
+            eval,
+            path: PathBuffers {
+                inc: std::array::from_fn(|_| Increment::new(n, nq)),
+                states: std::array::from_fn(|_| st.clone()),
+            },
+        }
+    }
+}
+
+impl Evaluation {
+    /// Prepare for a path along `dir`; `frozen` freezes the geometry at the first
+    /// evaluation (linear mode).
+    pub(crate) fn start_path(&mut self, dir: Direction, frozen: bool) {
+        self.dir = dir;
+        self.frozen = frozen;
+        self.evaluated_once = false;
+    }
+}
+
+/// Evaluate everything derived from the state `s` into `ws`: the load in O, the
+/// contact frames and force components, forward kinematics, G, J, C, K, K_O and its
+/// factorisation on range(G). With a frozen workspace only the force components and
+/// the load magnitude are updated after the first call.
+///
+/// Errors when C is not positive definite (the grasp has no stiffness).
+pub(crate) fn evaluate(
+    grasp: &Grasp,
+    p_tc: &[Vector3<f64>],
+    g_rank: usize,
+    s: &State,
+    ws: &mut Evaluation,
+) -> Result<()> {
+    let n = grasp.n_contacts();
+    if ws.frozen && ws.evaluated_once {
+        ws.w_o = ws.a_o * s.alpha;
+        for i in 0..n {
+            let f = ws.frames[i].rotation.inverse() * s.f_o[i];
+            ws.f_c.fixed_rows_mut::<3>(3 * i).copy_from(&f);
+        }
+        return Ok(());
+    }
+    let r_ow = s.x_wo.rotation.inverse();
+    let d = &ws.dir.wrench_w;
+    let af = r_ow * Vector3::new(d[0], d[1], d[2]);
+    let am = r_ow * Vector3::new(d[3], d[4], d[5]);
+    ws.a_o = Vector6::new(af.x, af.y, af.z, am.x, am.y, am.z);
+    ws.w_o = ws.a_o * s.alpha;
+    let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
+    grasp.object.contact_frames(&s.f_o, &w_f, &mut ws.frames);
+    for i in 0..n {
+        let f = ws.frames[i].rotation.inverse() * s.f_o[i];
+        ws.f_c.fixed_rows_mut::<3>(3 * i).copy_from(&f);
+    }
+    forward_kinematics(grasp.hand, &mut ws.hand, &s.q);
+    compute_grasp(
+        grasp.hand,
+        &ws.hand,
+        &s.x_wo,
+        &grasp.fingers,
+        &ws.frames,
+        p_tc,
+        &grasp.kp,
+        grasp.object.c_obj.as_ref(),
+        &mut ws.grasp,
+    )?;
+    let k_o = ws.grasp.k_o;
+    let scale = (0..6).map(|i| k_o[(i, i)]).fold(0.0, f64::max);
+    let k_mod = if g_rank >= 6 {
+        ws.p_range = Matrix6::identity();
+        k_o
+    } else {
+        // Work on range(G): add the projector on null(G^T), scaled like K_O, so the
+        // factorisation exists and acts as K_O's inverse on the range.
+        let g = &ws.grasp.g;
+        let mut ggt = Matrix6::zeros();
+        for r in 0..6 {
+            for c in 0..6 {
+                ggt[(r, c)] = (0..g.ncols()).map(|k| g[(r, k)] * g[(c, k)]).sum();
+            }
+        }
+        let eig: SymmetricEigen<f64, U6> = SymmetricEigen::new(ggt);
+        let mut idx = [0usize, 1, 2, 3, 4, 5];
+        idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+        let mut p_null = Matrix6::zeros();
+        for &k in &idx[g_rank..] {
+            let v = eig.eigenvectors.column(k);
+            p_null += v * v.transpose();
+        }
+        ws.p_range = Matrix6::identity() - p_null;
+        let lmax = eig.eigenvalues[idx[0]];
+        ws.stability = eig.eigenvalues[idx[g_rank - 1]] / lmax;
+        k_o + p_null * scale
+    };
+    match Cholesky::new(k_mod) {
+        Some(ch) => {
+            if g_rank >= 6 {
+                let l = ch.l_dirty();
+                ws.stability = (0..6)
+                    .map(|i| l[(i, i)] * l[(i, i)])
+                    .fold(f64::INFINITY, f64::min)
+                    / scale;
+            }
+            ws.ko_chol = Some(ch);
+        }
+        None => {
+            ws.ko_chol = None;
+            ws.stability = 0.0;
+        }
+    }
+    ws.evaluated_once = true;
+    Ok(())
+}
+
+/// Equilibrium residual r = G f + w_ext,O = sum_i (F_i; p_OCi x F_i) + w_ext,O (N; N m)
+/// at the state last passed to [`evaluate`].
+pub(crate) fn residual(ws: &Evaluation, s: &State) -> Vector6<f64> {
+    let mut r = ws.w_o;
+    for (x, f) in ws.frames.iter().zip(&s.f_o) {
+        let m = x.translation.vector.cross(f);
+        r += Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+    }
+    r
+}
+
+/// Equilibrium residual at a state `s` that differs from the evaluated one only by a
+/// small correction: recomputes the load in O and the contact points (not the
+/// kinematics or the stiffness). Uses scratch frames, so `eval` stays as it was.
+pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vector6<f64> {
+    let r_ow = s.x_wo.rotation.inverse();
+    let d = &ws.dir.wrench_w;
+    let (af, am) = if ws.frozen {
+        (
+            Vector3::new(ws.a_o[0], ws.a_o[1], ws.a_o[2]),
+            Vector3::new(ws.a_o[3], ws.a_o[4], ws.a_o[5]),
+        )
+    } else {
+        (
+            r_ow * Vector3::new(d[0], d[1], d[2]),
+            r_ow * Vector3::new(d[3], d[4], d[5]),
+        )
+    };
+    let w_f = af * s.alpha;
+    let w_m = am * s.alpha;
+    if ws.frozen {
+        ws.frames_tmp.copy_from_slice(&ws.frames);
+    } else {
+        grasp
+            .object
+            .contact_frames(&s.f_o, &w_f, &mut ws.frames_tmp);
+    }
+    let mut r = Vector6::new(w_f.x, w_f.y, w_f.z, w_m.x, w_m.y, w_m.z);
+    for (x, f) in ws.frames_tmp.iter().zip(&s.f_o) {
+        let m = x.translation.vector.cross(f);
+        r += Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+    }
+    r
+}
+
+/// The response to a load increment `u` (in O) at the evaluated state (MODEL.md
+/// section 2): dX_O = K_O^-1 u on range(G), df = -K G^T dX_O, dq = -C_q J^T df.
+/// Errors if K_O could not be factored (unstable grasp).
+pub(crate) fn respond(
+    grasp: &Grasp,
+    ws: &mut Evaluation,
+    u: &Vector6<f64>,
+    out: &mut Increment,
+) -> Result<()> {
+    let ch = ws.ko_chol.as_ref().ok_or_else(|| {
+        Error::Numerical("the grasp stiffness K_O is not positive definite: unstable".into())
+    })?;
+    out.dx = ch.solve(&(ws.p_range * u));
+    let gd = &ws.grasp;
+    ws.gt_dx.gemv_tr(1.0, &gd.g, &out.dx, 0.0);
+    out.df_c.gemv(-1.0, &gd.k, &ws.gt_dx, 0.0);
+    for (i, x) in ws.frames.iter().enumerate() {
+        out.df_o[i] = x.rotation * out.df_c.fixed_rows::<3>(3 * i);
+    }
+    // dq = -C_q J^T df.
+    for (j, dq) in out.dq.iter_mut().enumerate() {
+        let jt_df = gd.j.column(j).dot(&out.df_c);
+        *dq = -jt_df / grasp.kp[j];
+    }
+    Ok(())
+}
+
+/// Tangent of the path per unit alpha at the evaluated state, including the change of
+/// the load's frame as the object turns and the motion of the contact points as the
+/// object deforms: the load increment u that the grasp must take up solves
+/// u = a_O + Gamma(T u), with Gamma(dX, dF) = (0; sum_i dp_OCi x F_i) +
+/// ([w_f]x dtheta; [w_m]x dtheta). Without geometry updates Gamma = 0.
+pub(crate) fn rate(
+    grasp: &Grasp,
+    s: &State,
+    ws: &mut Evaluation,
+    out: &mut Increment,
+) -> Result<()> {
+    let a = ws.p_range * ws.a_o;
+    if ws.frozen {
+        return respond(grasp, ws, &a, out);
+    }
+    let n = grasp.n_contacts();
+    let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
+    let w_m = Vector3::new(ws.w_o[3], ws.w_o[4], ws.w_o[5]);
+    let f_scale = s.f_o.iter().map(|f| f.norm()).fold(0.0, f64::max).max(1e-9);
+    let mut m = Matrix6::identity();
+    let mut basis = std::mem::replace(&mut ws.basis_inc, Increment::new(0, 0));
+    for k in 0..6 {
+        let mut e = Vector6::zeros();
+        e[k] = 1.0;
+        respond(grasp, ws, &e, &mut basis)?;
+        let dth = Vector3::new(basis.dx[3], basis.dx[4], basis.dx[5]);
+        let mut gamma = Vector6::zeros();
+        let lf = skew(&w_f) * dth;
+        let lm = skew(&w_m) * dth;
+        gamma[0] = lf.x;
+        gamma[1] = lf.y;
+        gamma[2] = lf.z;
+        gamma[3] = lm.x;
+        gamma[4] = lm.y;
+        gamma[5] = lm.z;
+        if !grasp.object.is_rigid() {
+            // Directional derivative of the contact points (one-sided difference; the
+            // object models are smooth and the step is 1e-7 of the force scale).
+            let df_scale = basis.df_o.iter().map(|f| f.norm()).fold(0.0, f64::max);
+            if df_scale > 0.0 {
+                let eps = 1e-7 * f_scale / df_scale;
+                for i in 0..n {
+                    ws.f_o_tmp[i] = s.f_o[i] + basis.df_o[i] * eps;
+                }
+                let w_f_eps = w_f + lf * eps;
+                grasp
+                    .object
+                    .contact_frames(&ws.f_o_tmp, &w_f_eps, &mut ws.frames_tmp);
+                let mut mom = Vector3::zeros();
+                for i in 0..n {
+                    let dp = (ws.frames_tmp[i].translation.vector
+                        - ws.frames[i].translation.vector)
+                        / eps;
+                    mom += dp.cross(&s.f_o[i]);
+                }
+                gamma[3] += mom.x;
+                gamma[4] += mom.y;
+                gamma[5] += mom.z;
+            }
+        }
+        m.set_column(k, &(e - ws.p_range * gamma));
+    }
+    ws.basis_inc = basis;
+    let u = m.lu().solve(&a).ok_or_else(|| {
+        Error::Numerical("the geometric stiffness cancels the grasp stiffness: unstable".into())
+    })?;
+    respond(grasp, ws, &u, out)
+}
+
+/// Joint torques tau = J^T f (N m or N) at the evaluated state, into `out`.
+pub(crate) fn joint_torques(ws: &Evaluation, out: &mut [f64]) {
+    for (j, t) in out.iter_mut().enumerate() {
+        *t = ws.grasp.j.column(j).dot(&ws.f_c);
+    }
+}
+
+/// Object energy E_obj = 1/2 f^T C_obj f (J) at the evaluated state.
+pub(crate) fn object_energy(grasp: &Grasp, ws: &Evaluation) -> f64 {
+    grasp.object.energy(&ws.f_c)
+}

@@ -1,0 +1,106 @@
+//! Stability analysis (MODEL.md sections 2, 4 and 5): the preload, the quasi-static
+//! response to a disturbance ramp, and alpha_max.
+//!
+//! The constant problem is a [`Grasp`] (hand, object, which finger touches which
+//! contact, gains, friction, the object's pose). [`preload`] squeezes it and returns
+//! the [`Preloaded`] starting state; [`alpha_max`] ramps a disturbance along a
+//! [`Direction`] from there on a preallocated [`Workspace`], and [`alpha_max_linear`]
+//! gives the closed form of linear mode (geometry frozen), the oracle for the
+//! continuation.
+
+mod constraints;
+mod continuation;
+mod evaluate;
+mod linear;
+mod preload;
+
+pub use constraints::{Binding, ConstraintKind};
+pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};
+pub use evaluate::{State, Workspace};
+pub use linear::alpha_max_linear;
+pub use preload::{Preloaded, Squeeze, preload};
+
+use nalgebra::{Isometry3, Vector6};
+
+use crate::hand::{HandModel, IkSettings};
+use crate::object::ObjectModel;
+
+/// The constant data of one grasp.
+#[derive(Debug, Clone)]
+pub struct Grasp<'h> {
+    pub hand: &'h HandModel,
+    /// The object model on this grasp's contact layout (holds the undeformed contact
+    /// frames X0_OC, C_obj and E_max).
+    pub object: ObjectModel,
+    /// `fingers[i]` is the finger touching contact i.
+    pub fingers: Vec<usize>,
+    /// X_WO: pose of the object in W before any load (m).
+    pub x_wo: Isometry3<f64>,
+    /// Servo gain of every joint variable (N m/rad, or N/m for prismatic).
+    pub kp: Vec<f64>,
+    /// Friction coefficient at each contact.
+    pub mu: Vec<f64>,
+}
+
+impl Grasp<'_> {
+    /// Number of contacts n.
+    pub fn n_contacts(&self) -> usize {
+        self.fingers.len()
+    }
+}
+
+/// A disturbance direction d_W: a wrench (force N; moment N m about O's origin) in W,
+/// used as given (not normalised). alpha scales it: w_ext,W = alpha d_W.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Direction {
+    pub wrench_w: Vector6<f64>,
+}
+
+impl Direction {
+    /// A pure force direction (N per unit alpha) in W.
+    pub fn force(f: [f64; 3]) -> Self {
+        Direction {
+            wrench_w: Vector6::new(f[0], f[1], f[2], 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// A wrench direction (force; moment) in W.
+    pub fn wrench(w: [f64; 6]) -> Self {
+        Direction {
+            wrench_w: Vector6::from_row_slice(&w),
+        }
+    }
+}
+
+/// Settings of the analysis.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// Geometry updated along the path (MODEL.md section 2). `false` freezes G, J, K
+    /// and the load's frame at the preloaded state: the continuation then follows
+    /// linear mode exactly.
+    pub update_geometry: bool,
+    /// Search ceiling alpha_cap (units of the direction: N for a unit force).
+    pub alpha_cap: f64,
+    /// Relative tolerance on alpha_max (the final bracket's width over alpha).
+    pub alpha_tolerance: f64,
+    /// Step control: the largest allowed local error of a step, relative to the
+    /// largest contact force.
+    pub step_tolerance: f64,
+    /// Number of preload increments (MODEL.md section 4).
+    pub preload_steps: usize,
+    /// Inverse kinematics used for placement and preload.
+    pub ik: IkSettings,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            update_geometry: true,
+            alpha_cap: 1.0e4,
+            alpha_tolerance: 1.0e-6,
+            step_tolerance: 1.0e-6,
+            preload_steps: 10,
+            ik: IkSettings::default(),
+        }
+    }
+}

@@ -1,0 +1,249 @@
+//! Placement and preload (MODEL.md section 4, the paper's Algorithm 1).
+
+use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
+
+use super::evaluate::State;
+use super::{Grasp, Settings};
+use crate::error::{Error, Result};
+use crate::grasp::{grasp_matrix, null_space, pad_contact_point, place_fingers};
+use crate::hand::{
+    HandData, IkTarget, forward_kinematics, inverse_kinematics_points, point_jacobian,
+};
+
+/// The squeeze: intensity and pattern.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Squeeze {
+    /// lambda (N): the normal push of the finger that pushes hardest.
+    pub lambda: f64,
+    /// An explicit pattern f_hat (3n, contact frames); `None` for the default (the
+    /// inward normals projected onto null(G)).
+    pub pattern: Option<Vec<f64>>,
+}
+
+/// A preloaded grasp: the starting state of every disturbance path.
+#[derive(Debug, Clone)]
+pub struct Preloaded {
+    /// The state at alpha = 0 (object at X_WO, preloaded forces, joint values).
+    pub state: State,
+    /// The pad material point touching each contact, in its tip link (m).
+    pub p_tc: Vec<Vector3<f64>>,
+    /// Joint values at placement, before the squeeze (rad or m).
+    pub q_placed: Vec<f64>,
+    /// Servo set-point held during the disturbance ramp: q_ref = q + C_q J^T f.
+    pub q_ref: Vec<f64>,
+    /// The unit squeeze pattern f_hat at the undeformed geometry (3n, largest normal
+    /// component 1).
+    pub f_hat: Vec<f64>,
+    /// Contact forces at the end of the preload, in contact frames (3n, N).
+    pub f_c: Vec<f64>,
+    /// Contact frames at the end of the preload, in O.
+    pub frames: Vec<Isometry3<f64>>,
+    /// Rank of G (6, or 5 for two point contacts).
+    pub g_rank: usize,
+    /// Largest |G f| of the preload forces (N; N m): internal forces carry no net wrench.
+    pub net_wrench: f64,
+}
+
+/// Relative size below which a singular value counts as zero.
+const RANK_TOL: f64 = 1e-9;
+
+/// Place the fingers on the undeformed contacts (inverse kinematics from `q_start`),
+/// then raise the squeeze from 0 to `squeeze.lambda` in `settings.preload_steps`
+/// increments: at each, the contact frames follow the object's deformation, the pads
+/// follow them (compressed by C_tip f), G is recomputed and the initial pattern is
+/// re-projected onto the new null(G).
+///
+/// Errors: unreachable contacts, a singular finger configuration, a pattern with no
+/// push or outside a friction cone.
+pub fn preload(
+    grasp: &Grasp,
+    squeeze: &Squeeze,
+    q_start: &[f64],
+    settings: &Settings,
+) -> Result<Preloaded> {
+    let hand = grasp.hand;
+    let n = grasp.n_contacts();
+    let mut data = HandData::new(hand);
+    let mut q = q_start.to_vec();
+    let x0 = &grasp.object.x0_oc;
+    place_fingers(
+        hand,
+        &mut data,
+        &grasp.x_wo,
+        &grasp.fingers,
+        x0,
+        &mut q,
+        &settings.ik,
+    )?;
+    forward_kinematics(hand, &mut data, &q);
+    check_singular(grasp, &data)?;
+    let p_tc: Vec<Vector3<f64>> = (0..n)
+        .map(|i| {
+            let z_wc = (grasp.x_wo * x0[i]).rotation * Vector3::z();
+            pad_contact_point(hand, &data, grasp.fingers[i], &z_wc)
+        })
+        .collect();
+    let q_placed = q.clone();
+
+    // The pattern at the undeformed geometry.
+    let mut g = DMatrix::zeros(6, 3 * n);
+    grasp_matrix(x0, &mut g);
+    let (null0, g_rank) = null_space(&g, RANK_TOL)?;
+    let f_hat = match &squeeze.pattern {
+        None => {
+            let mut e = DVector::zeros(3 * n);
+            for i in 0..n {
+                e[3 * i + 2] = 1.0;
+            }
+            normalise(&(&null0 * (null0.transpose() * e)))?
+        }
+        Some(p) => {
+            let v = DVector::from_column_slice(p);
+            let proj = &null0 * (null0.transpose() * &v);
+            let rel = (&proj - &v).norm() / v.norm().max(f64::MIN_POSITIVE);
+            if rel > 1e-6 {
+                return Err(Error::Numerical(format!(
+                    "the squeeze pattern is not internal: it has a net wrench ({:.1} % of its size lies outside null(G))",
+                    100.0 * rel
+                )));
+            }
+            normalise(&proj)?
+        }
+    };
+    for i in 0..n {
+        let (fx, fy, fz) = (f_hat[3 * i], f_hat[3 * i + 1], f_hat[3 * i + 2]);
+        if fz <= 1e-9 {
+            return Err(Error::Numerical(format!(
+                "no squeezing grasp on these contacts: the squeeze pattern pulls at contact {i} (finger '{}'), normal component {fz:.3e}",
+                hand.fingers[grasp.fingers[i]].name
+            )));
+        }
+        if fx.hypot(fy) > grasp.mu[i] * fz {
+            return Err(Error::Numerical(format!(
+                "no squeezing grasp on these contacts: the squeeze pattern leaves the friction cone at contact {i} (finger '{}')",
+                hand.fingers[grasp.fingers[i]].name
+            )));
+        }
+    }
+
+    // Stepped preload.
+    let steps = settings.preload_steps.max(1);
+    let mut frames = x0.clone();
+    let mut f_o = vec![Vector3::zeros(); n];
+    let mut f_c = DVector::zeros(3 * n);
+    let f_hat_v = DVector::from_column_slice(&f_hat);
+    let zero = Vector3::zeros();
+    let mut targets: Vec<IkTarget> = Vec::with_capacity(n);
+    for k in 1..=steps {
+        let lambda = squeeze.lambda * k as f64 / steps as f64;
+        // Frames depend on the forces they carry: a few fixed-point passes.
+        let passes = if grasp.object.is_rigid() { 1 } else { 4 };
+        for _ in 0..passes {
+            grasp_matrix(&frames, &mut g);
+            let (null_k, _) = null_space(&g, RANK_TOL)?;
+            let pattern = normalise(&(&null_k * (null_k.transpose() * &f_hat_v)))?;
+            f_c = DVector::from_vec(pattern) * lambda;
+            for i in 0..n {
+                f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(3 * i);
+            }
+            grasp.object.contact_frames(&f_o, &zero, &mut frames);
+        }
+        // The pads follow: material point P_i = C_i + R_WC C_tip f_i (pad compressed).
+        targets.clear();
+        for i in 0..n {
+            let pad = &hand.fingers[grasp.fingers[i]].pad;
+            let x_wc = grasp.x_wo * frames[i];
+            let fi = f_c.fixed_rows::<3>(3 * i);
+            let comp = Vector3::new(
+                pad.c_tangential * fi[0],
+                pad.c_tangential * fi[1],
+                pad.c_normal * fi[2],
+            );
+            targets.push(IkTarget {
+                finger: grasp.fingers[i],
+                p_w: Point3::from(x_wc.translation.vector + x_wc.rotation * comp),
+            });
+        }
+        inverse_kinematics_points(hand, &mut data, &targets, &p_tc, &mut q, &settings.ik).map_err(|e| match e {
+            Error::Unreachable { finger, residual, .. } => Error::Numerical(format!(
+                "finger '{finger}' cannot follow the object during the preload (lambda = {lambda:.3} N): residual {residual:.3e} m within the joint limits"
+            )),
+            other => other,
+        })?;
+    }
+    grasp_matrix(&frames, &mut g);
+    let net = &g * &f_c;
+    // Servo set-point q_ref = q + C_q J^T f, J of the material points in contact frames.
+    forward_kinematics(hand, &mut data, &q);
+    let mut q_ref = q.clone();
+    let mut jac = nalgebra::Matrix3xX::zeros(hand.nq());
+    for i in 0..n {
+        point_jacobian(hand, &data, grasp.fingers[i], &p_tc[i], &mut jac);
+        let f_w = (grasp.x_wo.rotation * frames[i].rotation) * f_c.fixed_rows::<3>(3 * i);
+        for j in 0..hand.nq() {
+            q_ref[j] += jac.column(j).dot(&f_w) / grasp.kp[j];
+        }
+    }
+    Ok(Preloaded {
+        state: State {
+            alpha: 0.0,
+            x_wo: grasp.x_wo,
+            q,
+            f_o,
+        },
+        p_tc,
+        q_placed,
+        q_ref,
+        f_hat,
+        f_c: f_c.iter().copied().collect(),
+        frames,
+        g_rank,
+        net_wrench: net.norm(),
+    })
+}
+
+/// Scale a pattern so that its largest normal component is 1.
+fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
+    let n = v.len() / 3;
+    let max_z = (0..n)
+        .map(|i| v[3 * i + 2])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !(max_z > 1e-12 * v.norm().max(f64::MIN_POSITIVE)) {
+        return Err(Error::Numerical(
+            "no squeezing grasp on these contacts: the squeeze pattern has no push (no positive normal component)".into(),
+        ));
+    }
+    Ok(v.iter().map(|x| x / max_z).collect())
+}
+
+/// A finger whose pad Jacobian has lost rank (relative to what its joints can give)
+/// cannot hold a contact stiffly in every direction its joints should cover.
+fn check_singular(grasp: &Grasp, data: &HandData) -> Result<()> {
+    let hand = grasp.hand;
+    let mut jac = nalgebra::Matrix3xX::zeros(hand.nq());
+    for &k in &grasp.fingers {
+        let f = &hand.fingers[k];
+        let p = Vector3::from(f.pad.p_tpad);
+        point_jacobian(hand, data, k, &p, &mut jac);
+        let mut cols: Vec<usize> = f.joints.iter().map(|j| j.var).collect();
+        cols.sort_unstable();
+        cols.dedup();
+        let expected = cols.len().min(3);
+        if expected == 0 {
+            continue;
+        }
+        let sub = DMatrix::from_fn(3, cols.len(), |r, c| jac[(r, cols[c])]);
+        let sv = sub.singular_values();
+        let smax = sv.max();
+        let mut sorted: Vec<f64> = sv.iter().copied().collect();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        if smax <= 0.0 || sorted[expected - 1] < 1e-6 * smax {
+            return Err(Error::Numerical(format!(
+                "singular configuration: finger '{}' has a pad Jacobian of rank < {expected} at its contact (smallest singular value {:.3e} m/rad)",
+                f.name,
+                sorted[expected - 1]
+            )));
+        }
+    }
+    Ok(())
+}

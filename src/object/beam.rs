@@ -1,0 +1,194 @@
+//! The Euler-Bernoulli beam of the paper (MODEL.md section 3): local compliances of
+//! eq. 22 and frame rotations from the slope of the deflection line.
+//!
+//! The beam's axis is O's x. Three contacts: two supports on one side (C_2 at x_2 <
+//! x_3, C_3) and the load C_1 on the opposite side at x_2 < x_1 < x_3. The deflection
+//! axis e_d is the supports' inward normal (perpendicular to the axis); the load
+//! pushes along -e_d. Deflections are measured from the chord through C_2 and C_3.
+//!
+//! The printed eq. 19 of the paper has sign errors; this module integrates the
+//! simply supported beam directly (Macaulay brackets), which agrees with eq. 22 and
+//! with the textbook deflection F a^2 b^2 / (3 E J_z L) under a single load.
+
+use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
+
+/// Second moment of area of a solid circular section of diameter `d` (m): pi d^4 / 64 (m^4).
+pub fn circle_second_moment(d: f64) -> f64 {
+    std::f64::consts::PI * d.powi(4) / 64.0
+}
+
+/// Deflection line of a free beam in equilibrium under point forces, relative to the
+/// chord through two support points.
+///
+/// `loads` are (position along the axis (m), force along e_d (N)); together with the
+/// two support reactions, which are found from statics, they must be the only
+/// transverse forces. Returns the deflection v(x) (m, along e_d) and slope v'(x) at `x`,
+/// with v(x_2) = v(x_3) = 0 (E J_z v'' = M, M from Macaulay brackets).
+pub fn deflection(e_jz: f64, x2: f64, x3: f64, loads: &[(f64, f64)], x: f64) -> (f64, f64) {
+    let l = x3 - x2;
+    // Reactions from force and moment balance about x_2.
+    let (mut sum_f, mut sum_m) = (0.0, 0.0);
+    for &(s, p) in loads {
+        sum_f += p;
+        sum_m += p * (s - x2);
+    }
+    let r3 = -sum_m / l;
+    let r2 = -sum_f - r3;
+    // E J v''(u) = sum over the forces left of u of F (u - s), every F signed along
+    // e_d (a load along +e_d between the supports, whose reactions act along -e_d, bends
+    // the beam towards +e_d). Twice integrated: E J v = sum F <u-s>^3/6 + A u + B.
+    let bracket3 = |u: f64, s: f64| if u > s { (u - s).powi(3) / 6.0 } else { 0.0 };
+    let bracket2 = |u: f64, s: f64| if u > s { (u - s).powi(2) / 2.0 } else { 0.0 };
+    let forces = loads.iter().copied().chain([(x2, r2), (x3, r3)]);
+    let m3 = |u: f64| forces.clone().map(|(s, p)| p * bracket3(u, s)).sum::<f64>();
+    // A and B from v(x_2) = v(x_3) = 0. Forces left of x_2 (overhangs) are covered: the
+    // brackets start at each force, and the reactions close the balance.
+    let (v2, v3) = (m3(x2), m3(x3));
+    let a = -(v3 - v2) / l;
+    let b = -v2 - a * x2;
+    let v = (m3(x) + a * x + b) / e_jz;
+    let dv = (forces.clone().map(|(s, p)| p * bracket2(x, s)).sum::<f64>() + a) / e_jz;
+    (v, dv)
+}
+
+/// Which contact plays which role in the beam layout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeamLayout {
+    /// Index of the load contact C_1 (opposite side, between the supports).
+    pub load: usize,
+    /// Indices of the supports C_2 (smaller x) and C_3.
+    pub supports: [usize; 2],
+    /// Axial positions x_1, x_2, x_3 (m, in O).
+    pub x: [f64; 3],
+    /// Deflection axis e_d in O: the supports' inward normal.
+    pub e_d: Unit<Vector3<f64>>,
+}
+
+/// A beam object: stiffness data and its three-contact layout.
+#[derive(Debug, Clone)]
+pub struct Beam {
+    pub young_modulus: f64,
+    pub j_z: f64,
+    pub layout: BeamLayout,
+    /// Local compliance along each contact's normal, k_i^-1 of eq. 22, indexed by
+    /// contact (m/N).
+    pub k_inv: [f64; 3],
+}
+
+/// Why a contact layout is not one the beam model covers.
+pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, String> {
+    if x0_oc.len() != 3 {
+        return Err(format!(
+            "the beam model needs exactly three contacts (two supports on one side, one load between them on the other), got {}",
+            x0_oc.len()
+        ));
+    }
+    let n: Vec<Vector3<f64>> = x0_oc.iter().map(|x| x.rotation * Vector3::z()).collect();
+    for (i, ni) in n.iter().enumerate() {
+        if ni.x.abs() > 1e-9 {
+            return Err(format!(
+                "contact {i}'s normal is not perpendicular to the beam axis (x of O)"
+            ));
+        }
+    }
+    // The load is the contact whose normal opposes the other two.
+    let load = (0..3)
+        .find(|&i| {
+            let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+            n[a].dot(&n[b]) > 1.0 - 1e-9 && n[i].dot(&n[a]) < -1.0 + 1e-9
+        })
+        .ok_or_else(|| {
+            "the beam model covers two contacts on one side and one on the opposite side (normals +n, +n, -n); this layout is not that".to_string()
+        })?;
+    let (mut s2, mut s3) = ((load + 1) % 3, (load + 2) % 3);
+    let xs = |i: usize| x0_oc[i].translation.vector.x;
+    if xs(s2) > xs(s3) {
+        std::mem::swap(&mut s2, &mut s3);
+    }
+    let (x1, x2, x3) = (xs(load), xs(s2), xs(s3));
+    if !(x2 < x1 && x1 < x3) {
+        return Err(format!(
+            "the load contact (x = {x1} m) must lie strictly between the two supports (x = {x2} m and {x3} m)"
+        ));
+    }
+    Ok(BeamLayout {
+        load,
+        supports: [s2, s3],
+        x: [x1, x2, x3],
+        e_d: Unit::new_normalize(n[s2]),
+    })
+}
+
+impl Beam {
+    /// A beam of Young modulus `young_modulus` (Pa) and second moment of area `j_z`
+    /// (m^4) on the contacts `x0_oc` (undeformed frames in O).
+    pub fn new(young_modulus: f64, j_z: f64, x0_oc: &[Isometry3<f64>]) -> Result<Self, String> {
+        let layout = classify_layout(x0_oc)?;
+        let [x1, x2, x3] = layout.x;
+        let (a, l) = (x1 - x2, x3 - x2);
+        let ej = young_modulus * j_z;
+        let mut k_inv = [0.0; 3];
+        // eq. 22 with b + c = L - a.
+        k_inv[layout.load] = a * a * (l - a) * (l - a) / (6.0 * l * ej);
+        k_inv[layout.supports[0]] = a * a * (l - a) / (6.0 * ej);
+        k_inv[layout.supports[1]] = a * (l - a) * (l - a) / (6.0 * ej);
+        Ok(Beam {
+            young_modulus,
+            j_z,
+            layout,
+            k_inv,
+        })
+    }
+
+    /// Slope angle atan v'(x_i) at each contact (indexed by contact), for a load push
+    /// `f1z` (N, along the load contact's inward normal, i.e. -e_d) and an external force
+    /// component `w_d` (N, along e_d) at O's origin.
+    pub fn slope_angles(&self, f1z: f64, w_d: f64) -> [f64; 3] {
+        let ly = &self.layout;
+        let [x1, x2, x3] = ly.x;
+        let loads = [(x1, -f1z), (0.0, w_d)];
+        let ej = self.young_modulus * self.j_z;
+        let mut out = [0.0; 3];
+        for (c, x) in [(ly.load, x1), (ly.supports[0], x2), (ly.supports[1], x3)] {
+            out[c] = deflection(ej, x2, x3, &loads, x).1.atan();
+        }
+        out
+    }
+
+    /// Deformed contact frames from the current contact forces as vectors in O
+    /// (`f_o`, N) and the external force in O (`w_f_o`, N): each frame's origin moves
+    /// along its undeformed inward normal by k_i^-1 f_iz and the frame rotates about
+    /// e_x x e_d by atan v'(x_i). The normal components f_iz depend on the frames they
+    /// define, so frames and components are solved as a fixed point.
+    pub fn deformed_frames(
+        &self,
+        x0_oc: &[Isometry3<f64>],
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+        out: &mut [Isometry3<f64>],
+    ) {
+        let e_a = Unit::new_normalize(Vector3::x().cross(&self.layout.e_d));
+        let w_d = w_f_o.dot(&self.layout.e_d);
+        out.copy_from_slice(x0_oc);
+        let mut f1z_prev = f64::NAN;
+        for _ in 0..20 {
+            let f1z = (out[self.layout.load].rotation * Vector3::z()).dot(&f_o[self.layout.load]);
+            if f1z == f1z_prev {
+                break;
+            }
+            f1z_prev = f1z;
+            let theta = self.slope_angles(f1z, w_d);
+            for i in 0..3 {
+                let rot = Rotation3::from_axis_angle(&e_a, theta[i]);
+                let r = rot * x0_oc[i].rotation.to_rotation_matrix();
+                let fz = (r * Vector3::z()).dot(&f_o[i]);
+                let z0 = x0_oc[i].rotation * Vector3::z();
+                let p = x0_oc[i].translation.vector + z0 * (self.k_inv[i] * fz);
+                out[i] = Isometry3::from_parts(p.into(), r.into());
+            }
+            if (f1z - f1z_prev).abs() <= 1e-15 * f1z.abs() {
+                break;
+            }
+        }
+    }
+}

@@ -1,0 +1,234 @@
+//! Object models (MODEL.md section 3): the local compliance C_obj at the contacts and
+//! how the contact frames move as the object deforms.
+//!
+//! An [`ObjectModel`] is built for one contact layout (its undeformed contact frames
+//! X0_OC, in O). Linear elastic models give the surface displacement and frame
+//! rotation as functions of the current contact forces, so they are evaluated from
+//! the forces directly, never accumulated.
+
+pub mod beam;
+
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Vector3};
+
+pub use beam::{Beam, BeamLayout, circle_second_moment};
+
+/// Named materials and their Young modulus (Pa).
+pub const MATERIALS: [(&str, f64); 3] =
+    [("wood", 15.0e9), ("aluminium", 69.0e9), ("steel", 200.0e9)];
+
+/// Young modulus of a named material (Pa); `aluminum` is accepted for `aluminium`.
+pub fn material_young_modulus(name: &str) -> Option<f64> {
+    let key = if name == "aluminum" {
+        "aluminium"
+    } else {
+        name
+    };
+    MATERIALS.iter().find(|(n, _)| *n == key).map(|(_, e)| *e)
+}
+
+/// How the object deforms.
+#[derive(Debug, Clone)]
+pub enum ObjectKind {
+    /// No deformation: C_obj = 0.
+    Rigid,
+    /// A constant compliance in contact frames: the contact points move by C_obj f
+    /// (components along each undeformed contact frame's axes); frames do not rotate.
+    Matrix,
+    /// The paper's Euler-Bernoulli beam.
+    Beam(Beam),
+}
+
+/// An object model on a fixed contact layout.
+#[derive(Debug, Clone)]
+pub struct ObjectModel {
+    pub kind: ObjectKind,
+    /// Undeformed contact frames X0_OC, in O (z = inward normal).
+    pub x0_oc: Vec<Isometry3<f64>>,
+    /// C_obj, 3n x 3n, contact i's block in C_i (m/N); `None` for a rigid object.
+    pub c_obj: Option<DMatrix<f64>>,
+    /// Largest elastic energy the object may store, E_max (J); infinite if unlimited.
+    pub e_max: f64,
+}
+
+impl ObjectModel {
+    /// A rigid object on contacts `x0_oc`.
+    pub fn rigid(x0_oc: Vec<Isometry3<f64>>) -> Self {
+        ObjectModel {
+            kind: ObjectKind::Rigid,
+            x0_oc,
+            c_obj: None,
+            e_max: f64::INFINITY,
+        }
+    }
+
+    /// An object with a user-given symmetric positive semi-definite compliance
+    /// `c_obj` (3n x 3n, contact frames, m/N). Errors say what is wrong.
+    pub fn matrix(x0_oc: Vec<Isometry3<f64>>, c_obj: DMatrix<f64>) -> Result<Self, String> {
+        let m = 3 * x0_oc.len();
+        if c_obj.shape() != (m, m) {
+            return Err(format!(
+                "compliance must be {m} x {m} for {} contacts, got {:?}",
+                x0_oc.len(),
+                c_obj.shape()
+            ));
+        }
+        if c_obj.iter().any(|v| !v.is_finite()) {
+            return Err("compliance has a non-finite entry".into());
+        }
+        let scale = c_obj.abs().max().max(f64::MIN_POSITIVE);
+        if (&c_obj - c_obj.transpose()).abs().max() > 1e-9 * scale {
+            return Err("compliance is not symmetric".into());
+        }
+        let eig = c_obj.clone().symmetric_eigen();
+        if eig.eigenvalues.min() < -1e-9 * scale {
+            return Err(format!(
+                "compliance is not positive semi-definite (smallest eigenvalue {:.3e} m/N)",
+                eig.eigenvalues.min()
+            ));
+        }
+        Ok(ObjectModel {
+            kind: ObjectKind::Matrix,
+            x0_oc,
+            c_obj: Some(c_obj),
+            e_max: f64::INFINITY,
+        })
+    }
+
+    /// Compliance from a 3 x 3 stiffness per contact (N/m, contact frame): each block
+    /// is inverted; an infinite diagonal entry means a rigid direction (zero compliance).
+    /// Off-diagonal entries must then be zero in that row and column.
+    pub fn from_contact_stiffness(
+        x0_oc: Vec<Isometry3<f64>>,
+        k: &[Matrix3<f64>],
+    ) -> Result<Self, String> {
+        if k.len() != x0_oc.len() {
+            return Err(format!(
+                "expected one stiffness per contact ({}), got {}",
+                x0_oc.len(),
+                k.len()
+            ));
+        }
+        let m = 3 * k.len();
+        let mut c = DMatrix::zeros(m, m);
+        for (i, ki) in k.iter().enumerate() {
+            let finite: Vec<usize> = (0..3).filter(|&d| ki[(d, d)].is_finite()).collect();
+            for r in 0..3 {
+                for s in 0..3 {
+                    let v = ki[(r, s)];
+                    if r != s && !(finite.contains(&r) && finite.contains(&s)) && v != 0.0 {
+                        return Err(format!(
+                            "contact {i}: a rigid (infinite) direction must have zero coupling terms"
+                        ));
+                    }
+                    if r != s && !v.is_finite() || v.is_nan() {
+                        return Err(format!(
+                            "contact {i}: entry ({r}, {s}) = {v} is not allowed"
+                        ));
+                    }
+                }
+            }
+            let nf = finite.len();
+            if nf == 0 {
+                continue;
+            }
+            let sub = DMatrix::from_fn(nf, nf, |a, b| ki[(finite[a], finite[b])]);
+            let inv = sub
+                .cholesky()
+                .ok_or_else(|| {
+                    format!("contact {i}: stiffness is not symmetric positive definite")
+                })?
+                .inverse();
+            for a in 0..nf {
+                for b in 0..nf {
+                    c[(3 * i + finite[a], 3 * i + finite[b])] = inv[(a, b)];
+                }
+            }
+        }
+        Self::matrix(x0_oc, c)
+    }
+
+    /// The paper's beam of Young modulus `young_modulus` (Pa) and second moment of
+    /// area `j_z` (m^4) on `x0_oc`; errors for a layout the beam model does not cover.
+    pub fn beam(x0_oc: Vec<Isometry3<f64>>, young_modulus: f64, j_z: f64) -> Result<Self, String> {
+        if !(young_modulus.is_finite() && young_modulus > 0.0) {
+            return Err(format!(
+                "Young modulus {young_modulus} Pa must be finite and > 0"
+            ));
+        }
+        if !(j_z.is_finite() && j_z > 0.0) {
+            return Err(format!(
+                "second moment of area {j_z} m^4 must be finite and > 0"
+            ));
+        }
+        let beam = Beam::new(young_modulus, j_z, &x0_oc)?;
+        let mut c = DMatrix::zeros(9, 9);
+        for i in 0..3 {
+            // Only the normal direction is compliant (eq. 24, 25).
+            c[(3 * i + 2, 3 * i + 2)] = beam.k_inv[i];
+        }
+        Ok(ObjectModel {
+            kind: ObjectKind::Beam(beam),
+            x0_oc,
+            c_obj: Some(c),
+            e_max: f64::INFINITY,
+        })
+    }
+
+    /// Number of contacts.
+    pub fn n_contacts(&self) -> usize {
+        self.x0_oc.len()
+    }
+
+    /// Whether the object deforms at all.
+    pub fn is_rigid(&self) -> bool {
+        matches!(self.kind, ObjectKind::Rigid)
+    }
+
+    /// Deformed contact frames X_OC (into `out`, length n) for contact forces `f_o`
+    /// (vectors in O, N) and external force `w_f_o` (in O, N; the beam is loaded by its
+    /// component along the deflection axis).
+    pub fn contact_frames(
+        &self,
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+        out: &mut [Isometry3<f64>],
+    ) {
+        match &self.kind {
+            ObjectKind::Rigid => out.copy_from_slice(&self.x0_oc),
+            ObjectKind::Beam(b) => b.deformed_frames(&self.x0_oc, f_o, w_f_o, out),
+            ObjectKind::Matrix => {
+                let c = self.c_obj.as_ref().expect("matrix object has a compliance");
+                let n = self.x0_oc.len();
+                // Frames do not rotate, so the contact-frame components are fixed.
+                for i in 0..n {
+                    let mut d = Vector3::zeros();
+                    for j in 0..n {
+                        let fj = self.x0_oc[j].rotation.inverse() * f_o[j];
+                        d += c.fixed_view::<3, 3>(3 * i, 3 * j) * fj;
+                    }
+                    let x0 = &self.x0_oc[i];
+                    let p = x0.translation.vector + x0.rotation * d;
+                    out[i] = Isometry3::from_parts(p.into(), x0.rotation);
+                }
+            }
+        }
+    }
+
+    /// Elastic energy stored in the object, E_obj = 1/2 f^T C_obj f (J), with f the
+    /// contact forces in contact frames (3n). Zero for a rigid object.
+    pub fn energy(&self, f_c: &DVector<f64>) -> f64 {
+        match &self.c_obj {
+            None => 0.0,
+            Some(c) => {
+                let n = f_c.len();
+                let mut e = 0.0;
+                for r in 0..n {
+                    for s in 0..n {
+                        e += f_c[r] * c[(r, s)] * f_c[s];
+                    }
+                }
+                0.5 * e
+            }
+        }
+    }
+}
