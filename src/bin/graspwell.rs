@@ -1,1 +1,5 @@
-fn main() {}
+//! The `graspwell` command; everything lives in [`graspwell::cli`].
+
+fn main() {
+    std::process::exit(graspwell::cli::main());
+}

@@ -1,1 +1,165 @@
-//! Command-line interface (rendering for people and pipelines).
+//! Command-line interface: `graspwell hand` and `graspwell kinematics`.
+//!
+//! The library computes; this module parses arguments (clap), calls it, and renders
+//! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
+//! are rendered as `error: <message>` on stderr with the exit code of
+//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 1 for an
+//! internal failure. Nothing here panics on user input: every value is checked before
+//! it reaches the kinematics, which assert their preconditions.
+
+mod input;
+mod kinematics;
+mod summary;
+mod urdf_hint;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::error::{Error, Result};
+
+/// Stability of compliant multi-fingered grasps of flexible objects.
+#[derive(Debug, Parser)]
+#[command(name = "graspwell", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Validate a hand and print a summary: fingers, pads, joints, limits, gains, and
+    /// the joint order of q.
+    Hand {
+        #[command(flatten)]
+        hand: HandArg,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics at a joint vector q: each finger's tip pose X_WT, pad centre
+    /// p_W and the 3 x n_q Jacobian of the pad centre in W.
+    Kinematics {
+        #[command(flatten)]
+        hand: HandArg,
+        /// Joint values (rad or m): comma-separated in the printed joint order
+        /// (`0.1,0.2,...`), or `name=value` pairs (joints not named take their
+        /// mid-range value). Default: the mid-range configuration.
+        #[arg(long = "q", value_name = "Q", allow_hyphen_values = true)]
+        q: Option<String>,
+        /// Print JSON (full f64 precision) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The hand: a hand description file, or a bare URDF with `--tips`.
+#[derive(Debug, Args)]
+struct HandArg {
+    /// Hand description file (.toml), or a bare URDF when --tips is given.
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// For a bare URDF: the fingertips, `LINK[@x:y:z],...`. Each becomes a finger named
+    /// after its link, mounted on the URDF root, whose pad centre is the point
+    /// (x, y, z) m fixed in LINK (default its origin).
+    #[arg(long, value_name = "TIPS", allow_hyphen_values = true)]
+    tips: Option<String>,
+}
+
+/// Run the command line on the process arguments; returns the process exit code.
+pub fn main() -> i32 {
+    run(std::env::args_os())
+}
+
+/// Run the command line on `args` (the first is the program name), printing results
+/// to stdout and errors to stderr; returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with code 0; usage errors to stderr with 2.
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    match execute(&cli.command) {
+        Ok(out) => match write_stdout(&out) {
+            Ok(()) => 0,
+            Err(e) => report(&e),
+        },
+        Err(e) => report(&e),
+    }
+}
+
+fn report(e: &Error) -> i32 {
+    eprintln!("error: {e}");
+    e.exit_code()
+}
+
+/// Run one command; returns what goes to stdout. Warnings go to stderr as they arise.
+fn execute(cmd: &Command) -> Result<String> {
+    match cmd {
+        Command::Hand { hand, json } => {
+            let h = input::load(&hand.file, hand.tips.as_deref())?;
+            summary::render(&h, *json)
+        }
+        Command::Kinematics { hand, q, json } => {
+            let h = input::load(&hand.file, hand.tips.as_deref())?;
+            let q = input::configuration(&h, q.as_deref())?;
+            for w in &q.warnings {
+                eprintln!("warning: {w}");
+            }
+            kinematics::render(&h, &q, *json)
+        }
+    }
+}
+
+/// Write to stdout; a closed pipe (`graspwell ... | head`) is not an error.
+fn write_stdout(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Error::Internal(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+/// Serialize a report as pretty JSON followed by a newline.
+fn to_json<T: serde::Serialize>(value: &T) -> Result<String> {
+    let mut s = serde_json::to_string_pretty(value)
+        .map_err(|e| Error::Internal(format!("cannot serialize JSON: {e}")))?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// A number for a table: `inf`/`-inf` spelled out, else `{}` (shortest exact form).
+fn num(v: f64) -> String {
+    if v == f64::INFINITY {
+        "inf".into()
+    } else if v == f64::NEG_INFINITY {
+        "-inf".into()
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A finite value for JSON, `None` (null) for infinite or NaN ("unbounded" / "none").
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

@@ -74,17 +74,44 @@ pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
         message: e.to_string(),
     })?;
     toml::from_str(&text).map_err(|e| {
-        let line = e
+        let at = e
             .span()
-            .map(|s| {
-                format!(
-                    "line {}",
-                    text[..s.start.min(text.len())].lines().count().max(1)
-                )
-            })
+            .map(|s| toml_location(&text, s.start))
             .unwrap_or_else(|| "TOML".to_string());
-        Error::input(path, line, e.message().trim().to_string())
+        Error::input(path, at, e.message().trim().to_string())
     })
+}
+
+/// Where byte `start` of a TOML text is, for people: the line number, the table it is
+/// in (`finger[1]` for the second `[[finger]]`) and the line itself, since the parser's
+/// message alone often does not name the key ("invalid type: string, expected f64").
+fn toml_location(text: &str, start: usize) -> String {
+    let before = text.get(..start.min(text.len())).unwrap_or(text);
+    let line_no = before.matches('\n').count() + 1;
+    let mut table: Option<String> = None;
+    let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for l in text.lines().take(line_no) {
+        let l = l.split('#').next().unwrap_or("").trim();
+        let header = |open: &str, close: &str| {
+            l.strip_prefix(open)
+                .and_then(|r| r.strip_suffix(close))
+                .map(str::trim)
+                .filter(|n| !n.is_empty() && !n.contains(['[', ']', ',', '=']))
+                .map(str::to_string)
+        };
+        if let Some(name) = header("[[", "]]") {
+            let n = seen.entry(name.clone()).or_insert(0);
+            table = Some(format!("{name}[{n}]"));
+            *n += 1;
+        } else if let Some(name) = header("[", "]") {
+            table = Some(name);
+        }
+    }
+    let line = text.lines().nth(line_no - 1).unwrap_or("").trim();
+    match table {
+        Some(t) => format!("line {line_no} (in {t}): `{line}`"),
+        None => format!("line {line_no}: `{line}`"),
+    }
 }
 
 /// Load a hand description file and the URDF it names, validating every value.
@@ -144,7 +171,15 @@ pub fn load_hand(path: &Path) -> Result<LoadedHand> {
         });
     }
     let urdf_path = path.parent().unwrap_or(Path::new(".")).join(&file.urdf);
-    let robot = read_urdf(&urdf_path)?;
+    let robot = read_urdf(&urdf_path).map_err(|e| match e {
+        // Name the field that points at the missing file, not just the file.
+        Error::Io { file, message } => Error::input(
+            src.clone(),
+            "urdf",
+            format!("cannot read URDF {}: {message}", file.display()),
+        ),
+        e => e,
+    })?;
     let mut model = build_hand(
         &file.name,
         &robot,

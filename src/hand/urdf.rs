@@ -343,7 +343,7 @@ fn validate_joint(j: &urdf_rs::Joint) -> std::result::Result<(), String> {
     let a = j.axis.xyz.0;
     if a.iter().any(|v| !v.is_finite()) || a.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-12 {
         return Err(format!(
-            "axis ({} {} {}) is zero or not finite",
+            "axis ({} {} {}) is zero or not finite; a revolute or prismatic joint needs a finite non-zero <axis xyz>",
             a[0], a[1], a[2]
         ));
     }

@@ -1,0 +1,404 @@
+//! What the user names on the command line: the hand (a hand description file, or a
+//! bare URDF with `--tips`) and the joint configuration `--q`.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result, Source};
+use crate::hand::{
+    FingerSpec, HandModel, Pad, build_hand, check_configuration, load_hand, read_urdf,
+};
+
+/// A hand loaded for a command.
+#[derive(Debug)]
+pub(crate) struct Hand {
+    pub model: HandModel,
+    /// The file named on the command line.
+    pub file: PathBuf,
+    /// The URDF behind the hand (the same file for a bare URDF).
+    pub urdf: PathBuf,
+    /// True for a bare URDF with `--tips`: no pads, gains or friction.
+    pub bare: bool,
+}
+
+/// A bare URDF is recognised by `--tips`; these extensions without `--tips` are an
+/// error rather than an attempt to parse XML as TOML.
+fn looks_like_urdf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xml"))
+}
+
+/// Load the hand named by `file` (and `tips`, for a bare URDF).
+pub(crate) fn load(file: &Path, tips: Option<&str>) -> Result<Hand> {
+    load_inner(file, tips).map_err(locate_urdf_error)
+}
+
+/// Add the line to blame to a malformed-URDF error (see [`super::urdf_hint`]).
+fn locate_urdf_error(e: Error) -> Error {
+    match e {
+        Error::Input {
+            origin: Source::File(path),
+            field,
+            message,
+        } if field == "URDF" => {
+            let hint = std::fs::read_to_string(&path)
+                .ok()
+                .and_then(|t| super::urdf_hint::diagnose(&t));
+            let message = match hint {
+                Some(h) => format!("{message}; at {h}"),
+                None => message,
+            };
+            Error::Input {
+                origin: Source::File(path),
+                field,
+                message,
+            }
+        }
+        e => e,
+    }
+}
+
+fn load_inner(file: &Path, tips: Option<&str>) -> Result<Hand> {
+    match tips {
+        None if looks_like_urdf(file) => Err(Error::input(
+            Source::CommandLine,
+            "--tips",
+            format!(
+                "{} is a URDF: name its fingertips with --tips LINK[@x:y:z],... or give a hand description file (.toml)",
+                file.display()
+            ),
+        )),
+        None => {
+            let h = load_hand(file)?;
+            Ok(Hand {
+                model: h.model,
+                file: h.path,
+                urdf: h.urdf_path,
+                bare: false,
+            })
+        }
+        Some(_)
+            if file
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("toml")) =>
+        {
+            Err(Error::input(
+                Source::CommandLine,
+                "--tips",
+                format!(
+                    "{} is a hand description file, which names its fingers itself; --tips is for a bare URDF",
+                    file.display()
+                ),
+            ))
+        }
+        Some(tips) => load_bare(file, tips),
+    }
+}
+
+/// A bare URDF: each tip becomes a finger named after its link, mounted on the root.
+fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
+    let tips = parse_tips(tips)?;
+    let robot = read_urdf(file)?;
+    // W is the root. If there is no single root, build_hand reports that before it
+    // looks at the fingers, so any placeholder base will do here.
+    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let root = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .find(|l| !children.contains(l))
+        .unwrap_or_default()
+        .to_string();
+    // A user inspecting an unfamiliar URDF needs the candidates, not just "not there".
+    for (i, t) in tips.iter().enumerate() {
+        if !robot.links.iter().any(|l| l.name == t.link) {
+            let parents: HashSet<&str> = robot
+                .joints
+                .iter()
+                .map(|j| j.parent.link.as_str())
+                .collect();
+            let leaves: Vec<&str> = robot
+                .links
+                .iter()
+                .map(|l| l.name.as_str())
+                .filter(|l| !parents.contains(l))
+                .collect();
+            return Err(Error::input(
+                Source::CommandLine,
+                format!("--tips[{i}]"),
+                format!(
+                    "link '{}' is not in {}; its leaf links (likely tips) are: {}",
+                    t.link,
+                    file.display(),
+                    leaves.join(", ")
+                ),
+            ));
+        }
+    }
+    let specs: Vec<FingerSpec> = tips
+        .iter()
+        .map(|t| FingerSpec {
+            name: t.link.clone(),
+            base_link: root.clone(),
+            tip_link: t.link.clone(),
+            pad: Pad {
+                p_tpad: t.p_tp,
+                ..Pad::default()
+            },
+        })
+        .collect();
+    let name = if robot.name.is_empty() {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        robot.name.clone()
+    };
+    let model = build_hand(&name, &robot, &Source::from(file), &specs, &|i| {
+        format!("--tips[{i}] ({})", specs[i].tip_link)
+    })?;
+    Ok(Hand {
+        model,
+        file: file.to_path_buf(),
+        urdf: file.to_path_buf(),
+        bare: true,
+    })
+}
+
+/// One `--tips` entry: a point fixed in a link.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Tip {
+    pub link: String,
+    /// The point in the link's frame (m).
+    pub p_tp: [f64; 3],
+}
+
+/// Parse `LINK[@x:y:z],LINK2,...` (coordinates in m, in the link's frame).
+pub(crate) fn parse_tips(s: &str) -> Result<Vec<Tip>> {
+    let bad =
+        |i: usize, msg: String| Error::input(Source::CommandLine, format!("--tips[{i}]"), msg);
+    let mut out = Vec::new();
+    for (i, item) in s.split(',').enumerate() {
+        let item = item.trim();
+        let (link, point) = match item.rsplit_once('@') {
+            Some((l, p)) => (l.trim(), Some(p)),
+            None => (item, None),
+        };
+        if link.is_empty() {
+            return Err(bad(
+                i,
+                format!("'{item}' has no link name; expected LINK or LINK@x:y:z (m)"),
+            ));
+        }
+        let mut p_tp = [0.0; 3];
+        if let Some(p) = point {
+            let parts: Vec<&str> = p.split(':').collect();
+            if parts.len() != 3 {
+                return Err(bad(
+                    i,
+                    format!(
+                        "point '{p}' of link '{link}' has {} coordinates; expected x:y:z (m)",
+                        parts.len()
+                    ),
+                ));
+            }
+            for (c, part) in parts.iter().enumerate() {
+                let v: f64 = part.trim().parse().map_err(|_| {
+                    bad(
+                        i,
+                        format!("coordinate '{part}' of link '{link}' is not a number; expected x:y:z (m)"),
+                    )
+                })?;
+                if !v.is_finite() {
+                    return Err(bad(
+                        i,
+                        format!("coordinate {v} of link '{link}' is not a finite length (m)"),
+                    ));
+                }
+                p_tp[c] = v;
+            }
+        }
+        out.push(Tip {
+            link: link.to_string(),
+            p_tp,
+        });
+    }
+    Ok(out)
+}
+
+/// A configuration for a command: values in the model's joint order.
+#[derive(Debug, Clone)]
+pub(crate) struct Configuration {
+    pub q: Vec<f64>,
+    /// True when `--q` was omitted and the mid-range configuration is used.
+    pub mid_range: bool,
+    /// Joints outside their limits (the kinematics are computed all the same).
+    pub warnings: Vec<String>,
+}
+
+/// The configuration from `--q` (or the mid-range one when it is absent).
+///
+/// Values are given in the printed joint order, or as `name=value` pairs where joints
+/// not named take their mid-range value. A mimic joint is not a variable: naming it is
+/// refused with a message naming its source joint (its value follows from the source,
+/// and accepting both could contradict). Out-of-limit values give warnings, not
+/// errors: users debug their hand models with this.
+pub(crate) fn configuration(hand: &Hand, q: Option<&str>) -> Result<Configuration> {
+    let model = &hand.model;
+    let Some(s) = q else {
+        return Ok(Configuration {
+            q: model.mid_configuration(),
+            mid_range: true,
+            warnings: Vec::new(),
+        });
+    };
+    let items: Vec<&str> = s.split(',').map(str::trim).collect();
+    let q = if items.iter().any(|it| it.contains('=')) {
+        named(hand, &items)?
+    } else {
+        positional(hand, &items)?
+    };
+    check_configuration(model, &q, false, Source::CommandLine, "--q")?;
+    let warnings = model
+        .joints
+        .iter()
+        .zip(&q)
+        .filter(|(j, v)| !j.within_limits(**v, 1e-12))
+        .map(|(j, v)| {
+            format!(
+                "--q: joint '{}' value {v} is outside its limits [{}, {}] {}; computing the kinematics anyway",
+                j.name,
+                super::num(j.lower),
+                super::num(j.upper),
+                unit(j.kind)
+            )
+        })
+        .collect();
+    Ok(Configuration {
+        q,
+        mid_range: false,
+        warnings,
+    })
+}
+
+pub(crate) fn unit(kind: crate::hand::JointKind) -> &'static str {
+    match kind {
+        crate::hand::JointKind::Revolute => "rad",
+        crate::hand::JointKind::Prismatic => "m",
+    }
+}
+
+fn joint_list(model: &HandModel) -> String {
+    model
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn parse_value(field: String, text: &str, what: &str) -> Result<f64> {
+    text.parse().map_err(|_| {
+        Error::input(
+            Source::CommandLine,
+            field,
+            format!("{what} '{text}' is not a number; expected a joint value in rad (revolute) or m (prismatic)"),
+        )
+    })
+}
+
+fn positional(hand: &Hand, items: &[&str]) -> Result<Vec<f64>> {
+    let model = &hand.model;
+    if items.len() != model.nq() {
+        return Err(Error::input(
+            Source::CommandLine,
+            "--q",
+            format!(
+                "got {} value{}, but hand '{}' ({}) has {} joints, in this order: {}; give one value per joint, or name=value pairs",
+                items.len(),
+                if items.len() == 1 { "" } else { "s" },
+                model.name,
+                hand.file.display(),
+                model.nq(),
+                joint_list(model)
+            ),
+        ));
+    }
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, it)| parse_value(format!("--q[{i}]"), it, "value"))
+        .collect()
+}
+
+fn named(hand: &Hand, items: &[&str]) -> Result<Vec<f64>> {
+    let model = &hand.model;
+    let mut q = model.mid_configuration();
+    let mut seen = vec![false; model.nq()];
+    for (i, it) in items.iter().enumerate() {
+        let field = format!("--q[{i}]");
+        let bad = |msg: String| Error::input(Source::CommandLine, field.clone(), msg);
+        let Some((name, value)) = it.split_once('=') else {
+            return Err(bad(format!(
+                "'{it}' is not name=value; give either all values in the joint order or all as name=value pairs"
+            )));
+        };
+        let name = name.trim();
+        let value = parse_value(field.clone(), value.trim(), &format!("value of '{name}'"))?;
+        let Some(v) = model.joints.iter().position(|j| j.name == name) else {
+            if let Some(cj) = model
+                .fingers
+                .iter()
+                .flat_map(|f| &f.joints)
+                .find(|cj| cj.name == name)
+            {
+                let src = &model.joints[cj.var];
+                return Err(bad(format!(
+                    "joint '{name}' is a mimic of '{}' (value = {} * {} + {} {}) and follows it; give '{}' instead",
+                    src.name,
+                    cj.multiplier,
+                    src.name,
+                    cj.offset,
+                    unit(cj.kind),
+                    src.name
+                )));
+            }
+            return Err(bad(format!(
+                "hand '{}' ({}) has no joint variable '{name}'; its joints are: {}",
+                model.name,
+                hand.file.display(),
+                joint_list(model)
+            )));
+        };
+        if seen[v] {
+            return Err(bad(format!("joint '{name}' is given twice")));
+        }
+        seen[v] = true;
+        q[v] = value;
+    }
+    Ok(q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tips_parse_links_and_points() {
+        let t = parse_tips("a, b.0_tip@0.1:-2e-3:0 ,c").unwrap();
+        assert_eq!(t.len(), 3);
+        assert_eq!(
+            t[0],
+            Tip {
+                link: "a".into(),
+                p_tp: [0.0; 3]
+            }
+        );
+        assert_eq!(t[1].link, "b.0_tip");
+        assert_eq!(t[1].p_tp, [0.1, -2e-3, 0.0]);
+        for bad in ["", "a,,b", "@1:2:3", "a@1:2", "a@1:x:3", "a@1:inf:3"] {
+            assert!(parse_tips(bad).is_err(), "{bad}");
+        }
+    }
+}
