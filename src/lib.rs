@@ -14,7 +14,9 @@ pub mod cli;
 pub mod error;
 pub mod grasp;
 pub mod hand;
+pub mod io;
 pub mod linalg;
 pub mod object;
+pub mod study;
 
 pub use error::{Error, Result};

@@ -7,7 +7,7 @@
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
     Evaluation, Increment, State, Workspace, apply, evaluate, object_energy, rate, residual,
-    residual_at, respond,
+    residual_at, respond_geometric,
 };
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::{Error, Result};
@@ -146,8 +146,36 @@ fn heun(
     step.combine(0.5 * h, v1, 0.5 * h, v2);
     step.add_scaled(1.0, corr);
     apply(y_n, step, 1.0, alpha, y_next);
+    // dp is a body-frame velocity: the second stage's is rotated by the predicted pose
+    // (p' = R_WO v_O), or the position would converge at first order only.
+    let dp = |d: &Increment| nalgebra::Vector3::new(d.dx[0], d.dx[1], d.dx[2]);
+    let p = y_n.x_wo.translation.vector
+        + y_n.x_wo.rotation * (dp(corr) + dp(v1) * (0.5 * h))
+        + y_star.x_wo.rotation * (dp(v2) * (0.5 * h));
+    y_next.x_wo.translation.vector = p;
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
     Ok(err / f_scale)
+}
+
+/// Accept `y_next` (evaluated in `eval`): the tangent there into `v1`, then the state
+/// put back on the equilibrium manifold with the geometric response to its residual,
+/// into `y_n`; `corr` receives the response to what residual remains, for the next
+/// step. Returns that remaining residual's norm.
+fn settle(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    y_next: &State,
+    y_n: &mut State,
+    v1: &mut Increment,
+    corr: &mut Increment,
+) -> Result<f64> {
+    rate(grasp, y_next, eval, v1)?;
+    let r = residual(eval, y_next);
+    respond_geometric(grasp, eval, &r, corr)?;
+    apply(y_next, corr, 1.0, y_next.alpha, y_n);
+    let r = residual_at(grasp, eval, y_n);
+    respond_geometric(grasp, eval, &r, corr)?;
+    Ok(r.norm())
 }
 
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
@@ -198,7 +226,7 @@ pub fn alpha_max(
     }
     let [y_n, y_star, y_next, y_lo] = &mut path.states;
     let [v1, v2, step, corr] = &mut path.inc;
-    y_n.copy_from(&pre.state);
+    settle(grasp, eval, &pre.state, y_n, v1, corr)?;
     let cap = settings.alpha_cap;
     let tol = settings.step_tolerance;
     let (mut steps, mut evaluations) = (0usize, 1usize);
@@ -206,12 +234,8 @@ pub fn alpha_max(
     let mut h = f64::NAN;
     // Smallest margin at y_n (feasible, so >= 0), for regula falsi.
     let mut m_n = cons.evaluate(grasp, eval, &y_n.q, f_scale);
+    let mut w_n = eval.w_o;
     loop {
-        // Stage 1 at y_n, which `eval` holds.
-        let r = residual_at(grasp, eval, y_n);
-        respond(grasp, eval, &r, corr)?;
-        rate(grasp, y_n, eval, v1)?;
-        let w_n = eval.w_o;
         if h.is_nan() {
             h = first_step(v1, f_scale, cap);
         }
@@ -237,12 +261,8 @@ pub fn alpha_max(
             let min = cons.evaluate(grasp, eval, &y_next.q, f_scale);
             if min >= 0.0 {
                 work += 0.5 * (w_n + eval.w_o).dot(&step.dx);
-                // Put the accepted state back on the equilibrium manifold with the
-                // response to its residual (the factorisation at y_next is current).
-                let r = residual(eval, y_next);
-                respond(grasp, eval, &r, corr)?;
-                apply(y_next, corr, 1.0, y_next.alpha, y_n);
-                let rn = residual_at(grasp, eval, y_n).norm();
+                w_n = eval.w_o;
+                let rn = settle(grasp, eval, y_next, y_n, v1, corr)?;
                 max_res = max_res.max(rn);
                 max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
                 m_n = min;
@@ -430,7 +450,7 @@ pub fn integrate_to(
     evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
     let [y_n, y_star, y_next, _] = &mut path.states;
     let [v1, v2, step, corr] = &mut path.inc;
-    y_n.copy_from(&pre.state);
+    settle(grasp, eval, &pre.state, y_n, v1, corr)?;
     let tol = settings.step_tolerance;
     let mut max_rel: f64 = 0.0;
     let mut h = match stepping {
@@ -438,9 +458,6 @@ pub fn integrate_to(
         Stepping::Adaptive => f64::NAN,
     };
     while y_n.alpha < alpha_target {
-        let r = residual_at(grasp, eval, y_n);
-        respond(grasp, eval, &r, corr)?;
-        rate(grasp, y_n, eval, v1)?;
         if h.is_nan() {
             h = first_step(v1, f_scale, alpha_target);
         }
@@ -471,10 +488,7 @@ pub fn integrate_to(
                 }
                 h = h_eff * step_factor(err, tol);
             }
-            let r = residual(eval, y_next);
-            respond(grasp, eval, &r, corr)?;
-            apply(y_next, corr, 1.0, y_next.alpha, y_n);
-            let rn = residual_at(grasp, eval, y_n).norm();
+            let rn = settle(grasp, eval, y_next, y_n, v1, corr)?;
             max_rel = max_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
             let done = h_eff == remaining;
             if done {

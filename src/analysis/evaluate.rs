@@ -136,6 +136,8 @@ pub struct Evaluation {
     /// Projector on range(G) (identity when G has full rank).
     pub(crate) p_range: Matrix6<f64>,
     ko_chol: Option<Cholesky<f64, U6>>,
+    /// LU of M = I - P Gamma T from the last [`build_geometric`] (None if singular).
+    m_lu: Option<nalgebra::LU<f64, U6, U6>>,
     pub(crate) dir: Direction,
     frozen: bool,
     evaluated_once: bool,
@@ -167,6 +169,7 @@ impl Workspace {
             stability: 0.0,
             p_range: Matrix6::identity(),
             ko_chol: None,
+            m_lu: None,
             dir: Direction::force([0.0; 3]),
             frozen: false,
             evaluated_once: false,
@@ -372,9 +375,41 @@ pub(crate) fn rate(
     ws: &mut Evaluation,
     out: &mut Increment,
 ) -> Result<()> {
-    let a = ws.p_range * ws.a_o;
+    build_geometric(grasp, s, ws)?;
+    let a = ws.a_o;
+    respond_geometric(grasp, ws, &a, out)
+}
+
+/// The response to a load increment `w` (in O) with the geometric terms of [`rate`]
+/// included: u = M^-1 P w, then [`respond`] to u. It drives a residual to zero to
+/// second order, where [`respond`] alone leaves Gamma(T w) behind. Prerequisite:
+/// [`rate`] (or [`build_geometric`]) at the evaluated state.
+pub(crate) fn respond_geometric(
+    grasp: &Grasp,
+    ws: &mut Evaluation,
+    w: &Vector6<f64>,
+    out: &mut Increment,
+) -> Result<()> {
+    let pw = ws.p_range * w;
+    let u = if ws.frozen {
+        pw
+    } else {
+        ws.m_lu
+            .as_ref()
+            .and_then(|lu| lu.solve(&pw))
+            .ok_or_else(|| {
+                Error::Numerical(
+                    "the geometric stiffness cancels the grasp stiffness: unstable".into(),
+                )
+            })?
+    };
+    respond(grasp, ws, &u, out)
+}
+
+/// Build and factor M = I - P Gamma T at the evaluated state `s` (see [`rate`]).
+pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> Result<()> {
     if ws.frozen {
-        return respond(grasp, ws, &a, out);
+        return Ok(());
     }
     let n = grasp.n_contacts();
     let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
@@ -424,10 +459,9 @@ pub(crate) fn rate(
         m.set_column(k, &(e - ws.p_range * gamma));
     }
     ws.basis_inc = basis;
-    let u = m.lu().solve(&a).ok_or_else(|| {
-        Error::Numerical("the geometric stiffness cancels the grasp stiffness: unstable".into())
-    })?;
-    respond(grasp, ws, &u, out)
+    let lu = m.lu();
+    ws.m_lu = if lu.is_invertible() { Some(lu) } else { None };
+    Ok(())
 }
 
 /// Joint torques tau = J^T f (N m or N) at the evaluated state, into `out`.

@@ -173,7 +173,8 @@ impl Beam {
         let mut f1z_prev = f64::NAN;
         for _ in 0..20 {
             let f1z = (out[self.layout.load].rotation * Vector3::z()).dot(&f_o[self.layout.load]);
-            if f1z == f1z_prev {
+            // Converged: the frames in `out` were built from this same normal force.
+            if (f1z - f1z_prev).abs() <= 1e-15 * f1z.abs() {
                 break;
             }
             f1z_prev = f1z;
@@ -185,9 +186,6 @@ impl Beam {
                 let z0 = x0_oc[i].rotation * Vector3::z();
                 let p = x0_oc[i].translation.vector + z0 * (self.k_inv[i] * fz);
                 out[i] = Isometry3::from_parts(p.into(), r.into());
-            }
-            if (f1z - f1z_prev).abs() <= 1e-15 * f1z.abs() {
-                break;
             }
         }
     }

@@ -1,0 +1,631 @@
+//! Scenario files: a hand, an object, where each finger touches it, the squeeze,
+//! analysis settings and the disturbance directions. TOML, SI units (m, N, N m, rad,
+//! Pa, J). See the README for every field.
+//!
+//! ```toml
+//! hand = "../robots/paper_hand.toml"     # relative to this file
+//!
+//! [object]
+//! kind = "beam"                          # "rigid", "matrix" or "beam"
+//! position = [0.0, 0.0, 0.12]            # p_WO, m
+//! rpy = [0.0, 0.0, 0.0]                  # R_WO, rad (URDF roll-pitch-yaw)
+//! length = 0.3                           # beam length, m
+//! diameter = 0.01                        # solid circle, m (or j_z = ..., m^4)
+//! young_modulus = [15e9, 69e9]           # Pa, one column each (or material = ["wood", ...])
+//! e_max = 0.05                           # J, optional
+//!
+//! [[contact]]
+//! finger = "f2"
+//! x = -0.1                               # beam: axial position in O, m
+//! side = "-y"                            # beam: outward normal of the touched surface, in O
+//!
+//! [squeeze]
+//! lambda = 20.0                          # N, the hardest push
+//!
+//! [[direction]]
+//! name = "(-s,0,-s)"
+//! force = [-0.7071067811865476, 0.0, -0.7071067811865476]   # N per unit alpha, in W
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
+use serde::Deserialize;
+
+use crate::analysis::{Direction, Grasp, Settings, Squeeze};
+use crate::error::{Error, Result, Source};
+use crate::grasp::contact_frame;
+use crate::hand::{LoadedHand, load_hand, read_toml};
+use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    hand: PathBuf,
+    object: ObjectEntry,
+    #[serde(rename = "contact")]
+    contacts: Vec<ContactEntry>,
+    squeeze: SqueezeEntry,
+    #[serde(default)]
+    analysis: AnalysisEntry,
+    #[serde(rename = "direction", default)]
+    directions: Vec<DirectionEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum OneOrMany<T> {
+    One(T),
+    Many(Vec<T>),
+}
+
+impl<T: Clone> OneOrMany<T> {
+    fn to_vec(&self) -> Vec<T> {
+        match self {
+            OneOrMany::One(v) => vec![v.clone()],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectEntry {
+    kind: String,
+    #[serde(default)]
+    position: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+    length: Option<f64>,
+    diameter: Option<f64>,
+    j_z: Option<f64>,
+    young_modulus: Option<OneOrMany<f64>>,
+    material: Option<OneOrMany<String>>,
+    e_max: Option<f64>,
+    compliance: Option<Vec<Vec<f64>>>,
+    contact_stiffness: Option<Vec<[[f64; 3]; 3]>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactEntry {
+    finger: String,
+    x: Option<f64>,
+    side: Option<String>,
+    point: Option<[f64; 3]>,
+    normal: Option<[f64; 3]>,
+    mu: Option<f64>,
+    kp: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SqueezeEntry {
+    lambda: f64,
+    pattern: Option<Vec<f64>>,
+    steps: Option<usize>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnalysisEntry {
+    mode: Option<String>,
+    alpha_cap: Option<f64>,
+    alpha_tolerance: Option<f64>,
+    step_tolerance: Option<f64>,
+    q_start: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirectionEntry {
+    name: Option<String>,
+    force: Option<[f64; 3]>,
+    wrench: Option<[f64; 6]>,
+}
+
+/// How the object deforms, as the scenario gives it.
+#[derive(Debug, Clone)]
+pub enum ObjectSpec {
+    Rigid,
+    /// Compliance in contact frames, 3n x 3n (m/N).
+    Matrix(DMatrix<f64>),
+    /// The paper's beam: second moment of area (m^4), length (m).
+    Beam {
+        j_z: f64,
+        length: f64,
+    },
+}
+
+/// One column of a table: an object variant (a Young modulus for a beam).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// Column label, e.g. "E = 15 GPa (wood)".
+    pub label: String,
+    /// Young modulus (Pa), for a beam.
+    pub young_modulus: Option<f64>,
+}
+
+/// A disturbance direction and its label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedDirection {
+    pub name: String,
+    pub direction: Direction,
+}
+
+/// A loaded, validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub path: PathBuf,
+    pub hand: LoadedHand,
+    pub object: ObjectSpec,
+    /// X_WO before any load.
+    pub x_wo: Isometry3<f64>,
+    /// E_max (J), infinite when not given.
+    pub e_max: f64,
+    pub variants: Vec<Variant>,
+    /// Finger index of each contact.
+    pub fingers: Vec<usize>,
+    /// Undeformed contact frames X0_OC (z = inward normal).
+    pub x0_oc: Vec<Isometry3<f64>>,
+    /// Friction coefficient per contact.
+    pub mu: Vec<f64>,
+    /// Servo gains of every joint variable after the scenario's overrides.
+    pub kp: Vec<f64>,
+    pub squeeze: Squeeze,
+    pub settings: Settings,
+    /// Analyse in linear mode (closed form) instead of the continuation.
+    pub linear: bool,
+    /// Where inverse kinematics starts (rad or m).
+    pub q_start: Vec<f64>,
+    pub directions: Vec<NamedDirection>,
+}
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// Load and validate a scenario file (and the hand file it names).
+pub fn load_scenario(path: &Path) -> Result<Scenario> {
+    let file: ScenarioFile = read_toml(path)?;
+    let src = Source::from(path);
+    let bad = |field: &str, msg: String| Error::input(src.clone(), field.to_string(), msg);
+    let hand = load_hand(&path.parent().unwrap_or(Path::new(".")).join(&file.hand))?;
+    let model = &hand.model;
+
+    // Object pose.
+    let o = &file.object;
+    if !finite(&o.position) {
+        return Err(bad("object.position", "must be finite (m)".into()));
+    }
+    if !finite(&o.rpy) {
+        return Err(bad("object.rpy", "must be finite (rad)".into()));
+    }
+    let x_wo = Isometry3::from_parts(
+        Translation3::new(o.position[0], o.position[1], o.position[2]),
+        UnitQuaternion::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]),
+    );
+    let e_max = match o.e_max {
+        None => f64::INFINITY,
+        Some(e) if e.is_finite() && e > 0.0 => e,
+        Some(e) => return Err(bad("object.e_max", format!("{e} J must be finite and > 0"))),
+    };
+
+    // Contacts.
+    if file.contacts.is_empty() {
+        return Err(bad("contact", "no [[contact]] entries".into()));
+    }
+    let kind = o.kind.as_str();
+    if !matches!(kind, "rigid" | "matrix" | "beam") {
+        return Err(bad(
+            "object.kind",
+            format!("unknown kind '{kind}': expected \"rigid\", \"matrix\" or \"beam\""),
+        ));
+    }
+    let mut fingers = Vec::new();
+    let mut x0_oc = Vec::new();
+    let mut mu = Vec::new();
+    let mut kp = model.kp.clone();
+    for (i, c) in file.contacts.iter().enumerate() {
+        let field = |f: &str| format!("contact[{i}].{f}");
+        let k = model.finger_index(&c.finger).ok_or_else(|| {
+            let names: Vec<&str> = model.fingers.iter().map(|f| f.name.as_str()).collect();
+            bad(
+                &field("finger"),
+                format!("unknown finger '{}': the hand has {names:?}", c.finger),
+            )
+        })?;
+        if fingers.contains(&k) {
+            return Err(bad(
+                &field("finger"),
+                format!("finger '{}' is given two contacts", c.finger),
+            ));
+        }
+        fingers.push(k);
+        let frame = if kind == "beam" {
+            if c.point.is_some() || c.normal.is_some() {
+                return Err(bad(
+                    &field("point"),
+                    "a beam contact is given by x and side, not point/normal".into(),
+                ));
+            }
+            let x = c.x.ok_or_else(|| {
+                bad(
+                    &field("x"),
+                    "missing: the axial position on the beam (m)".into(),
+                )
+            })?;
+            let side = c.side.as_deref().ok_or_else(|| {
+                bad(
+                    &field("side"),
+                    "missing: one of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
+                )
+            })?;
+            let out = match side {
+                "+y" => Vector3::y(),
+                "-y" => -Vector3::y(),
+                "+z" => Vector3::z(),
+                "-z" => -Vector3::z(),
+                other => {
+                    return Err(bad(
+                        &field("side"),
+                        format!("'{other}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
+                    ));
+                }
+            };
+            let length = o.length.unwrap_or(f64::NAN);
+            if !x.is_finite() {
+                return Err(bad(&field("x"), format!("{x} is not finite")));
+            }
+            if length.is_finite() && x.abs() > 0.5 * length {
+                return Err(bad(
+                    &field("x"),
+                    format!(
+                        "x = {x} m is off the beam, whose length is {length} m (|x| <= {})",
+                        0.5 * length
+                    ),
+                ));
+            }
+            let radius = 0.5 * o.diameter.unwrap_or(0.0);
+            contact_frame(
+                Point3::from(Vector3::new(x, 0.0, 0.0) + out * radius),
+                &-out,
+                &Vector3::x(),
+            )
+        } else {
+            if c.x.is_some() || c.side.is_some() {
+                return Err(bad(
+                    &field("x"),
+                    format!(
+                        "x/side describe beam contacts; a {kind} object's contact takes point and normal"
+                    ),
+                ));
+            }
+            let p = c
+                .point
+                .ok_or_else(|| bad(&field("point"), "missing: contact point in O (m)".into()))?;
+            let n = c
+                .normal
+                .ok_or_else(|| bad(&field("normal"), "missing: inward unit normal in O".into()))?;
+            if !finite(&p) {
+                return Err(bad(&field("point"), "must be finite (m)".into()));
+            }
+            let nv = Vector3::from(n);
+            if !finite(&n) || nv.norm() < 1e-12 {
+                return Err(bad(
+                    &field("normal"),
+                    "must be a finite, nonzero vector".into(),
+                ));
+            }
+            let hint = if nv.normalize().x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            contact_frame(Point3::from(p), &nv, &hint)
+        };
+        x0_oc.push(frame);
+        let m = c.mu.unwrap_or(model.fingers[k].pad.mu);
+        if !m.is_finite() || m < 0.0 {
+            return Err(bad(&field("mu"), format!("{m} must be finite and >= 0")));
+        }
+        mu.push(m);
+        if let Some(g) = &c.kp {
+            let own = &model.fingers[k].own_vars;
+            if g.len() != own.len() {
+                return Err(bad(
+                    &field("kp"),
+                    format!("expected {} gains (N m/rad), got {}", own.len(), g.len()),
+                ));
+            }
+            for (j, (&v, &gain)) in own.iter().zip(g).enumerate() {
+                if !gain.is_finite() || gain <= 0.0 {
+                    return Err(bad(
+                        &format!("{}[{j}]", field("kp")),
+                        format!("{gain} must be finite and > 0"),
+                    ));
+                }
+                kp[v] = gain;
+            }
+        }
+    }
+
+    // Object model data and variants.
+    let (object, variants) = match kind {
+        "rigid" => (
+            ObjectSpec::Rigid,
+            vec![Variant {
+                label: "rigid".into(),
+                young_modulus: None,
+            }],
+        ),
+        "matrix" => {
+            let m = 3 * fingers.len();
+            let c = if let Some(rows) = &o.compliance {
+                if rows.len() != m || rows.iter().any(|r| r.len() != m) {
+                    return Err(bad(
+                        "object.compliance",
+                        format!("must be {m} x {m} (3 per contact)"),
+                    ));
+                }
+                DMatrix::from_fn(m, m, |r, s| rows[r][s])
+            } else if let Some(ks) = &o.contact_stiffness {
+                let blocks: Vec<Matrix3<f64>> = ks
+                    .iter()
+                    .map(|b| Matrix3::from_fn(|r, s| b[r][s]))
+                    .collect();
+                let om = ObjectModel::from_contact_stiffness(x0_oc.clone(), &blocks)
+                    .map_err(|e| bad("object.contact_stiffness", e))?;
+                om.c_obj.expect("matrix object")
+            } else {
+                return Err(bad(
+                    "object.compliance",
+                    "a matrix object needs compliance or contact_stiffness".into(),
+                ));
+            };
+            ObjectModel::matrix(x0_oc.clone(), c.clone())
+                .map_err(|e| bad("object.compliance", e))?;
+            (
+                ObjectSpec::Matrix(c),
+                vec![Variant {
+                    label: "matrix".into(),
+                    young_modulus: None,
+                }],
+            )
+        }
+        _ => {
+            // The diameter places the contacts on the surface; j_z, when given, sets the
+            // bending stiffness (a section that is not a solid circle).
+            let d = o.diameter.ok_or_else(|| {
+                bad(
+                    "object.diameter",
+                    "a beam needs its diameter (m), also when j_z is given".into(),
+                )
+            })?;
+            if !(d.is_finite() && d > 0.0) {
+                return Err(bad(
+                    "object.diameter",
+                    format!("{d} m must be finite and > 0"),
+                ));
+            }
+            let j_z = match o.j_z {
+                None => circle_second_moment(d),
+                Some(j) if j.is_finite() && j > 0.0 => j,
+                Some(j) => {
+                    return Err(bad("object.j_z", format!("{j} m^4 must be finite and > 0")));
+                }
+            };
+            let length = o
+                .length
+                .ok_or_else(|| bad("object.length", "a beam needs its length (m)".into()))?;
+            if !(length.is_finite() && length > 0.0) {
+                return Err(bad(
+                    "object.length",
+                    format!("{length} m must be finite and > 0"),
+                ));
+            }
+            let mut variants = Vec::new();
+            if let Some(e) = &o.young_modulus {
+                for (k, e) in e.to_vec().into_iter().enumerate() {
+                    if !(e.is_finite() && e > 0.0) {
+                        return Err(bad(
+                            &format!("object.young_modulus[{k}]"),
+                            format!("{e} Pa must be finite and > 0"),
+                        ));
+                    }
+                    variants.push(Variant {
+                        label: format!("E = {} GPa", e / 1e9),
+                        young_modulus: Some(e),
+                    });
+                }
+            }
+            if let Some(ms) = &o.material {
+                for (k, name) in ms.to_vec().into_iter().enumerate() {
+                    let e = material_young_modulus(&name).ok_or_else(|| {
+                        let known: Vec<&str> =
+                            crate::object::MATERIALS.iter().map(|m| m.0).collect();
+                        bad(
+                            &format!("object.material[{k}]"),
+                            format!("unknown material '{name}': known are {known:?}"),
+                        )
+                    })?;
+                    variants.push(Variant {
+                        label: format!("{name} (E = {} GPa)", e / 1e9),
+                        young_modulus: Some(e),
+                    });
+                }
+            }
+            if variants.is_empty() {
+                return Err(bad(
+                    "object.young_modulus",
+                    "a beam needs young_modulus (Pa) or material".into(),
+                ));
+            }
+            // The layout must be one the beam model covers.
+            ObjectModel::beam(x0_oc.clone(), variants[0].young_modulus.unwrap_or(1.0), j_z)
+                .map_err(|e| bad("contact", e))?;
+            (ObjectSpec::Beam { j_z, length }, variants)
+        }
+    };
+
+    // Squeeze and settings.
+    let s = &file.squeeze;
+    if !(s.lambda.is_finite() && s.lambda > 0.0) {
+        return Err(bad(
+            "squeeze.lambda",
+            format!("{} N must be finite and > 0", s.lambda),
+        ));
+    }
+    if let Some(p) = &s.pattern {
+        if p.len() != 3 * fingers.len() {
+            return Err(bad(
+                "squeeze.pattern",
+                format!(
+                    "expected {} values (3 per contact), got {}",
+                    3 * fingers.len(),
+                    p.len()
+                ),
+            ));
+        }
+        if !finite(p) {
+            return Err(bad("squeeze.pattern", "must be finite".into()));
+        }
+        if (0..fingers.len()).all(|i| p[3 * i + 2] <= 0.0) {
+            return Err(bad(
+                "squeeze.pattern",
+                "no contact pushes (every normal component is <= 0)".into(),
+            ));
+        }
+    }
+    let mut settings = Settings::default();
+    if let Some(n) = s.steps {
+        if n == 0 {
+            return Err(bad("squeeze.steps", "must be at least 1".into()));
+        }
+        settings.preload_steps = n;
+    }
+    let a = &file.analysis;
+    let linear = match a.mode.as_deref() {
+        None | Some("continuation") => false,
+        Some("linear") => true,
+        Some(m) => {
+            return Err(bad(
+                "analysis.mode",
+                format!("'{m}' is not \"continuation\" or \"linear\""),
+            ));
+        }
+    };
+    for (name, v, slot) in [
+        ("analysis.alpha_cap", a.alpha_cap, &mut settings.alpha_cap),
+        (
+            "analysis.alpha_tolerance",
+            a.alpha_tolerance,
+            &mut settings.alpha_tolerance,
+        ),
+        (
+            "analysis.step_tolerance",
+            a.step_tolerance,
+            &mut settings.step_tolerance,
+        ),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(name, format!("{v} must be finite and > 0")));
+            }
+            *slot = v;
+        }
+    }
+    let q_start = match &a.q_start {
+        None => model.mid_configuration(),
+        Some(q) => {
+            crate::hand::check_configuration(model, q, true, src.clone(), "analysis.q_start")?;
+            q.clone()
+        }
+    };
+
+    // Directions.
+    let mut directions = Vec::new();
+    for (i, d) in file.directions.iter().enumerate() {
+        let field = format!("direction[{i}]");
+        let direction = match (d.force, d.wrench) {
+            (Some(f), None) => Direction::force(f),
+            (None, Some(w)) => Direction::wrench(w),
+            _ => {
+                return Err(bad(
+                    &field,
+                    "give exactly one of force (3 values, N) or wrench (6 values, N and N m)"
+                        .into(),
+                ));
+            }
+        };
+        let w = direction.wrench_w;
+        if w.iter().any(|v| !v.is_finite()) {
+            return Err(bad(&field, "has a non-finite component".into()));
+        }
+        if w.norm() == 0.0 {
+            return Err(bad(
+                &field,
+                "is the zero vector: a direction needs a nonzero component".into(),
+            ));
+        }
+        let name = d.name.clone().unwrap_or_else(|| {
+            let v: Vec<String> = w
+                .iter()
+                .take(if d.force.is_some() { 3 } else { 6 })
+                .map(|x| format!("{x:.3}"))
+                .collect();
+            format!("({})", v.join(", "))
+        });
+        directions.push(NamedDirection { name, direction });
+    }
+
+    Ok(Scenario {
+        path: path.to_path_buf(),
+        hand,
+        object,
+        x_wo,
+        e_max,
+        variants,
+        fingers,
+        x0_oc,
+        mu,
+        kp,
+        squeeze: Squeeze {
+            lambda: s.lambda,
+            pattern: s.pattern.clone(),
+        },
+        settings,
+        linear,
+        q_start,
+        directions,
+    })
+}
+
+impl Scenario {
+    /// The grasp for an object variant (`young_modulus` overrides the beam's modulus,
+    /// Pa; ignored for other objects).
+    pub fn grasp(&self, young_modulus: Option<f64>) -> Result<Grasp<'_>> {
+        let src = Source::from(self.path.as_path());
+        let mut object = match &self.object {
+            ObjectSpec::Rigid => ObjectModel::rigid(self.x0_oc.clone()),
+            ObjectSpec::Matrix(c) => ObjectModel::matrix(self.x0_oc.clone(), c.clone())
+                .map_err(|e| Error::input(src.clone(), "object.compliance", e))?,
+            ObjectSpec::Beam { j_z, .. } => {
+                let e = young_modulus
+                    .or(self.variants[0].young_modulus)
+                    .ok_or_else(|| Error::input(src.clone(), "object.young_modulus", "missing"))?;
+                ObjectModel::beam(self.x0_oc.clone(), e, *j_z)
+                    .map_err(|m| Error::input(src.clone(), "object", m))?
+            }
+        };
+        object.e_max = self.e_max;
+        Ok(Grasp {
+            hand: &self.hand.model,
+            object,
+            fingers: self.fingers.clone(),
+            x_wo: self.x_wo,
+            kp: self.kp.clone(),
+            mu: self.mu.clone(),
+        })
+    }
+}

@@ -1,0 +1,126 @@
+//! Studies over a scenario: the table of alpha_max per direction and object variant
+//! (the paper's Table 1) and sweeps of alpha_max against a parameter (Figure 4).
+
+use crate::analysis::{AlphaMax, Preloaded, Workspace, alpha_max, alpha_max_linear, preload};
+use crate::error::Result;
+use crate::io::Scenario;
+
+/// alpha_max for every direction (rows) and object variant (columns).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Table {
+    pub directions: Vec<String>,
+    pub variants: Vec<String>,
+    /// `cells[row][col]`.
+    pub cells: Vec<Vec<AlphaMax>>,
+    /// The preload of each column: forces in contact frames (N), per contact.
+    pub preload_forces: Vec<Vec<[f64; 3]>>,
+}
+
+/// Preload the grasp of one variant and evaluate every direction of the scenario.
+fn column(
+    sc: &Scenario,
+    young_modulus: Option<f64>,
+    lambda: f64,
+    mu_scale: f64,
+) -> Result<(Vec<AlphaMax>, Preloaded)> {
+    let mut grasp = sc.grasp(young_modulus)?;
+    for m in &mut grasp.mu {
+        *m *= mu_scale;
+    }
+    let mut squeeze = sc.squeeze.clone();
+    squeeze.lambda = lambda;
+    let pre = preload(&grasp, &squeeze, &sc.q_start, &sc.settings)?;
+    let mut ws = Workspace::new(&grasp);
+    let mut out = Vec::with_capacity(sc.directions.len());
+    for d in &sc.directions {
+        let r = if sc.linear {
+            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, &mut ws)?
+        } else {
+            alpha_max(&grasp, &pre, &d.direction, &sc.settings, &mut ws)?
+        };
+        out.push(r);
+    }
+    Ok((out, pre))
+}
+
+/// The table of a scenario: every direction against every object variant.
+pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
+    let mut cols = Vec::new();
+    let mut preload_forces = Vec::new();
+    for v in &sc.variants {
+        let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0)?;
+        preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
+        cols.push(c);
+    }
+    let cells = (0..sc.directions.len())
+        .map(|r| cols.iter().map(|c| c[r].clone()).collect())
+        .collect();
+    Ok(Table {
+        directions: sc.directions.iter().map(|d| d.name.clone()).collect(),
+        variants: sc.variants.iter().map(|v| v.label.clone()).collect(),
+        cells,
+        preload_forces,
+    })
+}
+
+/// A parameter that a sweep varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepParam {
+    /// The beam's Young modulus (Pa).
+    YoungModulus,
+    /// The squeeze intensity lambda (N).
+    Lambda,
+    /// A factor on every contact's friction coefficient.
+    MuScale,
+}
+
+impl SweepParam {
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "young_modulus" | "E" => Some(SweepParam::YoungModulus),
+            "lambda" => Some(SweepParam::Lambda),
+            "mu_scale" => Some(SweepParam::MuScale),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SweepParam::YoungModulus => "young_modulus",
+            SweepParam::Lambda => "lambda",
+            SweepParam::MuScale => "mu_scale",
+        }
+    }
+
+    /// Unit of the parameter, for axis labels.
+    pub fn unit(self) -> &'static str {
+        match self {
+            SweepParam::YoungModulus => "Pa",
+            SweepParam::Lambda => "N",
+            SweepParam::MuScale => "-",
+        }
+    }
+}
+
+/// One point of a sweep: the parameter value and alpha_max for every direction.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepPoint {
+    pub value: f64,
+    pub results: Vec<AlphaMax>,
+}
+
+/// alpha_max for every direction of the scenario at each value of `param`.
+pub fn sweep(sc: &Scenario, param: SweepParam, values: &[f64]) -> Result<Vec<SweepPoint>> {
+    let mut out = Vec::with_capacity(values.len());
+    for &v in values {
+        let (e, lambda, mu) = match param {
+            SweepParam::YoungModulus => (Some(v), sc.squeeze.lambda, 1.0),
+            SweepParam::Lambda => (None, v, 1.0),
+            SweepParam::MuScale => (None, sc.squeeze.lambda, v),
+        };
+        let (results, _) = column(sc, e, lambda, mu)?;
+        out.push(SweepPoint { value: v, results });
+    }
+    Ok(out)
+}
