@@ -5,8 +5,9 @@
   second, deliberately different hand so that no code is tied to the paper hand); see robots/README.md.
 
   Units: SI (m, rad, kg, N m, rad/s). Root link: palm (frame W, fixed in the world).
-  W: origin at the centre of the palm's top face, z up. The fingers stand on the -y half of the palm,
-  the thumb on the +y half; all flex toward the space above the palm centre (y = 0).
+  W: origin on the palm's top face, under the axis of the reference grasp's cylinder; z up, x along that axis.
+  The fingers stand on the top face at y = -0.075, the thumb hangs on the palm's +y side face; all flex toward
+  the plane y = 0.
   In each finger's own frames: at q = 0 it points along +z; j1 axis -y (positive = tilt toward -x),
   j2..j4 axis -x (positive = curl toward +y). The thumb's frames are turned by its mount.
   Exercised features: non-zero rpy on joint origins, a fixed mount between the root and a finger base
@@ -15,26 +16,28 @@
 -->
 <robot name="four_finger">
 
-  <!-- palm: 0.10 x 0.12 x 0.02 m plate below W's x-y plane (top face at z = 0) -->
+  <!-- palm: 0.10 x 0.13 x 0.045 m block, top face in W's x-y plane (z = 0), spanning y in [-0.095, 0.035];
+       the fingers stand on its top face near the -y edge, the thumb hangs on its +y side face -->
   <link name="palm">
     <inertial>
-      <origin xyz="0 0 -0.01" rpy="0 0 0"/>
+      <origin xyz="0 -0.03 -0.0225" rpy="0 0 0"/>
       <mass value="0.4"/>
-      <inertia ixx="4.933333e-04" ixy="0" ixz="0" iyy="3.466667e-04" iyz="0" izz="8.133333e-04"/>
+      <inertia ixx="6.308333e-04" ixy="0" ixz="0" iyy="4.008333e-04" iyz="0" izz="8.966667e-04"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.01" rpy="0 0 0"/>
-      <geometry><box size="0.10 0.12 0.02"/></geometry>
+      <origin xyz="0 -0.03 -0.0225" rpy="0 0 0"/>
+      <geometry><box size="0.10 0.13 0.045"/></geometry>
     </visual>
   </link>
 
-  <!-- thumb_mount: a wedge on the +y edge of the palm. Yaw = pi turns the thumb to face the fingers (its local +y is W's -y);
-       roll = -0.25 leans it back, away from the object (local z tilted toward W's +y). -->
+  <!-- thumb_mount: a bracket on the palm's +y side face, 0.033 m below the top face. rpy = (roll, 0, yaw) with
+       yaw = pi turning the thumb to face the fingers (its local y is W's -y, so it curls toward W's -y) and
+       roll = 0.33 leaning it back, away from the object (its local z is (0, sin roll, cos roll) in W). -->
   <!-- fixed: palm to thumb_mount -->
   <joint name="thumb_mount_joint" type="fixed">
     <parent link="palm"/>
     <child link="thumb_mount"/>
-    <origin xyz="0.0 0.045 0.0" rpy="-0.25 0.0 3.141592653589793"/>
+    <origin xyz="0.0 0.04 -0.033" rpy="0.33 0.0 3.141592653589793"/>
   </joint>
   <!-- thumb_mount: carries the thumb -->
   <link name="thumb_mount">
@@ -56,7 +59,7 @@
   <joint name="index_j1" type="revolute">
     <parent link="palm"/>
     <child link="index_knuckle"/>
-    <origin xyz="-0.027 -0.04 0.012" rpy="0.0 -0.08 0.0"/>
+    <origin xyz="-0.027 -0.075 0.012" rpy="0.0 -0.08 0.0"/>
     <axis xyz="0.0 -1.0 0.0"/>
     <limit lower="-0.45" upper="0.45" effort="3.0" velocity="3.0"/>
   </joint>
@@ -144,7 +147,7 @@
   <joint name="middle_j1" type="revolute">
     <parent link="palm"/>
     <child link="middle_knuckle"/>
-    <origin xyz="0.0 -0.04 0.012" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.0 -0.075 0.012" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 -1.0 0.0"/>
     <limit lower="-0.45" upper="0.45" effort="3.0" velocity="3.0"/>
   </joint>
@@ -232,7 +235,7 @@
   <joint name="ring_j1" type="revolute">
     <parent link="palm"/>
     <child link="ring_knuckle"/>
-    <origin xyz="0.027 -0.04 0.012" rpy="0.0 0.08 0.0"/>
+    <origin xyz="0.027 -0.075 0.012" rpy="0.0 0.08 0.0"/>
     <axis xyz="0.0 -1.0 0.0"/>
     <limit lower="-0.45" upper="0.45" effort="3.0" velocity="3.0"/>
   </joint>
@@ -329,80 +332,80 @@
   <!-- thumb_knuckle: j1 to j2 -->
   <link name="thumb_knuckle">
     <inertial>
-      <origin xyz="0 0 0.0075" rpy="0 0 0"/>
+      <origin xyz="0 0 0.006" rpy="0 0 0"/>
       <mass value="0.015"/>
-      <inertia ixx="6.862500e-07" ixy="0" ixz="0" iyy="6.862500e-07" iyz="0" izz="8.100000e-07"/>
+      <inertia ixx="5.850000e-07" ixy="0" ixz="0" iyy="5.850000e-07" iyz="0" izz="8.100000e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0075" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.009" length="0.015"/></geometry>
+      <origin xyz="0 0 0.006" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.012"/></geometry>
     </visual>
   </link>
   <!-- thumb_j2: MCP flexion -->
   <joint name="thumb_j2" type="revolute">
     <parent link="thumb_knuckle"/>
     <child link="thumb_proximal"/>
-    <origin xyz="0.0 0.0 0.015" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.012" rpy="0.0 0.0 0.0"/>
     <axis xyz="-1.0 0.0 0.0"/>
     <limit lower="-0.35" upper="1.6" effort="6.0" velocity="3.0"/>
   </joint>
   <!-- thumb_proximal: j2 to j3 -->
   <link name="thumb_proximal">
     <inertial>
-      <origin xyz="0 0 0.02" rpy="0 0 0"/>
+      <origin xyz="0 0 0.017" rpy="0 0 0"/>
       <mass value="0.03"/>
-      <inertia ixx="4.640000e-06" ixy="0" ixz="0" iyy="4.640000e-06" iyz="0" izz="1.280000e-06"/>
+      <inertia ixx="3.530000e-06" ixy="0" ixz="0" iyy="3.530000e-06" iyz="0" izz="1.280000e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.02" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.008" length="0.04"/></geometry>
+      <origin xyz="0 0 0.017" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.008" length="0.034"/></geometry>
     </visual>
   </link>
   <!-- thumb_j3: PIP flexion -->
   <joint name="thumb_j3" type="revolute">
     <parent link="thumb_proximal"/>
     <child link="thumb_middle"/>
-    <origin xyz="0.0 0.0 0.04" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.034" rpy="0.0 0.0 0.0"/>
     <axis xyz="-1.0 0.0 0.0"/>
     <limit lower="0.0" upper="1.75" effort="6.0" velocity="3.0"/>
   </joint>
   <!-- thumb_middle: j3 to j4 -->
   <link name="thumb_middle">
     <inertial>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
+      <origin xyz="0 0 0.014" rpy="0 0 0"/>
       <mass value="0.02"/>
-      <inertia ixx="2.081667e-06" ixy="0" ixz="0" iyy="2.081667e-06" iyz="0" izz="7.500000e-07"/>
+      <inertia ixx="1.681667e-06" ixy="0" ixz="0" iyy="1.681667e-06" iyz="0" izz="7.500000e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0075" length="0.032"/></geometry>
+      <origin xyz="0 0 0.014" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0075" length="0.028"/></geometry>
     </visual>
   </link>
   <!-- thumb_j4: DIP flexion -->
   <joint name="thumb_j4" type="revolute">
     <parent link="thumb_middle"/>
     <child link="thumb_distal"/>
-    <origin xyz="0.0 0.0 0.032" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.028" rpy="0.0 0.0 0.0"/>
     <axis xyz="-1.0 0.0 0.0"/>
     <limit lower="0.0" upper="1.6" effort="6.0" velocity="3.0"/>
   </joint>
   <!-- thumb_distal: j4 to the fixed tip link -->
   <link name="thumb_distal">
     <inertial>
-      <origin xyz="0 0 0.01" rpy="0 0 0"/>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
       <mass value="0.02"/>
-      <inertia ixx="1.206667e-06" ixy="0" ixz="0" iyy="1.206667e-06" iyz="0" izz="1.080000e-06"/>
+      <inertia ixx="9.666667e-07" ixy="0" ixz="0" iyy="9.666667e-07" iyz="0" izz="1.080000e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.01" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.009" length="0.02"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.009" length="0.016"/></geometry>
     </visual>
   </link>
-  <!-- fixed: thumb_tip frame 0.02 m above j4, yawed by pi/2 (so thumb_tip x = thumb_distal y, the palmar side) -->
+  <!-- fixed: thumb_tip frame 0.016 m above j4, yawed by pi/2 (so thumb_tip x = thumb_distal y, the palmar side) -->
   <joint name="thumb_tip_joint" type="fixed">
     <parent link="thumb_distal"/>
     <child link="thumb_tip"/>
-    <origin xyz="0.0 0.0 0.02" rpy="0.0 0.0 1.5707963267948966"/>
+    <origin xyz="0.0 0.0 0.016" rpy="0.0 0.0 1.5707963267948966"/>
   </joint>
   <!-- thumb_tip: pad sphere (radius 0.011 m) centred at (0.004, 0, 0.006) in this frame -->
   <link name="thumb_tip">
