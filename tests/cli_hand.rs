@@ -514,6 +514,56 @@ fn every_shared_urdf_runs_with_its_leaf_links_as_tips() {
     assert!(n >= 1, "no URDF in {}", dir.display());
 }
 
+/// The README's first steps, and every bundled hand: `hand` and `kinematics` run, and
+/// the JSON equals the library at an in-limit q away from the mid-range.
+#[test]
+fn readme_first_steps_and_every_bundled_hand() {
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let paper = robots.join("paper_hand.toml");
+    assert!(paper.is_file(), "the README runs {}", paper.display());
+    let out = run_ok(&["hand", paper.to_str().unwrap()]);
+    assert!(out.contains("hand 'paper_hand'"), "{out}");
+    let out = run_ok(&["kinematics", paper.to_str().unwrap()]);
+    assert!(out.contains("using the mid-range configuration"), "{out}");
+
+    for e in std::fs::read_dir(&robots).unwrap().flatten() {
+        let p = e.path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let model = load_hand(&p).unwrap().model;
+        let q: Vec<f64> = model
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let (lo, hi) = (j.lower.max(-3.0), j.upper.min(3.0));
+                lo + (0.2 + 0.6 * ((i as f64 * 0.618034).fract())) * (hi - lo)
+            })
+            .collect();
+        let ps = p.to_str().unwrap();
+        run_ok(&["hand", ps]);
+        let v = run_json(&["kinematics", ps, "--q", &q_arg(&q), "--json"]);
+        assert_eq!(floats(&v["q"]), q, "{ps}");
+        let mut data = HandData::new(&model);
+        forward_kinematics(&model, &mut data, &q);
+        let mut jac = Matrix3xX::zeros(model.nq());
+        for (k, f) in model.fingers.iter().enumerate() {
+            let pw = data.p_wpad[k];
+            assert_eq!(
+                floats(&v["fingers"][k]["p_wpad"]),
+                vec![pw.x, pw.y, pw.z],
+                "{ps}"
+            );
+            point_jacobian(&model, &data, k, &Vector3::from(f.pad.p_tpad), &mut jac);
+            for i in 0..3 {
+                let want: Vec<f64> = jac.row(i).iter().copied().collect();
+                assert_eq!(floats(&v["fingers"][k]["jacobian"][i]), want, "{ps}");
+            }
+        }
+    }
+}
+
 #[test]
 fn exact_number_parsing_helper() {
     let v: Value = serde_json::from_str(&quote_numbers(

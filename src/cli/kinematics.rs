@@ -169,9 +169,11 @@ fn table(h: &Hand, r: &KinematicsReport) -> String {
             f6(qt[2]),
             f6(qt[3])
         );
+        let point = if h.bare { "tip point" } else { "pad centre" };
         let _ = writeln!(
             s,
-            "  pad centre p_W (m)    {}   (p_T = {})",
+            "  {:<22}{}   (p_T = {})",
+            format!("{point} p_W (m)"),
             vec3(&f.p_wpad),
             vec3(&f.p_tpad).trim_start()
         );
@@ -182,9 +184,16 @@ fn table(h: &Hand, r: &KinematicsReport) -> String {
                 cols.push(cj.var);
             }
         }
+        if cols.is_empty() {
+            let _ = writeln!(
+                s,
+                "  no movable joints: the {point} is fixed in W, its Jacobian is zero"
+            );
+            continue;
+        }
         let _ = writeln!(
             s,
-            "  Jacobian of the pad centre in W, d p_W / d q (m/rad or m/m): {} of {} columns{}",
+            "  Jacobian of the {point} in W, d p_W / d q (m/rad or m/m): {} of {} columns{}",
             cols.len(),
             r.n_q,
             if cols.len() < r.n_q {

@@ -19,9 +19,10 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::error::{Error, Result};
 
-/// Stability of compliant multi-fingered grasps of flexible objects.
+/// Stability of compliant multi-fingered grasps of flexible objects. So far the
+/// command line inspects hand models and their kinematics; units are SI (m, rad, N).
 #[derive(Debug, Parser)]
-#[command(name = "graspwell", version, about, long_about = None)]
+#[command(name = "graspwell", version)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -40,6 +41,9 @@ enum Command {
     },
     /// Forward kinematics at a joint vector q: each finger's tip pose X_WT, pad centre
     /// p_W and the 3 x n_q Jacobian of the pad centre in W.
+    #[command(after_help = "Examples:\n  \
+        graspwell kinematics robots/paper_hand.toml --q f1_j2=0.4,f2_j3=-0.2\n  \
+        graspwell kinematics hand.urdf --tips index_tip,thumb_tip@0:0:0.01 --q 0.1,0.2,0.3,0.4 --json")]
     Kinematics {
         #[command(flatten)]
         hand: HandArg,

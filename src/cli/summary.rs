@@ -311,6 +311,9 @@ fn table(r: &HandReport) -> String {
     }
     let _ = writeln!(s);
     let _ = writeln!(s, "joint order of q (n_q = {}):", r.n_q);
+    if r.joints.is_empty() {
+        let _ = writeln!(s, "  (none: no finger has a movable joint)");
+    }
     for j in &r.joints {
         let _ = writeln!(
             s,
