@@ -23,7 +23,8 @@ pub fn cholesky_in_place<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if !(d > rel_tol * scale) {
+        // A NaN pivot counts as not positive definite.
+        if d.partial_cmp(&(rel_tol * scale)) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         let d = d.sqrt();
