@@ -7,7 +7,9 @@
 //! Contact forces f (3n) are those of the fingers on the object, contact i expressed in
 //! C_i. Wrenches are (force; moment) about O's origin, in O.
 
-use nalgebra::{DMatrix, Isometry3, Matrix3, Matrix3xX, Matrix6, Point3, Rotation3, Unit, Vector3};
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix3, Matrix3xX, Matrix6, Point3, Rotation3, Unit, Vector3,
+};
 
 use crate::error::{Error, Result};
 use crate::hand::{HandData, HandModel, IkSettings, IkTarget, inverse_kinematics, point_jacobian};
@@ -127,8 +129,15 @@ pub struct GraspData {
     pub k: DMatrix<f64>,
     /// K_O = G K G^T, 6 x 6.
     pub k_o: Matrix6<f64>,
+    /// Whether [`stiffness`] forms K explicitly. The analysis only needs K_O and solves
+    /// with C's factor ([`solve_compliance`]), so it switches this off.
+    pub want_k: bool,
     jac_w: Matrix3xX<f64>,
-    gk: DMatrix<f64>,
+    /// K G^T = C^-1 G^T (3n x 6): the contact force change per unit object twist is
+    /// df = -K G^T dX.
+    pub kgt: DMatrix<f64>,
+    /// L^-1 G^T (3n x 6), with C = L L^T.
+    y: DMatrix<f64>,
     chol: DMatrix<f64>,
 }
 
@@ -143,7 +152,9 @@ impl GraspData {
             k: DMatrix::zeros(m, m),
             k_o: Matrix6::zeros(),
             jac_w: Matrix3xX::zeros(model.nq()),
-            gk: DMatrix::zeros(6, m),
+            want_k: true,
+            y: DMatrix::zeros(m, 6),
+            kgt: DMatrix::zeros(m, 6),
             chol: DMatrix::zeros(m, m),
         }
     }
@@ -187,7 +198,6 @@ pub fn contact_compliance(
     c_obj: Option<&DMatrix<f64>>,
     gd: &mut GraspData,
 ) {
-    let m = gd.c.nrows();
     match c_obj {
         Some(co) => gd.c.copy_from(co),
         None => gd.c.fill(0.0),
@@ -198,24 +208,36 @@ pub fn contact_compliance(
         gd.c[(3 * i + 1, 3 * i + 1)] += pad.c_tangential;
         gd.c[(3 * i + 2, 3 * i + 2)] += pad.c_normal;
     }
-    for r in 0..m {
-        for s in r..m {
-            let mut acc = 0.0;
-            for (v, &kv) in kp.iter().enumerate() {
-                let a = gd.j[(r, v)];
-                if a != 0.0 {
-                    acc += a * gd.j[(s, v)] / kv;
+    // J is block-sparse: contact i's rows are nonzero only in the variables of finger
+    // i's chain, so only pairs of contacts that share a variable couple.
+    let n = fingers.len();
+    for i in 0..n {
+        let chain_i = &model.fingers[fingers[i]].joints;
+        for j in i..n {
+            let chain_j = &model.fingers[fingers[j]].joints;
+            for (ci, cj) in chain_i.iter().enumerate() {
+                let v = cj.var;
+                // Each variable once per chain (a mimic may repeat it).
+                if chain_i[..ci].iter().any(|c| c.var == v) || !chain_j.iter().any(|c| c.var == v) {
+                    continue;
                 }
-            }
-            gd.c[(r, s)] += acc;
-            if s != r {
-                gd.c[(s, r)] += acc;
+                let inv_kp = 1.0 / kp[v];
+                for a in 0..3 {
+                    let ja = gd.j[(3 * i + a, v)] * inv_kp;
+                    for b in 0..3 {
+                        let jb = gd.j[(3 * j + b, v)];
+                        gd.c[(3 * i + a, 3 * j + b)] += ja * jb;
+                        if i != j {
+                            gd.c[(3 * j + b, 3 * i + a)] += ja * jb;
+                        }
+                    }
+                }
             }
         }
     }
 }
 
-/// K = C^-1 into `gd.k` and K_O = G K G^T into `gd.k_o`.
+/// K_O = G K G^T into `gd.k_o` (and K = C^-1 into `gd.k` if `gd.want_k`).
 ///
 /// Errors when C is not symmetric positive definite (the grasp then has no finite
 /// stiffness: a zero compliance everywhere along some contact direction, or a negative
@@ -228,29 +250,56 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
             "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: some contact direction has zero or negative compliance".into(),
         ));
     }
-    gd.k.fill(0.0);
-    for c in 0..m {
-        gd.k[(c, c)] = 1.0;
-        let mut col = gd.k.column_mut(c);
-        crate::linalg::cholesky_solve_in_place(&gd.chol, &mut col);
-    }
-    // Symmetrise away round-off so K_O is exactly symmetric.
-    for r in 0..m {
-        for c in r + 1..m {
-            let v = 0.5 * (gd.k[(r, c)] + gd.k[(c, r)]);
-            gd.k[(r, c)] = v;
-            gd.k[(c, r)] = v;
+    // K_O = G C^-1 G^T = Y^T Y with Y = L^-1 G^T: six triangular solves, no inverse.
+    for c in 0..6 {
+        for r in 0..m {
+            let mut v = gd.g[(c, r)];
+            for k in 0..r {
+                v -= gd.chol[(r, k)] * gd.y[(k, c)];
+            }
+            gd.y[(r, c)] = v / gd.chol[(r, r)];
         }
     }
-    gd.gk.gemm(1.0, &gd.g, &gd.k, 0.0);
     for r in 0..6 {
-        for c in 0..6 {
-            gd.k_o[(r, c)] = (0..m).map(|i| gd.gk[(r, i)] * gd.g[(c, i)]).sum();
+        for c in r..6 {
+            let v = gd.y.column(r).dot(&gd.y.column(c));
+            gd.k_o[(r, c)] = v;
+            gd.k_o[(c, r)] = v;
         }
     }
-    let k_o_t = gd.k_o.transpose();
-    gd.k_o = (gd.k_o + k_o_t) * 0.5;
+    // K G^T = L^-T Y: back substitution per column.
+    for c in 0..6 {
+        for r in (0..m).rev() {
+            let mut v = gd.y[(r, c)];
+            for k in r + 1..m {
+                v -= gd.chol[(k, r)] * gd.kgt[(k, c)];
+            }
+            gd.kgt[(r, c)] = v / gd.chol[(r, r)];
+        }
+    }
+    if gd.want_k {
+        gd.k.fill(0.0);
+        for c in 0..m {
+            gd.k[(c, c)] = 1.0;
+            let mut col = gd.k.column_mut(c);
+            crate::linalg::cholesky_solve_in_place(&gd.chol, &mut col);
+        }
+        // Symmetrise away round-off.
+        for r in 0..m {
+            for c in r + 1..m {
+                let v = 0.5 * (gd.k[(r, c)] + gd.k[(c, r)]);
+                gd.k[(r, c)] = v;
+                gd.k[(c, r)] = v;
+            }
+        }
+    }
     Ok(())
+}
+
+/// Solve C x = b in place with the factor of the last [`stiffness`] (b receives x):
+/// x = K b without forming K.
+pub fn solve_compliance(gd: &GraspData, b: &mut DVector<f64>) {
+    crate::linalg::cholesky_solve_in_place(&gd.chol, b);
 }
 
 /// Every grasp quantity at once for contacts `x_oc` (frames in O) touched by `fingers`,

@@ -232,8 +232,10 @@ pub fn alpha_max(
     let (mut steps, mut evaluations) = (0usize, 1usize);
     let (mut work, mut max_res, mut max_res_rel) = (0.0, 0.0f64, 0.0f64);
     let mut h = f64::NAN;
-    // Smallest margin at y_n (feasible, so >= 0), for regula falsi.
-    let mut m_n = cons.evaluate(grasp, eval, &y_n.q, f_scale);
+    // Margins at y_n (feasible) and at a bracket's ends, for regula falsi.
+    cons.evaluate(grasp, eval, &y_n.q, f_scale);
+    let mut margin_lo = cons.margin.clone();
+    let mut margin_hi = cons.margin.clone();
     let mut w_n = eval.w_o;
     loop {
         if h.is_nan() {
@@ -265,7 +267,7 @@ pub fn alpha_max(
                 let rn = settle(grasp, eval, y_next, y_n, v1, corr)?;
                 max_res = max_res.max(rn);
                 max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
-                m_n = min;
+                margin_lo.copy_from_slice(&cons.margin);
                 steps += 1;
                 if y_n.alpha >= cap {
                     let binding = Binding::of(ConstraintKind::Cap);
@@ -292,29 +294,33 @@ pub fn alpha_max(
                 h = h_eff * step_factor(err, tol);
                 break;
             }
-            // A constraint was crossed within this step: locate it on the partial step.
+            // A constraint was crossed within this step: locate the crossing on the
+            // partial step by Illinois regula falsi on the margin of the constraint
+            // violated at the bracket's infeasible end.
+            let argmin = |m: &[f64]| {
+                (0..m.len())
+                    .min_by(|&a, &b| m[a].total_cmp(&m[b]))
+                    .unwrap_or(0)
+            };
+            margin_hi.copy_from_slice(&cons.margin);
             let mut bin = cons
                 .binding()
                 .unwrap_or(Binding::of(ConstraintKind::Stability));
-            let mut margin_hi = cons.margin.clone();
+            let mut kb = argmin(&margin_hi);
             let (mut lo, mut hi) = (0.0, h_eff);
-            let (mut m_lo, mut m_hi) = (m_n, min);
+            let (mut g_lo, mut g_hi) = (margin_lo[kb], margin_hi[kb]);
             y_lo.copy_from(y_n);
             let mut dx_lo = nalgebra::Vector6::zeros();
             let mut w_lo = w_n;
             let mut side = 0i8;
-            for it in 0..200 {
+            for _ in 0..200 {
                 let width_tol = settings.alpha_tolerance * (y_n.alpha + lo).max(f64::MIN_POSITIVE);
                 if hi - lo <= width_tol {
                     break;
                 }
-                let mut s = 0.5 * (lo + hi);
-                if it % 3 != 2 && m_lo > m_hi {
-                    let rf = lo + (hi - lo) * m_lo / (m_lo - m_hi);
-                    let w = hi - lo;
-                    if rf > lo + 1e-3 * w && rf < hi - 1e-3 * w {
-                        s = rf;
-                    }
+                let mut s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+                if !(s > lo && s < hi) {
+                    s = 0.5 * (lo + hi);
                 }
                 heun(
                     grasp,
@@ -332,23 +338,30 @@ pub fn alpha_max(
                 let m = cons.evaluate(grasp, eval, &y_next.q, f_scale);
                 if m >= 0.0 {
                     lo = s;
-                    m_lo = m;
+                    margin_lo.copy_from_slice(&cons.margin);
+                    g_lo = margin_lo[kb];
                     y_lo.copy_from(y_next);
                     dx_lo = step.dx;
                     w_lo = eval.w_o;
                     if side == 1 {
-                        m_hi *= 0.5; // Illinois: the retained end's value is halved
+                        g_hi *= 0.5; // Illinois: halve the end that was kept
                     }
                     side = 1;
                 } else {
                     hi = s;
-                    m_hi = m;
-                    bin = cons.binding().unwrap_or(bin);
                     margin_hi.copy_from_slice(&cons.margin);
-                    if side == -1 {
-                        m_lo *= 0.5;
+                    bin = cons.binding().unwrap_or(bin);
+                    if margin_hi[kb] >= 0.0 {
+                        // Another constraint crosses first: follow that one.
+                        kb = argmin(&margin_hi);
+                        g_lo = margin_lo[kb];
+                        side = 0;
+                    } else if side == -1 {
+                        g_lo *= 0.5;
+                    } else {
+                        side = -1;
                     }
-                    side = -1;
+                    g_hi = margin_hi[kb];
                 }
             }
             if lo > 0.0 {
@@ -373,7 +386,7 @@ pub fn alpha_max(
             let mut active: Vec<Binding> = cons
                 .ids
                 .iter()
-                .zip(cons.margin.iter().zip(&margin_hi))
+                .zip(margin_lo.iter().zip(&margin_hi))
                 .filter(|(_, (m_l, m_h))| **m_h < 0.0 || **m_l <= near)
                 .map(|(b, _)| *b)
                 .collect();

@@ -142,9 +142,8 @@ pub struct Evaluation {
     frozen: bool,
     evaluated_once: bool,
     // Scratch.
-    gt_dx: DVector<f64>,
     frames_tmp: Vec<Isometry3<f64>>,
-    f_o_tmp: Vec<Vector3<f64>>,
+    dp_tmp: Vec<Vector3<f64>>,
     basis_inc: Increment,
 }
 
@@ -159,9 +158,11 @@ impl Workspace {
             q: vec![0.0; nq],
             f_o: vec![Vector3::zeros(); n],
         };
+        let mut gd = GraspData::new(grasp.hand, n);
+        gd.want_k = false;
         let eval = Evaluation {
             hand: HandData::new(grasp.hand),
-            grasp: GraspData::new(grasp.hand, n),
+            grasp: gd,
             frames: grasp.object.x0_oc.clone(),
             f_c: DVector::zeros(3 * n),
             w_o: Vector6::zeros(),
@@ -173,9 +174,8 @@ impl Workspace {
             dir: Direction::force([0.0; 3]),
             frozen: false,
             evaluated_once: false,
-            gt_dx: DVector::zeros(3 * n),
             frames_tmp: grasp.object.x0_oc.clone(),
-            f_o_tmp: vec![Vector3::zeros(); n],
+            dp_tmp: vec![Vector3::zeros(); n],
             basis_inc: Increment::new(n, nq),
         };
         Workspace {
@@ -351,8 +351,7 @@ pub(crate) fn respond(
     })?;
     out.dx = ch.solve(&(ws.p_range * u));
     let gd = &ws.grasp;
-    ws.gt_dx.gemv_tr(1.0, &gd.g, &out.dx, 0.0);
-    out.df_c.gemv(-1.0, &gd.k, &ws.gt_dx, 0.0);
+    out.df_c.gemv(-1.0, &gd.kgt, &out.dx, 0.0);
     for (i, x) in ws.frames.iter().enumerate() {
         out.df_o[i] = x.rotation * out.df_c.fixed_rows::<3>(3 * i);
     }
@@ -414,51 +413,40 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
     let n = grasp.n_contacts();
     let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
     let w_m = Vector3::new(ws.w_o[3], ws.w_o[4], ws.w_o[5]);
-    let f_scale = s.f_o.iter().map(|f| f.norm()).fold(0.0, f64::max).max(1e-9);
+    let rigid = grasp.object.is_rigid();
+    let ch = ws.ko_chol.as_ref().ok_or_else(|| {
+        Error::Numerical("the grasp stiffness K_O is not positive definite: unstable".into())
+    })?;
     let mut m = Matrix6::identity();
-    let mut basis = std::mem::replace(&mut ws.basis_inc, Increment::new(0, 0));
     for k in 0..6 {
         let mut e = Vector6::zeros();
         e[k] = 1.0;
-        respond(grasp, ws, &e, &mut basis)?;
-        let dth = Vector3::new(basis.dx[3], basis.dx[4], basis.dx[5]);
-        let mut gamma = Vector6::zeros();
+        // T e_k: only the object's turn dtheta and (for a deformable object) the force
+        // change dF enter Gamma.
+        let dx = ch.solve(&(ws.p_range * e));
+        let dth = Vector3::new(dx[3], dx[4], dx[5]);
         let lf = skew(&w_f) * dth;
         let lm = skew(&w_m) * dth;
-        gamma[0] = lf.x;
-        gamma[1] = lf.y;
-        gamma[2] = lf.z;
-        gamma[3] = lm.x;
-        gamma[4] = lm.y;
-        gamma[5] = lm.z;
-        if !grasp.object.is_rigid() {
-            // Directional derivative of the contact points (one-sided difference; the
-            // object models are smooth and the step is 1e-7 of the force scale).
-            let df_scale = basis.df_o.iter().map(|f| f.norm()).fold(0.0, f64::max);
-            if df_scale > 0.0 {
-                let eps = 1e-7 * f_scale / df_scale;
-                for i in 0..n {
-                    ws.f_o_tmp[i] = s.f_o[i] + basis.df_o[i] * eps;
-                }
-                let w_f_eps = w_f + lf * eps;
-                grasp
-                    .object
-                    .contact_frames(&ws.f_o_tmp, &w_f_eps, &mut ws.frames_tmp);
-                let mut mom = Vector3::zeros();
-                for i in 0..n {
-                    let dp = (ws.frames_tmp[i].translation.vector
-                        - ws.frames[i].translation.vector)
-                        / eps;
-                    mom += dp.cross(&s.f_o[i]);
-                }
-                gamma[3] += mom.x;
-                gamma[4] += mom.y;
-                gamma[5] += mom.z;
+        let mut gamma = Vector6::new(lf.x, lf.y, lf.z, lm.x, lm.y, lm.z);
+        if !rigid {
+            let b = &mut ws.basis_inc;
+            b.df_c.gemv(-1.0, &ws.grasp.kgt, &dx, 0.0);
+            for i in 0..n {
+                b.df_o[i] = ws.frames[i].rotation * b.df_c.fixed_rows::<3>(3 * i);
             }
+            grasp
+                .object
+                .contact_points_jvp(&ws.frames, &s.f_o, &w_f, &b.df_o, &lf, &mut ws.dp_tmp);
+            let mut mom = Vector3::zeros();
+            for i in 0..n {
+                mom += ws.dp_tmp[i].cross(&s.f_o[i]);
+            }
+            gamma[3] += mom.x;
+            gamma[4] += mom.y;
+            gamma[5] += mom.z;
         }
         m.set_column(k, &(e - ws.p_range * gamma));
     }
-    ws.basis_inc = basis;
     let lu = m.lu();
     ws.m_lu = if lu.is_invertible() { Some(lu) } else { None };
     Ok(())

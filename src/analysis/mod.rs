@@ -98,7 +98,7 @@ impl Default for Settings {
             update_geometry: true,
             alpha_cap: 1.0e4,
             alpha_tolerance: 1.0e-6,
-            step_tolerance: 1.0e-6,
+            step_tolerance: 1.0e-5,
             preload_steps: 10,
             ik: IkSettings::default(),
         }

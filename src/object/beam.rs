@@ -73,6 +73,13 @@ pub struct Beam {
     /// Local compliance along each contact's normal, k_i^-1 of eq. 22, indexed by
     /// contact (m/N).
     pub k_inv: [f64; 3],
+    /// Slope v'(x_i) per newton of load push f_1z (indexed by contact, 1/N): the beam is
+    /// linear, so slopes superpose.
+    pub slope_per_push: [f64; 3],
+    /// Slope v'(x_i) per newton of external force along e_d at O's origin (1/N).
+    pub slope_per_external: [f64; 3],
+    /// e_a = e_x x e_d, the axis the contact frames turn about.
+    pub e_a: Unit<Vector3<f64>>,
 }
 
 /// Why a contact layout is not one the beam model covers.
@@ -132,11 +139,26 @@ impl Beam {
         k_inv[layout.load] = a * a * (l - a) * (l - a) / (6.0 * l * ej);
         k_inv[layout.supports[0]] = a * a * (l - a) / (6.0 * ej);
         k_inv[layout.supports[1]] = a * (l - a) * (l - a) / (6.0 * ej);
+        let mut slope_per_push = [0.0; 3];
+        let mut slope_per_external = [0.0; 3];
+        for (c, x) in [
+            (layout.load, x1),
+            (layout.supports[0], x2),
+            (layout.supports[1], x3),
+        ] {
+            // The push acts against e_d at x_1; the external force along e_d at O's origin.
+            slope_per_push[c] = deflection(ej, x2, x3, &[(x1, -1.0)], x).1;
+            slope_per_external[c] = deflection(ej, x2, x3, &[(0.0, 1.0)], x).1;
+        }
+        let e_a = Unit::new_normalize(Vector3::x().cross(&layout.e_d));
         Ok(Beam {
             young_modulus,
             j_z,
             layout,
             k_inv,
+            slope_per_push,
+            slope_per_external,
+            e_a,
         })
     }
 
@@ -144,15 +166,17 @@ impl Beam {
     /// `f1z` (N, along the load contact's inward normal, i.e. -e_d) and an external force
     /// component `w_d` (N, along e_d) at O's origin.
     pub fn slope_angles(&self, f1z: f64, w_d: f64) -> [f64; 3] {
-        let ly = &self.layout;
-        let [x1, x2, x3] = ly.x;
-        let loads = [(x1, -f1z), (0.0, w_d)];
-        let ej = self.young_modulus * self.j_z;
         let mut out = [0.0; 3];
-        for (c, x) in [(ly.load, x1), (ly.supports[0], x2), (ly.supports[1], x3)] {
-            out[c] = deflection(ej, x2, x3, &loads, x).1.atan();
+        for (c, o) in out.iter_mut().enumerate() {
+            *o = self.slope(c, f1z, w_d).atan();
         }
         out
+    }
+
+    /// Slope v'(x_c) at contact `c` (see [`Beam::slope_angles`]).
+    #[inline]
+    fn slope(&self, c: usize, f1z: f64, w_d: f64) -> f64 {
+        self.slope_per_push[c] * f1z + self.slope_per_external[c] * w_d
     }
 
     /// Deformed contact frames from the current contact forces as vectors in O
@@ -167,7 +191,7 @@ impl Beam {
         w_f_o: &Vector3<f64>,
         out: &mut [Isometry3<f64>],
     ) {
-        let e_a = Unit::new_normalize(Vector3::x().cross(&self.layout.e_d));
+        let e_a = self.e_a;
         let w_d = w_f_o.dot(&self.layout.e_d);
         out.copy_from_slice(x0_oc);
         let mut f1z_prev = f64::NAN;
@@ -187,6 +211,49 @@ impl Beam {
                 let p = x0_oc[i].translation.vector + z0 * (self.k_inv[i] * fz);
                 out[i] = Isometry3::from_parts(p.into(), r.into());
             }
+        }
+    }
+}
+
+impl Beam {
+    /// Directional derivative of the contact points of [`Beam::deformed_frames`]: the
+    /// change of p_OCi (m, in O) for a change `df_o` of the contact forces (N, vectors
+    /// in O) and `dw_f` of the external force (N, in O), at forces `f_o`, `w_f_o` whose
+    /// deformed frames are `frames`.
+    ///
+    /// p_i = p0_i + z0_i k_i^-1 f_iz with f_iz = z_i . F_i; z_i turns by
+    /// theta_i = atan(v'_i), v'_i linear in the load push f_1z and the external force, and
+    /// f_1z depends on its own frame (the fixed point, linearised).
+    pub fn contact_points_jvp(
+        &self,
+        x0_oc: &[Isometry3<f64>],
+        frames: &[Isometry3<f64>],
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+        df_o: &[Vector3<f64>],
+        dw_f: &Vector3<f64>,
+        out: &mut [Vector3<f64>],
+    ) {
+        let ld = self.layout.load;
+        let e_d = self.layout.e_d.into_inner();
+        let (w_d, dw_d) = (w_f_o.dot(&e_d), dw_f.dot(&e_d));
+        let z = |i: usize| frames[i].rotation * Vector3::z();
+        let f1z = z(ld).dot(&f_o[ld]);
+        // d theta_i = (s_push,i d f1z + s_ext,i d w_d) / (1 + v'_i^2).
+        let dtheta = |i: usize, df1z: f64| {
+            let v = self.slope(i, f1z, w_d);
+            (self.slope_per_push[i] * df1z + self.slope_per_external[i] * dw_d) / (1.0 + v * v)
+        };
+        let t1 = self.e_a.cross(&z(ld)).dot(&f_o[ld]);
+        // d f1z = z_1 . dF_1 + (e_a x z_1) . F_1 d theta_1, solved for d f1z.
+        let v1 = self.slope(ld, f1z, w_d);
+        let g = 1.0 / (1.0 + v1 * v1);
+        let df1z = (z(ld).dot(&df_o[ld]) + t1 * self.slope_per_external[ld] * dw_d * g)
+            / (1.0 - t1 * self.slope_per_push[ld] * g);
+        for i in 0..3 {
+            let zi = z(i);
+            let dfz = zi.dot(&df_o[i]) + self.e_a.cross(&zi).dot(&f_o[i]) * dtheta(i, df1z);
+            out[i] = (x0_oc[i].rotation * Vector3::z()) * (self.k_inv[i] * dfz);
         }
     }
 }

@@ -214,6 +214,41 @@ impl ObjectModel {
         }
     }
 
+    /// Directional derivative of the deformed contact points (m, in O) for a change
+    /// `df_o` of the contact forces (vectors in O, N) and `dw_f` of the external force
+    /// (in O, N), at the forces `f_o`, `w_f_o` whose frames are `frames` (from
+    /// [`ObjectModel::contact_frames`]). Exact for these linear models (the beam's frame
+    /// fixed point linearised); zero for a rigid object.
+    #[allow(clippy::too_many_arguments)]
+    pub fn contact_points_jvp(
+        &self,
+        frames: &[Isometry3<f64>],
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+        df_o: &[Vector3<f64>],
+        dw_f: &Vector3<f64>,
+        out: &mut [Vector3<f64>],
+    ) {
+        match &self.kind {
+            ObjectKind::Rigid => out.fill(Vector3::zeros()),
+            ObjectKind::Beam(b) => {
+                b.contact_points_jvp(&self.x0_oc, frames, f_o, w_f_o, df_o, dw_f, out)
+            }
+            ObjectKind::Matrix => {
+                let c = self.c_obj.as_ref().expect("matrix object has a compliance");
+                let n = self.x0_oc.len();
+                for i in 0..n {
+                    let mut d = Vector3::zeros();
+                    for j in 0..n {
+                        let dfj = self.x0_oc[j].rotation.inverse() * df_o[j];
+                        d += c.fixed_view::<3, 3>(3 * i, 3 * j) * dfj;
+                    }
+                    out[i] = self.x0_oc[i].rotation * d;
+                }
+            }
+        }
+    }
+
     /// Elastic energy stored in the object, E_obj = 1/2 f^T C_obj f (J), with f the
     /// contact forces in contact frames (3n). Zero for a rigid object.
     pub fn energy(&self, f_c: &DVector<f64>) -> f64 {
