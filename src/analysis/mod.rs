@@ -14,7 +14,7 @@ mod evaluate;
 mod linear;
 mod preload;
 
-pub use constraints::{Binding, ConstraintKind};
+pub use constraints::{Binding, ConstraintKind, label};
 pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};
 pub use evaluate::{State, Workspace};
 pub use linear::alpha_max_linear;

@@ -140,8 +140,7 @@ pub fn preload(
         let passes = if grasp.object.is_rigid() { 1 } else { 4 };
         for _ in 0..passes {
             grasp_matrix(&frames, &mut g);
-            let (null_k, _) = null_space(&g, RANK_TOL)?;
-            let pattern = normalise(&(&null_k * (null_k.transpose() * &f_hat_v)))?;
+            let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v))?;
             f_c = DVector::from_vec(pattern) * lambda;
             for i in 0..n {
                 f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(3 * i);
@@ -200,6 +199,26 @@ pub fn preload(
         g_rank,
         net_wrench: net.norm(),
     })
+}
+
+/// Orthogonal projection of `v` onto null(G): v - G^T (G G^T)^+ G v, the pseudo-inverse
+/// taken on the `rank` largest eigenvalues of G G^T (6 x 6, so no SVD of G is needed).
+fn project_onto_null(g: &DMatrix<f64>, rank: usize, v: &DVector<f64>) -> DVector<f64> {
+    let gv = g * v;
+    let ggt = g * g.transpose();
+    let ggt6 = nalgebra::Matrix6::from_fn(|r, c| ggt[(r, c)]);
+    let eig = nalgebra::SymmetricEigen::new(ggt6);
+    let mut idx = [0usize, 1, 2, 3, 4, 5];
+    idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+    let mut y = DVector::zeros(6);
+    for &k in &idx[..rank] {
+        let u = eig.eigenvectors.column(k);
+        let c = (0..6).map(|r| u[r] * gv[r]).sum::<f64>() / eig.eigenvalues[k];
+        for r in 0..6 {
+            y[r] += c * u[r];
+        }
+    }
+    v - g.transpose() * y
 }
 
 /// Scale a pattern so that its largest normal component is 1.
