@@ -6,8 +6,16 @@
 //! monogram notation: `x_wo` is the pose X_WO of frame O in frame W, `p_oc` the position
 //! of C's origin in O, `r_wc` the rotation R_WC.
 //!
-//! Layout, in dependency order: [`hand`] (hand models and kinematics) and [`grasp`]
-//! (the grasp quantities G, J, C, K, K_O) are the model; [`cli`] renders it for people.
+//! Layout, in dependency order:
+//! - the model: [`hand`] (hand models, kinematics), [`grasp`] (G, J, C, K, K_O),
+//!   [`object`] (rigid, matrix and beam objects), [`linalg`] (small in-place kernels);
+//! - [`analysis`]: preload and alpha_max (continuation and linear mode);
+//! - [`io`] (scenario files) and [`study`] (tables and sweeps over a scenario);
+//! - [`cli`]: the command line, rendering for people and pipelines.
+
+// Numerical kernels index several arrays with one index (contact i's rows of J, its
+// frame, its force); iterator chains would hide the algebra they implement.
+#![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
 pub mod cli;

@@ -227,7 +227,8 @@ fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
     let max_z = (0..n)
         .map(|i| v[3 * i + 2])
         .fold(f64::NEG_INFINITY, f64::max);
-    if !(max_z > 1e-12 * v.norm().max(f64::MIN_POSITIVE)) {
+    // NaN-safe: a NaN pattern has no push either.
+    if max_z.is_nan() || max_z <= 1e-12 * v.norm().max(f64::MIN_POSITIVE) {
         return Err(Error::Numerical(
             "no squeezing grasp on these contacts: the squeeze pattern has no push (no positive normal component)".into(),
         ));

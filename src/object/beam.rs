@@ -224,6 +224,7 @@ impl Beam {
     /// p_i = p0_i + z0_i k_i^-1 f_iz with f_iz = z_i . F_i; z_i turns by
     /// theta_i = atan(v'_i), v'_i linear in the load push f_1z and the external force, and
     /// f_1z depends on its own frame (the fixed point, linearised).
+    #[allow(clippy::too_many_arguments)]
     pub fn contact_points_jvp(
         &self,
         x0_oc: &[Isometry3<f64>],
