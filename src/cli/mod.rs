@@ -1,4 +1,4 @@
-//! Command-line interface: `graspwell hand` and `graspwell kinematics`.
+//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate` and `sweep`.
 //!
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
@@ -7,6 +7,7 @@
 //! internal failure. Nothing here panics on user input: every value is checked before
 //! it reaches the kinematics, which assert their preconditions.
 
+mod evaluate;
 mod input;
 mod kinematics;
 mod summary;
@@ -19,8 +20,9 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::error::{Error, Result};
 
-/// Stability of compliant multi-fingered grasps of flexible objects. So far the
-/// command line inspects hand models and their kinematics; units are SI (m, rad, N).
+/// Stability of compliant multi-fingered grasps of flexible objects: hand models and
+/// their kinematics, and alpha_max, the largest disturbance a grasp withstands. Units
+/// are SI (m, rad, N, N m, Pa, J).
 #[derive(Debug, Parser)]
 #[command(name = "graspwell", version)]
 struct Cli {
@@ -55,6 +57,52 @@ enum Command {
         /// Print JSON (full f64 precision) instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// alpha_max for every direction of a scenario (rows) and object variant
+    /// (columns, e.g. one per Young modulus), with the binding constraint: the
+    /// paper's Table 1.
+    #[command(after_help = "Example:\n  graspwell evaluate examples/paper_table1.toml")]
+    Evaluate {
+        /// Scenario file (.toml).
+        scenario: PathBuf,
+        /// Print JSON (full f64 precision, the state at each limit) instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Closed-form linear mode (geometry frozen at the preload) instead of the
+        /// continuation.
+        #[arg(long)]
+        linear: bool,
+    },
+    /// alpha_max against a parameter for every direction of a scenario, as CSV (stdout
+    /// or --csv) and an SVG plot: the paper's Figure 4.
+    #[command(
+        after_help = "Example:\n  graspwell sweep examples/paper_fig4.toml --param young_modulus --from 1.5e10 --to 5e10 --steps 100 --plot fig4.svg"
+    )]
+    Sweep {
+        /// Scenario file (.toml).
+        scenario: PathBuf,
+        /// The parameter: young_modulus (Pa), lambda (N, the squeeze) or mu_scale (a
+        /// factor on every friction coefficient).
+        #[arg(long)]
+        param: String,
+        /// First value (units of the parameter).
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Number of values, evenly spaced from --from to --to (at least 2).
+        #[arg(long)]
+        steps: usize,
+        /// Write the CSV here (atomically) instead of to stdout.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write an SVG plot here.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// Closed-form linear mode instead of the continuation.
+        #[arg(long)]
+        linear: bool,
     },
 }
 
@@ -120,7 +168,98 @@ fn execute(cmd: &Command) -> Result<String> {
             }
             kinematics::render(&h, &q, *json)
         }
+        Command::Evaluate {
+            scenario,
+            json,
+            linear,
+        } => {
+            let mut sc = crate::io::load_scenario(scenario)?;
+            sc.linear |= *linear;
+            require_directions(&sc)?;
+            let table = crate::study::evaluate_table(&sc)?;
+            evaluate::render_table(&sc, &table, *json)
+        }
+        Command::Sweep {
+            scenario,
+            param,
+            from,
+            to,
+            steps,
+            csv,
+            plot,
+            linear,
+        } => {
+            let bad = |field: &str, msg: String| {
+                Error::input(crate::error::Source::CommandLine, field, msg)
+            };
+            let p = crate::study::SweepParam::parse(param).ok_or_else(|| {
+                bad(
+                    "--param",
+                    format!(
+                        "unknown parameter '{param}': expected young_modulus, lambda or mu_scale"
+                    ),
+                )
+            })?;
+            if !from.is_finite() || !to.is_finite() {
+                return Err(bad("--from/--to", "must be finite numbers".into()));
+            }
+            if *steps < 2 {
+                return Err(bad(
+                    "--steps",
+                    format!("{steps}: a sweep needs at least 2 values"),
+                ));
+            }
+            if from > to {
+                return Err(bad(
+                    "--from/--to",
+                    format!("inverted range: --from {from} > --to {to}"),
+                ));
+            }
+            if *from <= 0.0 {
+                return Err(bad("--from", format!("{from}: {} must be > 0", p.name())));
+            }
+            let mut sc = crate::io::load_scenario(scenario)?;
+            sc.linear |= *linear;
+            require_directions(&sc)?;
+            if p == crate::study::SweepParam::YoungModulus
+                && !matches!(sc.object, crate::io::ObjectSpec::Beam { .. })
+            {
+                return Err(bad(
+                    "--param",
+                    "young_modulus applies to a beam object only".into(),
+                ));
+            }
+            let values: Vec<f64> = (0..*steps)
+                .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
+                .collect();
+            let points = crate::study::sweep(&sc, p, &values)?;
+            let text = evaluate::sweep_csv(&sc, p, &points);
+            if let Some(path) = plot {
+                evaluate::sweep_svg(&sc, p, &points, path)?;
+                eprintln!("wrote {}", path.display());
+            }
+            match csv {
+                Some(path) => {
+                    evaluate::write_atomic(path, &text)?;
+                    eprintln!("wrote {}", path.display());
+                    Ok(String::new())
+                }
+                None => Ok(text),
+            }
+        }
     }
+}
+
+/// A scenario run by `evaluate` or `sweep` needs at least one direction.
+fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
+    if sc.directions.is_empty() {
+        return Err(Error::input(
+            crate::error::Source::File(sc.path.clone()),
+            "direction",
+            "no [[direction]] entries: give at least one force or wrench direction",
+        ));
+    }
+    Ok(())
 }
 
 /// Write to stdout; a closed pipe (`graspwell ... | head`) is not an error.

@@ -1,0 +1,232 @@
+//! `graspwell evaluate` (a table like the paper's Table 1) and `graspwell sweep`
+//! (alpha_max against a parameter, as CSV and an SVG plot like its Figure 4).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::analysis::{AlphaMax, label};
+use crate::error::{Error, Result};
+use crate::io::Scenario;
+use crate::study::{SweepParam, SweepPoint, Table};
+
+/// One cell: alpha_max (N for unit force directions) and what binds, for people.
+fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
+    let what = label(&r.binding, &sc.hand.model, &sc.fingers);
+    format!("{:.3} ({what})", r.alpha_max)
+}
+
+/// The table as text (a row per direction, a column per object variant) or JSON.
+pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
+    if json {
+        return super::to_json(&TableJson::new(sc, t));
+    }
+    let mut out = String::new();
+    let mode = if sc.linear {
+        "linear mode"
+    } else {
+        "continuation with geometry updates"
+    };
+    let _ = writeln!(
+        out,
+        "{}: alpha_max in N (N m for moment directions), {mode}",
+        sc.path.display()
+    );
+    let _ = writeln!(
+        out,
+        "squeeze lambda = {} N, hand {}",
+        sc.squeeze.lambda, sc.hand.model.name
+    );
+    let texts: Vec<Vec<String>> = t
+        .cells
+        .iter()
+        .map(|row| row.iter().map(|c| cell_text(sc, c)).collect())
+        .collect();
+    let w0 = t
+        .directions
+        .iter()
+        .map(|d| d.len())
+        .max()
+        .unwrap_or(9)
+        .max(9);
+    let widths: Vec<usize> = (0..t.variants.len())
+        .map(|c| {
+            texts
+                .iter()
+                .map(|r| r[c].len())
+                .chain([t.variants[c].len()])
+                .max()
+                .unwrap_or(10)
+        })
+        .collect();
+    let _ = write!(out, "{:w0$}", "direction");
+    for (v, w) in t.variants.iter().zip(&widths) {
+        let _ = write!(out, "  {v:w$}");
+    }
+    out.push('\n');
+    for (d, row) in t.directions.iter().zip(&texts) {
+        let _ = write!(out, "{d:w0$}");
+        for (c, w) in row.iter().zip(&widths) {
+            let _ = write!(out, "  {c:w$}");
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[derive(serde::Serialize)]
+struct TableJson<'a> {
+    scenario: String,
+    units: &'static str,
+    mode: &'static str,
+    lambda: f64,
+    directions: &'a [String],
+    variants: &'a [String],
+    /// cells[row][col] with the binding constraint's label added.
+    cells: Vec<Vec<CellJson<'a>>>,
+    preload_forces: &'a [Vec<[f64; 3]>],
+}
+
+#[derive(serde::Serialize)]
+struct CellJson<'a> {
+    binding_label: String,
+    #[serde(flatten)]
+    result: &'a AlphaMax,
+}
+
+impl<'a> TableJson<'a> {
+    fn new(sc: &Scenario, t: &'a Table) -> Self {
+        TableJson {
+            scenario: sc.path.display().to_string(),
+            units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
+            mode: if sc.linear { "linear" } else { "continuation" },
+            lambda: sc.squeeze.lambda,
+            directions: &t.directions,
+            variants: &t.variants,
+            cells: t
+                .cells
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|c| CellJson {
+                            binding_label: label(&c.binding, &sc.hand.model, &sc.fingers),
+                            result: c,
+                        })
+                        .collect()
+                })
+                .collect(),
+            preload_forces: &t.preload_forces,
+        }
+    }
+}
+
+/// The sweep as CSV: a row per parameter value, per direction alpha_max and binding.
+pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> String {
+    let mut out = String::new();
+    let _ = write!(out, "{}_{}", param.name(), param.unit());
+    for d in &sc.directions {
+        let name = d.name.replace(',', ";");
+        let _ = write!(out, ",alpha_max {name},binding {name}");
+    }
+    out.push('\n');
+    for p in points {
+        let _ = write!(out, "{:e}", p.value);
+        for r in &p.results {
+            let _ = write!(
+                out,
+                ",{:.12e},{}",
+                r.alpha_max,
+                label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
+            );
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Write `text` to `path` atomically (a temporary file beside it, then a rename).
+pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    std::fs::write(&tmp, text)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| Error::Io {
+            file: path.to_path_buf(),
+            message: format!("cannot write: {e}"),
+        })
+}
+
+/// Plot alpha_max against the parameter, one line per direction, as SVG.
+pub fn sweep_svg(
+    sc: &Scenario,
+    param: SweepParam,
+    points: &[SweepPoint],
+    path: &Path,
+) -> Result<()> {
+    use plotters::prelude::*;
+    let fail = |e: String| Error::Io {
+        file: path.to_path_buf(),
+        message: format!("cannot draw the plot: {e}"),
+    };
+    let (x0, x1) = (
+        points.first().map_or(0.0, |p| p.value),
+        points.last().map_or(1.0, |p| p.value),
+    );
+    // Fit the axis to the data: the variation with the parameter is the point.
+    let all = || {
+        points
+            .iter()
+            .flat_map(|p| p.results.iter().map(|r| r.alpha_max))
+    };
+    let (ymin, ymax) = (
+        all().fold(f64::INFINITY, f64::min),
+        all().fold(0.0, f64::max),
+    );
+    let pad = (0.1 * (ymax - ymin)).max(1e-3 * ymax.abs()).max(1e-9);
+    let (ylo, yhi) = ((ymin - pad).max(0.0), ymax + pad);
+    let (x0, x1) = if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 0.5, x0 + 0.5)
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 520)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+        let title = format!("alpha_max against {} ({})", param.name(), sc.path.display());
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, ylo..yhi)
+            .map_err(|e| fail(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .x_desc(format!("{} ({})", param.name(), param.unit()))
+            .y_desc("alpha_max (N)")
+            .x_label_formatter(&|v| format!("{v:.3e}"))
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
+        for (k, d) in sc.directions.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let series = points.iter().map(|p| (p.value, p.results[k].alpha_max));
+            chart
+                .draw_series(LineSeries::new(series, color.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?
+                .label(d.name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| fail(e.to_string()))?;
+        root.present().map_err(|e| fail(e.to_string()))?;
+    }
+    write_atomic(path, &svg)
+}
