@@ -242,8 +242,9 @@ pub struct IkTarget {
 /// the variables the target fingers depend on; other entries of `q` are left as they
 /// are. Joint limits are kept by projection, with a variable at a limit frozen while
 /// the descent direction pushes it outward. When the start in `q` does not converge,
-/// up to `settings.restarts` further starts are tried, spread over the joint ranges by
-/// a Halton sequence (deterministic). On success `q` holds the solution and the
+/// up to `settings.restarts` further starts are tried for the fingers not yet placed
+/// (the others keep their best solution), spread over the joint ranges by a Halton
+/// sequence (deterministic). On success `q` holds the solution and the
 /// returned value is the largest pad-centre residual (m); on failure `q` holds the best
 /// configuration found and the error names the worst finger and its residual.
 ///
@@ -282,12 +283,27 @@ pub fn inverse_kinematics_points(
     for attempt in 0..=settings.restarts {
         ws.q_try.copy_from_slice(q);
         if attempt > 0 {
-            // Halton start over the variables the targets depend on.
-            for t in targets {
-                for j in &model.fingers[t.finger].joints {
+            // Keep the fingers that the best attempt so far placed, and restart only the
+            // others, from a Halton start over their variables. (Fingers that share no
+            // variable are independent problems; restarting all of them at once would
+            // need one attempt in which every finger converges.)
+            ws.q_try.copy_from_slice(&ws.q_best);
+            forward_kinematics(model, data, &ws.q_best);
+            for (r, (t, p)) in targets.iter().zip(points_t).enumerate() {
+                if (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm() <= settings.tolerance {
+                    continue;
+                }
+                for (i, j) in model.fingers[t.finger].joints.iter().enumerate() {
                     let jv = &model.joints[j.var];
                     let (lo, hi) = finite_range(jv.lower, jv.upper);
-                    let u = halton(attempt as u64, PRIMES[j.var % PRIMES.len()]);
+                    // Bases by position in the chain (2, 3, 5, ...): by variable index the
+                    // later fingers of a hand got bases like 41..53, whose first points
+                    // i/p all lie near the diagonal of the joint box. Each finger's points
+                    // are shifted by a different amount (mod 1), so that fingers of the
+                    // same build do not all start alike.
+                    let u = (halton(attempt as u64, PRIMES[i % PRIMES.len()])
+                        + 0.618_033_988_749_895 * r as f64)
+                        .fract();
                     ws.q_try[j.var] = lo + (0.05 + 0.9 * u) * (hi - lo);
                 }
             }
