@@ -251,30 +251,41 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
         ));
     }
     // K_O = G C^-1 G^T = Y^T Y with Y = L^-1 G^T: six triangular solves, no inverse.
-    for c in 0..6 {
-        for r in 0..m {
-            let mut v = gd.g[(c, r)];
-            for k in 0..r {
-                v -= gd.chol[(r, k)] * gd.y[(k, c)];
+    // Column-major slices: this runs at every state of the path.
+    let l = gd.chol.as_slice();
+    {
+        let y = gd.y.as_mut_slice();
+        for c in 0..6 {
+            let yc = &mut y[c * m..(c + 1) * m];
+            for r in 0..m {
+                let mut v = gd.g[(c, r)];
+                for k in 0..r {
+                    v -= l[k * m + r] * yc[k];
+                }
+                yc[r] = v / l[r * m + r];
             }
-            gd.y[(r, c)] = v / gd.chol[(r, r)];
         }
     }
+    let y = gd.y.as_slice();
     for r in 0..6 {
         for c in r..6 {
-            let v = gd.y.column(r).dot(&gd.y.column(c));
+            let (yr, yc) = (&y[r * m..(r + 1) * m], &y[c * m..(c + 1) * m]);
+            let v: f64 = yr.iter().zip(yc).map(|(a, b)| a * b).sum();
             gd.k_o[(r, c)] = v;
             gd.k_o[(c, r)] = v;
         }
     }
     // K G^T = L^-T Y: back substitution per column.
+    let kgt = gd.kgt.as_mut_slice();
     for c in 0..6 {
+        let (yc, zc) = (&y[c * m..(c + 1) * m], &mut kgt[c * m..(c + 1) * m]);
         for r in (0..m).rev() {
-            let mut v = gd.y[(r, c)];
+            let mut v = yc[r];
+            let lr = &l[r * m..(r + 1) * m];
             for k in r + 1..m {
-                v -= gd.chol[(k, r)] * gd.kgt[(k, c)];
+                v -= lr[k] * zc[k];
             }
-            gd.kgt[(r, c)] = v / gd.chol[(r, r)];
+            zc[r] = v / lr[r];
         }
     }
     if gd.want_k {

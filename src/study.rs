@@ -29,7 +29,8 @@ fn column(
     }
     let mut squeeze = sc.squeeze.clone();
     squeeze.lambda = lambda;
-    let pre = preload(&grasp, &squeeze, &sc.q_start, &sc.settings)?;
+    let pre =
+        preload(&grasp, &squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
     let mut ws = Workspace::new(&grasp);
     let mut out = Vec::with_capacity(sc.directions.len());
     for d in &sc.directions {

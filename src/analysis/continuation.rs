@@ -130,6 +130,7 @@ fn heun(
     v2: &mut Increment,
     step: &mut Increment,
     corr: &Increment,
+    c2: &mut Increment,
     h: f64,
     f_scale: f64,
 ) -> Result<f64> {
@@ -154,13 +155,21 @@ fn heun(
         + y_star.x_wo.rotation * (dp(v2) * (0.5 * h));
     y_next.x_wo.translation.vector = p;
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
+    // Put y_next back on the equilibrium manifold (the response with the stage-2
+    // tangent's M and y_next's stiffness) and carry the force change into the
+    // evaluation, so that the margins are those of the corrected state.
+    let r = residual(eval, y_next);
+    respond_geometric(grasp, eval, &r, c2)?;
+    apply(y_next, c2, 1.0, alpha, y_star);
+    std::mem::swap(y_star, y_next);
+    eval.f_c += &c2.df_c;
+    step.add_scaled(1.0, c2);
     Ok(err / f_scale)
 }
 
-/// Accept `y_next` (evaluated in `eval`): the tangent there into `v1`, then the state
-/// put back on the equilibrium manifold with the geometric response to its residual,
-/// into `y_n`; `corr` receives the response to what residual remains, for the next
-/// step. Returns that remaining residual's norm.
+/// Accept `y_next` (evaluated in `eval`, already corrected by [`heun`]) as the new
+/// `y_n`: the tangent there into `v1`, and into `corr` the response to what residual
+/// remains, for the next step. Returns that residual's norm.
 fn settle(
     grasp: &Grasp,
     eval: &mut Evaluation,
@@ -170,11 +179,9 @@ fn settle(
     corr: &mut Increment,
 ) -> Result<f64> {
     rate(grasp, y_next, eval, v1)?;
-    let r = residual(eval, y_next);
+    let r = residual_at(grasp, eval, y_next);
     respond_geometric(grasp, eval, &r, corr)?;
-    apply(y_next, corr, 1.0, y_next.alpha, y_n);
-    let r = residual_at(grasp, eval, y_n);
-    respond_geometric(grasp, eval, &r, corr)?;
+    y_n.copy_from(y_next);
     Ok(r.norm())
 }
 
@@ -225,7 +232,7 @@ pub fn alpha_max(
         return Ok(r);
     }
     let [y_n, y_star, y_next, y_lo] = &mut path.states;
-    let [v1, v2, step, corr] = &mut path.inc;
+    let [v1, v2, step, corr, c2] = &mut path.inc;
     settle(grasp, eval, &pre.state, y_n, v1, corr)?;
     let cap = settings.alpha_cap;
     let tol = settings.step_tolerance;
@@ -252,6 +259,7 @@ pub fn alpha_max(
                 v2,
                 step,
                 corr,
+                c2,
                 h_eff,
                 f_scale,
             )?;
@@ -331,6 +339,7 @@ pub fn alpha_max(
                     v2,
                     step,
                     corr,
+                    c2,
                     s,
                     f_scale,
                 )?;
@@ -367,6 +376,7 @@ pub fn alpha_max(
             if lo > 0.0 {
                 work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
+            // The limit was corrected onto the equilibrium manifold by `heun`.
             evaluate(grasp, &pre.p_tc, pre.g_rank, y_lo, eval)?;
             let rn = residual(eval, y_lo).norm();
             max_res = max_res.max(rn);
@@ -462,7 +472,7 @@ pub fn integrate_to(
     let f_scale = force_scale(pre);
     evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
     let [y_n, y_star, y_next, _] = &mut path.states;
-    let [v1, v2, step, corr] = &mut path.inc;
+    let [v1, v2, step, corr, c2] = &mut path.inc;
     settle(grasp, eval, &pre.state, y_n, v1, corr)?;
     let tol = settings.step_tolerance;
     let mut max_rel: f64 = 0.0;
@@ -491,6 +501,7 @@ pub fn integrate_to(
                 v2,
                 step,
                 corr,
+                c2,
                 h_eff,
                 f_scale,
             )?;

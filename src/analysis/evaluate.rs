@@ -112,7 +112,7 @@ pub struct Workspace {
 /// Buffers of the integrator: states and increments, allocated once.
 #[derive(Debug, Clone)]
 pub(crate) struct PathBuffers {
-    pub inc: [Increment; 4],
+    pub inc: [Increment; 5],
     pub states: [State; 4],
 }
 
@@ -136,6 +136,8 @@ pub struct Evaluation {
     /// Projector on range(G) (identity when G has full rank).
     pub(crate) p_range: Matrix6<f64>,
     ko_chol: Option<Cholesky<f64, U6>>,
+    /// K_O^-1 P on range(G) (6 x 6): the object twist per unit load, dX = kinv_p u.
+    kinv_p: Matrix6<f64>,
     /// LU of M = I - P Gamma T from the last [`build_geometric`] (None if singular).
     m_lu: Option<nalgebra::LU<f64, U6, U6>>,
     pub(crate) dir: Direction,
@@ -170,6 +172,7 @@ impl Workspace {
             stability: 0.0,
             p_range: Matrix6::identity(),
             ko_chol: None,
+            kinv_p: Matrix6::zeros(),
             m_lu: None,
             dir: Direction::force([0.0; 3]),
             frozen: false,
@@ -281,6 +284,7 @@ pub(crate) fn evaluate(
                     .fold(f64::INFINITY, f64::min)
                     / scale;
             }
+            ws.kinv_p = ch.inverse() * ws.p_range;
             ws.ko_chol = Some(ch);
         }
         None => {
@@ -346,10 +350,12 @@ pub(crate) fn respond(
     u: &Vector6<f64>,
     out: &mut Increment,
 ) -> Result<()> {
-    let ch = ws.ko_chol.as_ref().ok_or_else(|| {
-        Error::Numerical("the grasp stiffness K_O is not positive definite: unstable".into())
-    })?;
-    out.dx = ch.solve(&(ws.p_range * u));
+    if ws.ko_chol.is_none() {
+        return Err(Error::Numerical(
+            "the grasp stiffness K_O is not positive definite: unstable".into(),
+        ));
+    }
+    out.dx = ws.kinv_p * u;
     let gd = &ws.grasp;
     out.df_c.gemv(-1.0, &gd.kgt, &out.dx, 0.0);
     for (i, x) in ws.frames.iter().enumerate() {
@@ -414,16 +420,18 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
     let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
     let w_m = Vector3::new(ws.w_o[3], ws.w_o[4], ws.w_o[5]);
     let rigid = grasp.object.is_rigid();
-    let ch = ws.ko_chol.as_ref().ok_or_else(|| {
-        Error::Numerical("the grasp stiffness K_O is not positive definite: unstable".into())
-    })?;
+    if ws.ko_chol.is_none() {
+        return Err(Error::Numerical(
+            "the grasp stiffness K_O is not positive definite: unstable".into(),
+        ));
+    }
     let mut m = Matrix6::identity();
     for k in 0..6 {
         let mut e = Vector6::zeros();
         e[k] = 1.0;
         // T e_k: only the object's turn dtheta and (for a deformable object) the force
         // change dF enter Gamma.
-        let dx = ch.solve(&(ws.p_range * e));
+        let dx: Vector6<f64> = ws.kinv_p.column(k).into();
         let dth = Vector3::new(dx[3], dx[4], dx[5]);
         let lf = skew(&w_f) * dth;
         let lm = skew(&w_m) * dth;

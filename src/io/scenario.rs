@@ -602,6 +602,40 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
 }
 
 impl Scenario {
+    /// Name the scenario file and the field to blame in an error of the grasp itself
+    /// (a contact the hand cannot reach, a singular finger at its contact): they are
+    /// errors of the scenario's contact placement or object pose.
+    pub fn locate_error(&self, e: Error) -> Error {
+        let src = Source::File(self.path.clone());
+        let contact_of = |finger: &str| {
+            self.fingers
+                .iter()
+                .position(|&k| self.hand.model.fingers[k].name == finger)
+                .map(|i| format!("contact[{i}]"))
+                .unwrap_or_else(|| "contact".into())
+        };
+        match e {
+            Error::Unreachable { ref finger, .. } => Error::input(
+                src,
+                format!("{} (or object.position)", contact_of(finger)),
+                format!("{e}: move the object or the contact"),
+            ),
+            Error::Numerical(msg) => {
+                let field = self
+                    .fingers
+                    .iter()
+                    .enumerate()
+                    .find(|(_, k)| {
+                        msg.contains(&format!("'{}'", self.hand.model.fingers[**k].name))
+                    })
+                    .map(|(i, _)| format!("contact[{i}]"))
+                    .unwrap_or_else(|| "contact".into());
+                Error::input(src, field, msg)
+            }
+            other => other,
+        }
+    }
+
     /// The grasp for an object variant (`young_modulus` overrides the beam's modulus,
     /// Pa; ignored for other objects).
     pub fn grasp(&self, young_modulus: Option<f64>) -> Result<Grasp<'_>> {
