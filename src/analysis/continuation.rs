@@ -393,13 +393,14 @@ pub fn alpha_max(
                 max_res_rel,
             );
             let near = 1e3 * settings.alpha_tolerance;
-            let mut active: Vec<Binding> = cons
-                .ids
-                .iter()
-                .zip(margin_lo.iter().zip(&margin_hi))
-                .filter(|(_, (m_l, m_h))| **m_h < 0.0 || **m_l <= near)
-                .map(|(b, _)| *b)
-                .collect();
+            // One allocation whatever the count (and sort_by_key is stable: the
+            // constraints' own order breaks ties within a kind).
+            let mut active: Vec<Binding> = Vec::with_capacity(cons.ids.len());
+            for (b, (m_l, m_h)) in cons.ids.iter().zip(margin_lo.iter().zip(&margin_hi)) {
+                if *m_h < 0.0 || *m_l <= near {
+                    active.push(*b);
+                }
+            }
             active.sort_by_key(|b| b.kind);
             return Ok(AlphaMax {
                 alpha_max: y_lo.alpha,
