@@ -198,6 +198,7 @@ pub fn sweep_svg(
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 18))
             .margin(15)
+            .margin_right(45)
             .x_label_area_size(45)
             .y_label_area_size(60)
             .build_cartesian_2d(x0..x1, ylo..yhi)
