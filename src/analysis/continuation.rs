@@ -6,8 +6,8 @@
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
-    Evaluation, Increment, State, Workspace, apply, evaluate, object_energy, rate, residual,
-    residual_at, respond_geometric,
+    Evaluation, Increment, PathBuffers, State, Workspace, apply, evaluate, object_energy, rate,
+    residual, residual_at, respond_geometric,
 };
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::{Error, Result};
@@ -120,21 +120,25 @@ pub(crate) fn uncontrollable(
 /// residual (both cached by the caller, since retries of the step share them); `step`
 /// receives the total increment. Returns the local error estimate (the difference
 /// between the Heun and Euler force increments) relative to `f_scale`.
-#[allow(clippy::too_many_arguments)]
 fn heun(
     grasp: &Grasp,
     pre: &Preloaded,
     eval: &mut Evaluation,
-    bufs: (&State, &mut State, &mut State),
-    v1: &Increment,
-    v2: &mut Increment,
-    step: &mut Increment,
-    corr: &Increment,
-    c2: &mut Increment,
+    p: &mut PathBuffers,
     h: f64,
     f_scale: f64,
 ) -> Result<f64> {
-    let (y_n, y_star, y_next) = bufs;
+    let PathBuffers {
+        y_n,
+        y_star,
+        y_next,
+        v1,
+        v2,
+        step,
+        corr,
+        c2,
+        ..
+    } = p;
     let alpha = y_n.alpha + h;
     step.combine(1.0, corr, h, v1);
     apply(y_n, step, 1.0, alpha, y_star);
@@ -165,6 +169,38 @@ fn heun(
     eval.f_c += &c2.df_c;
     step.add_scaled(1.0, c2);
     Ok(err / f_scale)
+}
+
+/// Heun steps from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
+/// is within `tol` (no control when `None`, or once `h` reaches `h_floor`); a step
+/// within round-off of `h_cap` is taken as `h_cap`. Returns the step taken and its
+/// error estimate; `p.y_next` holds its end, evaluated.
+#[allow(clippy::too_many_arguments)]
+fn controlled_step(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    h: &mut f64,
+    h_cap: f64,
+    tol: Option<f64>,
+    h_floor: f64,
+    f_scale: f64,
+    evaluations: &mut usize,
+) -> Result<(f64, f64)> {
+    loop {
+        let h_eff = if *h >= h_cap * (1.0 - 1e-12) {
+            h_cap
+        } else {
+            *h
+        };
+        let err = heun(grasp, pre, eval, p, h_eff, f_scale)?;
+        *evaluations += 2;
+        match tol {
+            Some(tol) if err > tol && h_eff > h_floor => *h = h_eff * step_factor(err, tol),
+            _ => return Ok((h_eff, err)),
+        }
+    }
 }
 
 /// Accept `y_next` (evaluated in `eval`, already corrected by [`heun`]) as the new
@@ -231,60 +267,67 @@ pub fn alpha_max(
     if let Some(r) = uncontrollable(grasp, pre, eval, &mut cons, f_scale) {
         return Ok(r);
     }
-    let [y_n, y_star, y_next, y_lo] = &mut path.states;
-    let [v1, v2, step, corr, c2] = &mut path.inc;
-    settle(grasp, eval, &pre.state, y_n, v1, corr)?;
+    settle(
+        grasp,
+        eval,
+        &pre.state,
+        &mut path.y_n,
+        &mut path.v1,
+        &mut path.corr,
+    )?;
     let cap = settings.alpha_cap;
     let tol = settings.step_tolerance;
     let (mut steps, mut evaluations) = (0usize, 1usize);
     let (mut work, mut max_res, mut max_res_rel) = (0.0, 0.0f64, 0.0f64);
     let mut h = f64::NAN;
-    // Margins at y_n (feasible) and at a bracket's ends, for regula falsi.
-    cons.evaluate(grasp, eval, &y_n.q, f_scale);
+    // Margins at path.y_n (feasible) and at a bracket's ends, for regula falsi.
+    cons.evaluate(grasp, eval, &path.y_n.q, f_scale);
     let mut margin_lo = cons.margin.clone();
     let mut margin_hi = cons.margin.clone();
     let mut w_n = eval.w_o;
     loop {
         if h.is_nan() {
-            h = first_step(v1, f_scale, cap);
+            h = first_step(&path.v1, f_scale, cap);
         }
-        loop {
-            let h_eff = h.min(cap - y_n.alpha);
-            let err = heun(
+        {
+            let h_cap = cap - path.y_n.alpha;
+            let floor = H_MIN_REL * cap;
+            let (h_eff, err) = controlled_step(
                 grasp,
                 pre,
                 eval,
-                (y_n, y_star, y_next),
-                v1,
-                v2,
-                step,
-                corr,
-                c2,
-                h_eff,
+                path,
+                &mut h,
+                h_cap,
+                Some(tol),
+                floor,
                 f_scale,
+                &mut evaluations,
             )?;
-            evaluations += 2;
-            if err > tol && h_eff > H_MIN_REL * cap {
-                h = h_eff * step_factor(err, tol);
-                continue;
-            }
-            let min = cons.evaluate(grasp, eval, &y_next.q, f_scale);
+            let min = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
             if min >= 0.0 {
-                work += 0.5 * (w_n + eval.w_o).dot(&step.dx);
+                work += 0.5 * (w_n + eval.w_o).dot(&path.step.dx);
                 w_n = eval.w_o;
-                let rn = settle(grasp, eval, y_next, y_n, v1, corr)?;
+                let rn = settle(
+                    grasp,
+                    eval,
+                    &path.y_next,
+                    &mut path.y_n,
+                    &mut path.v1,
+                    &mut path.corr,
+                )?;
                 max_res = max_res.max(rn);
                 max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
                 margin_lo.copy_from_slice(&cons.margin);
                 steps += 1;
-                if y_n.alpha >= cap {
+                if path.y_n.alpha >= cap {
                     let binding = Binding::of(ConstraintKind::Cap);
                     let limit = limit_state(
                         grasp,
                         pre,
                         eval,
                         &mut cons,
-                        y_n,
+                        &path.y_n,
                         f_scale,
                         work,
                         max_res,
@@ -300,10 +343,10 @@ pub fn alpha_max(
                     });
                 }
                 h = h_eff * step_factor(err, tol);
-                break;
+                continue;
             }
             // A constraint was crossed within this step: locate the crossing on the
-            // partial step by Illinois regula falsi on the margin of the constraint
+            // partial path.step by Illinois regula falsi on the margin of the constraint
             // violated at the bracket's infeasible end.
             let argmin = |m: &[f64]| {
                 (0..m.len())
@@ -317,12 +360,13 @@ pub fn alpha_max(
             let mut kb = argmin(&margin_hi);
             let (mut lo, mut hi) = (0.0, h_eff);
             let (mut g_lo, mut g_hi) = (margin_lo[kb], margin_hi[kb]);
-            y_lo.copy_from(y_n);
+            path.y_lo.copy_from(&path.y_n);
             let mut dx_lo = nalgebra::Vector6::zeros();
             let mut w_lo = w_n;
             let mut side = 0i8;
             for _ in 0..200 {
-                let width_tol = settings.alpha_tolerance * (y_n.alpha + lo).max(f64::MIN_POSITIVE);
+                let width_tol =
+                    settings.alpha_tolerance * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
                 if hi - lo <= width_tol {
                     break;
                 }
@@ -330,27 +374,15 @@ pub fn alpha_max(
                 if !(s > lo && s < hi) {
                     s = 0.5 * (lo + hi);
                 }
-                heun(
-                    grasp,
-                    pre,
-                    eval,
-                    (y_n, y_star, y_next),
-                    v1,
-                    v2,
-                    step,
-                    corr,
-                    c2,
-                    s,
-                    f_scale,
-                )?;
+                heun(grasp, pre, eval, path, s, f_scale)?;
                 evaluations += 2;
-                let m = cons.evaluate(grasp, eval, &y_next.q, f_scale);
+                let m = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
                 if m >= 0.0 {
                     lo = s;
                     margin_lo.copy_from_slice(&cons.margin);
                     g_lo = margin_lo[kb];
-                    y_lo.copy_from(y_next);
-                    dx_lo = step.dx;
+                    path.y_lo.copy_from(&path.y_next);
+                    dx_lo = path.step.dx;
                     w_lo = eval.w_o;
                     if side == 1 {
                         g_hi *= 0.5; // Illinois: halve the end that was kept
@@ -377,8 +409,8 @@ pub fn alpha_max(
                 work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
             // The limit was corrected onto the equilibrium manifold by `heun`.
-            evaluate(grasp, &pre.p_tc, pre.g_rank, y_lo, eval)?;
-            let rn = residual(eval, y_lo).norm();
+            evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
+            let rn = residual(eval, &path.y_lo).norm();
             max_res = max_res.max(rn);
             max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
             let limit = limit_state(
@@ -386,7 +418,7 @@ pub fn alpha_max(
                 pre,
                 eval,
                 &mut cons,
-                y_lo,
+                &path.y_lo,
                 f_scale,
                 work,
                 max_res,
@@ -403,7 +435,7 @@ pub fn alpha_max(
             }
             active.sort_by_key(|b| b.kind);
             return Ok(AlphaMax {
-                alpha_max: y_lo.alpha,
+                alpha_max: path.y_lo.alpha,
                 binding: bin,
                 active,
                 limit,
@@ -472,55 +504,58 @@ pub fn integrate_to(
     eval.start_path(*dir, !settings.update_geometry);
     let f_scale = force_scale(pre);
     evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
-    let [y_n, y_star, y_next, _] = &mut path.states;
-    let [v1, v2, step, corr, c2] = &mut path.inc;
-    settle(grasp, eval, &pre.state, y_n, v1, corr)?;
+    settle(
+        grasp,
+        eval,
+        &pre.state,
+        &mut path.y_n,
+        &mut path.v1,
+        &mut path.corr,
+    )?;
     let tol = settings.step_tolerance;
     let mut max_rel: f64 = 0.0;
     let mut h = match stepping {
         Stepping::Fixed(n) => alpha_target / n.max(1) as f64,
         Stepping::Adaptive => f64::NAN,
     };
-    while y_n.alpha < alpha_target {
+    let tol = match stepping {
+        Stepping::Adaptive => Some(tol),
+        Stepping::Fixed(_) => None,
+    };
+    while path.y_n.alpha < alpha_target {
         if h.is_nan() {
-            h = first_step(v1, f_scale, alpha_target);
+            h = first_step(&path.v1, f_scale, alpha_target);
         }
-        loop {
-            let remaining = alpha_target - y_n.alpha;
-            // Fixed stepping lands exactly on the target; avoid a sliver of a last step.
-            let h_eff = if h >= remaining * (1.0 - 1e-12) {
-                remaining
-            } else {
-                h
-            };
-            let err = heun(
-                grasp,
-                pre,
-                eval,
-                (y_n, y_star, y_next),
-                v1,
-                v2,
-                step,
-                corr,
-                c2,
-                h_eff,
-                f_scale,
-            )?;
-            if matches!(stepping, Stepping::Adaptive) {
-                if err > tol && h_eff > H_MIN_REL * alpha_target {
-                    h = h_eff * step_factor(err, tol);
-                    continue;
-                }
-                h = h_eff * step_factor(err, tol);
-            }
-            let rn = settle(grasp, eval, y_next, y_n, v1, corr)?;
-            max_rel = max_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
-            let done = h_eff == remaining;
-            if done {
-                y_n.alpha = alpha_target;
-            }
-            break;
+        let remaining = alpha_target - path.y_n.alpha;
+        let floor = H_MIN_REL * alpha_target;
+        let mut evaluations = 0;
+        let (h_eff, err) = controlled_step(
+            grasp,
+            pre,
+            eval,
+            path,
+            &mut h,
+            remaining,
+            tol,
+            floor,
+            f_scale,
+            &mut evaluations,
+        )?;
+        if let Some(tol) = tol {
+            h = h_eff * step_factor(err, tol);
+        }
+        let rn = settle(
+            grasp,
+            eval,
+            &path.y_next,
+            &mut path.y_n,
+            &mut path.v1,
+            &mut path.corr,
+        )?;
+        max_rel = max_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+        if h_eff == remaining {
+            path.y_n.alpha = alpha_target;
         }
     }
-    Ok((y_n.clone(), max_rel))
+    Ok((path.y_n.clone(), max_rel))
 }

@@ -109,11 +109,22 @@ pub struct Workspace {
     pub(crate) path: PathBuffers,
 }
 
-/// Buffers of the integrator: states and increments, allocated once.
+/// Buffers of the integrator, allocated once: the state at the step's start `y_n`,
+/// the predictor `y_star`, the step's end `y_next`, the feasible end of a crossing's
+/// bracket `y_lo`; the tangents at the stage points `v1`, `v2`, the step's total
+/// increment `step`, and the equilibrium corrections at the start (`corr`) and the end
+/// (`c2`) of a step.
 #[derive(Debug, Clone)]
 pub(crate) struct PathBuffers {
-    pub inc: [Increment; 5],
-    pub states: [State; 4],
+    pub y_n: State,
+    pub y_star: State,
+    pub y_next: State,
+    pub y_lo: State,
+    pub v1: Increment,
+    pub v2: Increment,
+    pub step: Increment,
+    pub corr: Increment,
+    pub c2: Increment,
 }
 
 /// Everything derived from one state (see [`evaluate`]).
@@ -184,8 +195,15 @@ impl Workspace {
         Workspace {
             eval,
             path: PathBuffers {
-                inc: std::array::from_fn(|_| Increment::new(n, nq)),
-                states: std::array::from_fn(|_| st.clone()),
+                y_n: st.clone(),
+                y_star: st.clone(),
+                y_next: st.clone(),
+                y_lo: st,
+                v1: Increment::new(n, nq),
+                v2: Increment::new(n, nq),
+                step: Increment::new(n, nq),
+                corr: Increment::new(n, nq),
+                c2: Increment::new(n, nq),
             },
         }
     }

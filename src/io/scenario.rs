@@ -190,7 +190,17 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
     let file: ScenarioFile = read_toml(path)?;
     let src = Source::from(path);
     let bad = |field: &str, msg: String| Error::input(src.clone(), field.to_string(), msg);
-    let hand = load_hand(&path.parent().unwrap_or(Path::new(".")).join(&file.hand))?;
+    let hand_path = path.parent().unwrap_or(Path::new(".")).join(&file.hand);
+    // A hand file that cannot be read is this file's `hand` field's fault; errors inside
+    // a hand file that exists name that file.
+    let hand = load_hand(&hand_path).map_err(|e| match e {
+        Error::Io { file, message } if file == hand_path => Error::input(
+            src.clone(),
+            "hand",
+            format!("cannot read hand file {}: {message}", file.display()),
+        ),
+        other => other,
+    })?;
     let model = &hand.model;
 
     // Object pose.
