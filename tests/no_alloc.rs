@@ -56,10 +56,22 @@ fn paths_allocate_the_same_whatever_their_number_of_steps() {
     let mut counts = Vec::new();
     for n in [10usize, 200] {
         counts.push(allocations_during(|| {
-            integrate_to(&grasp, &pre, &dir, 10.0, &sc.settings, Stepping::Fixed(n), &mut ws).unwrap();
+            integrate_to(
+                &grasp,
+                &pre,
+                &dir,
+                10.0,
+                &sc.settings,
+                Stepping::Fixed(n),
+                &mut ws,
+            )
+            .unwrap();
         }));
     }
-    assert_eq!(counts[0], counts[1], "allocations for 10 and 200 steps: {counts:?}");
+    assert_eq!(
+        counts[0], counts[1],
+        "allocations for 10 and 200 steps: {counts:?}"
+    );
 
     // alpha_max with a loose and a tight step tolerance: many more steps, same count.
     let mut steps = Vec::new();
@@ -75,6 +87,12 @@ fn paths_allocate_the_same_whatever_their_number_of_steps() {
         }));
         steps.push(n);
     }
-    assert!(steps[1] > 10 * steps[0], "the tight tolerance should take many more steps: {steps:?}");
-    assert_eq!(counts[0], counts[1], "allocations of alpha_max at {steps:?} steps: {counts:?}");
+    assert!(
+        steps[1] > 10 * steps[0],
+        "the tight tolerance should take many more steps: {steps:?}"
+    );
+    assert_eq!(
+        counts[0], counts[1],
+        "allocations of alpha_max at {steps:?} steps: {counts:?}"
+    );
 }
