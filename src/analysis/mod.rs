@@ -72,6 +72,17 @@ impl Direction {
     }
 }
 
+/// A direction of a task with the magnitude the grasp must withstand along it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskDirection {
+    pub name: String,
+    /// Unit (or as given) direction, wrench in W.
+    pub direction: Direction,
+    /// Required magnitude s_j (units of alpha: N for a unit force direction), > 0.
+    /// A grasp's margin along this direction is alpha_max / s_j.
+    pub required: f64,
+}
+
 /// Settings of the analysis.
 #[derive(Debug, Clone, Copy)]
 pub struct Settings {

@@ -50,6 +50,8 @@ struct ScenarioFile {
     analysis: AnalysisEntry,
     #[serde(rename = "direction", default)]
     directions: Vec<DirectionEntry>,
+    /// The planner's search space, parsed by `crate::planner`.
+    search: Option<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -179,6 +181,8 @@ pub struct Scenario {
     /// Where inverse kinematics starts (rad or m).
     pub q_start: Vec<f64>,
     pub directions: Vec<NamedDirection>,
+    /// The `[search]` table, raw: the planner's search space (see `crate::planner`).
+    pub search: Option<toml::Value>,
 }
 
 fn finite(v: &[f64]) -> bool {
@@ -608,6 +612,7 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
         linear,
         q_start,
         directions,
+        search: file.search,
     })
 }
 
