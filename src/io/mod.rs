@@ -2,5 +2,10 @@
 //! read by [`crate::hand::load_hand`].
 
 pub mod scenario;
+pub mod task;
 
 pub use scenario::{NamedDirection, ObjectSpec, Scenario, Variant, load_scenario};
+pub use task::{
+    Task, Waypoint, load_task, move_directions, straight_accelerations, straight_move,
+    waypoint_accelerations, waypoint_move,
+};
