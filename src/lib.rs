@@ -25,6 +25,7 @@ pub mod hand;
 pub mod io;
 pub mod linalg;
 pub mod object;
+pub mod planner;
 pub mod study;
 
 pub use error::{Error, Result};

@@ -1,0 +1,163 @@
+//! The planner on the paper case (examples/paper_plan.toml: the Table 1 grasp, wood,
+//! E_max = 0.01 J, and its [search] table) with the six directions of eq. 26:
+//!
+//! - `alpha_max_throughput/{1,2}_threads`: alpha_max along the six directions from 32
+//!   preloaded candidates of the search space (the first feasible global designs of
+//!   seed 1), spread over a rayon pool of 1 or 2 threads with one workspace per thread;
+//!   throughput in alpha_max evaluations per second. The 2-thread speed-up is printed
+//!   at the end.
+//! - `plan/5000_candidates_{2,1}_threads`: a full plan, 5000 candidates (20 %
+//!   refinement), pruning on, as `graspwell plan` runs it.
+//!
+//! Targets (issue 4): >= 20,000 alpha_max/s on 2 cores, speed-up >= 1.8, full plan
+//! <= 5 s on 2 cores. Run on an otherwise idle machine: `cargo bench --bench planner`.
+
+use std::hint::black_box;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use graspwell::analysis::{Direction, TaskDirection};
+use graspwell::io::{Scenario, load_scenario};
+use graspwell::planner::{Planner, PreparedGrasp, SearchSpace, workspace};
+use rayon::prelude::*;
+
+fn eq26() -> Vec<TaskDirection> {
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    [
+        ("(-s, 0, -s)", [-s, 0.0, -s]),
+        ("(s, 0, s)", [s, 0.0, s]),
+        ("(-1, 0, 0)", [-1.0, 0.0, 0.0]),
+        ("(1, 0, 0)", [1.0, 0.0, 0.0]),
+        ("(-s, 0, s)", [-s, 0.0, s]),
+        ("(s, 0, -s)", [s, 0.0, -s]),
+    ]
+    .iter()
+    .map(|(n, f)| TaskDirection {
+        name: n.to_string(),
+        direction: Direction::force(*f),
+        required: 1.0,
+    })
+    .collect()
+}
+
+fn scenario() -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    load_scenario(&root.join("examples/paper_plan.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The first 32 feasible global designs of seed 1, placed and preloaded.
+fn prepared(sc: &Scenario) -> Vec<PreparedGrasp<'_>> {
+    let space = SearchSpace::from_scenario(sc).unwrap();
+    space
+        .global_designs(sc, 1, 200)
+        .unwrap()
+        .iter()
+        .filter_map(|d| PreparedGrasp::new(sc, d).ok())
+        .take(32)
+        .collect()
+}
+
+/// alpha_max along every direction of every prepared grasp, on `pool`; returns the
+/// number of evaluations.
+fn sweep(
+    sc: &Scenario,
+    grasps: &[PreparedGrasp],
+    dirs: &[TaskDirection],
+    pool: &rayon::ThreadPool,
+) -> usize {
+    pool.install(|| {
+        grasps
+            .par_iter()
+            .map_init(
+                || workspace(sc).unwrap(),
+                |ws, g| black_box(g.check(dirs, ws).unwrap()).directions.len(),
+            )
+            .sum()
+    })
+}
+
+fn pool(t: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(t)
+        .build()
+        .unwrap()
+}
+
+fn planner(c: &mut Criterion) {
+    let sc = scenario();
+    let dirs = eq26();
+    let grasps = prepared(&sc);
+    assert_eq!(grasps.len(), 32);
+    let n_alpha = (grasps.len() * dirs.len()) as u64;
+
+    let mut g = c.benchmark_group("alpha_max_throughput");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3))
+        .throughput(Throughput::Elements(n_alpha));
+    for t in [1usize, 2] {
+        let p = pool(t);
+        g.bench_function(format!("{t}_threads"), |b| {
+            b.iter(|| sweep(&sc, &grasps, &dirs, &p))
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("plan");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(1))
+        .measurement_time(Duration::from_secs(20));
+    for t in [2usize, 1] {
+        g.bench_function(format!("5000_candidates_{t}_threads"), |b| {
+            b.iter(|| {
+                let r = Planner::from_scenario(&sc, &dirs)
+                    .unwrap()
+                    .budget(5000)
+                    .seed(1)
+                    .threads(t)
+                    .run()
+                    .unwrap();
+                black_box(r.best.map(|c| c.score))
+            })
+        });
+    }
+    g.finish();
+
+    // The 2-thread speed-up of the throughput sweep: best of 15 repetitions each.
+    let best = |t: usize| {
+        let p = pool(t);
+        (0..15)
+            .map(|_| {
+                let t0 = Instant::now();
+                sweep(&sc, &grasps, &dirs, &p);
+                t0.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (t1, t2) = (best(1), best(2));
+    eprintln!(
+        "alpha_max throughput: {:.0}/s on 1 thread, {:.0}/s on 2 threads, speed-up {:.2}",
+        n_alpha as f64 / t1,
+        n_alpha as f64 / t2,
+        t1 / t2
+    );
+    let r = Planner::from_scenario(&sc, &dirs)
+        .unwrap()
+        .budget(5000)
+        .seed(1)
+        .threads(2)
+        .run()
+        .unwrap();
+    eprintln!(
+        "plan of 5000 candidates: {} feasible, {} pruned, {} infeasible, {} alpha_max evaluations; best score {:?}",
+        r.counts.feasible,
+        r.counts.pruned,
+        r.counts.infeasible,
+        r.counts.alpha_max_evaluations,
+        r.best.map(|c| c.score)
+    );
+}
+
+criterion_group!(benches, planner);
+criterion_main!(benches);

@@ -1,0 +1,637 @@
+//! One candidate grasp: its design (contact placement, gains, squeeze), its evaluation
+//! against a task's directions, and the check of a chosen grasp against new
+//! directions.
+
+use nalgebra::{DVector, Isometry3, Vector3};
+use serde::Serialize;
+
+use super::space::{Side, beam_contact_frame};
+use crate::analysis::{
+    Binding, ConstraintKind, Grasp, Preloaded, Squeeze, TaskDirection, Workspace, alpha_max,
+    alpha_max_linear, label, preload,
+};
+use crate::error::{Error, Result, Source};
+use crate::io::{ObjectSpec, Scenario};
+use crate::object::ObjectModel;
+
+/// Where a contact is on the object.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Placement {
+    /// On a beam: axial position `x` in O (m) and the side touched.
+    Beam { x: f64, side: Side },
+    /// Where the scenario's `[[contact]]` puts it (objects other than a beam).
+    Given,
+}
+
+/// A grasp design: what the planner chooses.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// Placement of each contact of the scenario, in its `[[contact]]` order.
+    pub placements: Vec<Placement>,
+    /// Servo gain of every joint variable of the hand, in q order (N m/rad, or N/m for
+    /// prismatic joints).
+    pub kp: Vec<f64>,
+    /// Squeeze intensity lambda (N): the push of the finger that pushes hardest.
+    pub lambda: f64,
+}
+
+impl Design {
+    /// The scenario's own grasp: its contacts, gains and squeeze.
+    pub fn from_scenario(scenario: &Scenario) -> Self {
+        let beam = matches!(scenario.object, ObjectSpec::Beam { .. });
+        let placements = scenario
+            .x0_oc
+            .iter()
+            .map(|x| {
+                let z = x.rotation * Vector3::z();
+                match Side::of_inward(&z) {
+                    Some(side) if beam => Placement::Beam {
+                        x: x.translation.vector.x,
+                        side,
+                    },
+                    _ => Placement::Given,
+                }
+            })
+            .collect();
+        Design {
+            placements,
+            kp: scenario.kp.clone(),
+            lambda: scenario.squeeze.lambda,
+        }
+    }
+
+    /// Whether the design fits the scenario (sizes, finite positive values, beam
+    /// placements on the beam). Errors name the field of the design.
+    pub fn check(&self, scenario: &Scenario) -> Result<()> {
+        let bad = |f: String, m: String| Error::input(Source::Api, f, m);
+        let n = scenario.fingers.len();
+        if self.placements.len() != n {
+            return Err(bad(
+                "design.placements".into(),
+                format!(
+                    "expected {n} (one per contact), got {}",
+                    self.placements.len()
+                ),
+            ));
+        }
+        let nq = scenario.hand.model.nq();
+        if self.kp.len() != nq {
+            return Err(bad(
+                "design.kp".into(),
+                format!(
+                    "expected {nq} gains (one per joint variable), got {}",
+                    self.kp.len()
+                ),
+            ));
+        }
+        for (j, &k) in self.kp.iter().enumerate() {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(bad(
+                    format!("design.kp[{j}]"),
+                    format!("{k} must be finite and > 0"),
+                ));
+            }
+        }
+        if !(self.lambda.is_finite() && self.lambda > 0.0) {
+            return Err(bad(
+                "design.lambda".into(),
+                format!("{} N must be finite and > 0", self.lambda),
+            ));
+        }
+        for (i, p) in self.placements.iter().enumerate() {
+            match (p, &scenario.object) {
+                (Placement::Given, _) => {}
+                (Placement::Beam { x, .. }, ObjectSpec::Beam { length, .. }) => {
+                    if !(x.is_finite() && x.abs() <= 0.5 * length) {
+                        return Err(bad(
+                            format!("design.placements[{i}].x"),
+                            format!("x = {x} m is off the beam (|x| <= {})", 0.5 * length),
+                        ));
+                    }
+                }
+                (Placement::Beam { .. }, _) => {
+                    return Err(bad(
+                        format!("design.placements[{i}]"),
+                        "a beam placement on an object that is not a beam".into(),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The undeformed contact frames X0_OC (in O) of the design.
+    pub fn contact_frames(&self, scenario: &Scenario) -> Vec<Isometry3<f64>> {
+        let p = scenario.x0_oc[0].translation.vector;
+        let radius = p.y.hypot(p.z);
+        self.placements
+            .iter()
+            .zip(&scenario.x0_oc)
+            .map(|(pl, x0)| match pl {
+                Placement::Beam { x, side } => beam_contact_frame(*x, *side, radius),
+                Placement::Given => *x0,
+            })
+            .collect()
+    }
+
+    /// The grasp of the design: the object model on its contacts (a beam with the
+    /// scenario's first Young modulus), its gains, the scenario's friction and pose.
+    /// Errors: a layout the object model does not cover.
+    pub fn grasp<'s>(&self, scenario: &'s Scenario) -> Result<Grasp<'s>> {
+        let x0 = self.contact_frames(scenario);
+        let mut object = match &scenario.object {
+            ObjectSpec::Rigid => ObjectModel::rigid(x0),
+            ObjectSpec::Matrix(c) => {
+                ObjectModel::matrix(x0, c.clone()).map_err(Error::Numerical)?
+            }
+            ObjectSpec::Beam { j_z, .. } => {
+                let e = scenario.variants[0].young_modulus.ok_or_else(|| {
+                    Error::Internal("a beam scenario without a Young modulus".into())
+                })?;
+                ObjectModel::beam(x0, e, *j_z)
+                    .map_err(|m| Error::Numerical(format!("layout: {m}")))?
+            }
+        };
+        object.e_max = scenario.e_max;
+        Ok(Grasp {
+            hand: &scenario.hand.model,
+            object,
+            fingers: scenario.fingers.clone(),
+            x_wo: scenario.x_wo,
+            kp: self.kp.clone(),
+            mu: scenario.mu.clone(),
+        })
+    }
+}
+
+/// Why a candidate is infeasible.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reason {
+    /// Inverse kinematics cannot reach a contact within the joint limits (at placement
+    /// or while following the object during the preload).
+    Unreachable,
+    /// A finger is at a singular configuration at its contact.
+    Singular,
+    /// The preload stores more than E_max in the object.
+    Energy,
+    /// The object model does not cover the contact layout (for a beam: not two
+    /// supports on one side and the load between them on the other).
+    Layout,
+    /// No squeezing grasp on these contacts (the pattern pulls or leaves a cone).
+    NoSqueeze,
+    /// The grasp stiffness is not positive definite.
+    Unstable,
+    /// Any other failure of the evaluation.
+    Other,
+}
+
+impl Reason {
+    pub const ALL: [Reason; 7] = [
+        Reason::Unreachable,
+        Reason::Singular,
+        Reason::Energy,
+        Reason::Layout,
+        Reason::NoSqueeze,
+        Reason::Unstable,
+        Reason::Other,
+    ];
+
+    /// The reason of an evaluation error.
+    pub fn of(e: &Error) -> Reason {
+        match e {
+            Error::Unreachable { .. } => Reason::Unreachable,
+            Error::Numerical(m) => {
+                if m.starts_with("layout: ") {
+                    Reason::Layout
+                } else if m.contains("cannot follow the object") || m.contains("unreachable") {
+                    Reason::Unreachable
+                } else if m.contains("singular configuration") {
+                    Reason::Singular
+                } else if m.contains("no squeezing grasp") || m.contains("not internal") {
+                    Reason::NoSqueeze
+                } else if m.contains("unstable") || m.contains("not positive definite") {
+                    Reason::Unstable
+                } else {
+                    Reason::Other
+                }
+            }
+            _ => Reason::Other,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Unreachable => "unreachable",
+            Reason::Singular => "singular",
+            Reason::Energy => "energy",
+            Reason::Layout => "layout",
+            Reason::NoSqueeze => "no_squeeze",
+            Reason::Unstable => "unstable",
+            Reason::Other => "other",
+        }
+    }
+}
+
+/// An infeasible candidate: the reason and the evaluator's message.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Infeasible {
+    pub reason: Reason,
+    pub message: String,
+}
+
+impl Infeasible {
+    fn of(e: &Error) -> Self {
+        Infeasible {
+            reason: Reason::of(e),
+            message: e.to_string(),
+        }
+    }
+}
+
+/// alpha_max along one task direction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirectionResult {
+    /// The task direction's name.
+    pub name: String,
+    /// alpha_max (units of the direction times alpha: N for a unit force).
+    pub alpha_max: f64,
+    /// The required magnitude s_j (same units).
+    pub required: f64,
+    /// alpha_max / s_j: at least 1 when the grasp withstands the requirement.
+    pub margin: f64,
+    /// The binding constraint.
+    pub binding: Binding,
+    /// The binding constraint in words, e.g. "friction at contact 1 (f2)".
+    pub limit: String,
+}
+
+/// A contact of a candidate, in O.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactReport {
+    pub finger: String,
+    /// Beam: the axial position (m, in O).
+    pub x: Option<f64>,
+    /// Beam: the side touched.
+    pub side: Option<Side>,
+    /// The undeformed contact point p_OC (m, in O).
+    pub p_oc: [f64; 3],
+    /// The inward unit normal z_C (in O): the direction the finger pushes.
+    pub normal_oc: [f64; 3],
+}
+
+/// The gain of one joint variable.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointGain {
+    pub joint: String,
+    /// Servo gain (N m/rad, or N/m for prismatic joints).
+    pub kp: f64,
+    /// The factor on the scenario's gain.
+    pub scale: f64,
+}
+
+/// Where a candidate came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// The global quasi-random sampling.
+    Global,
+    /// The local refinement around the best candidates.
+    Refine,
+    /// A single evaluation ([`evaluate_candidate`]).
+    Single,
+}
+
+/// A feasible, fully evaluated candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Candidate {
+    /// Position in the planner's evaluation order (0 for a single evaluation); ties in
+    /// score are broken by it, the earlier first.
+    pub index: usize,
+    pub phase: Phase,
+    /// The worst-case margin min_j alpha_max(d_j) / s_j.
+    pub score: f64,
+    /// Index in `directions` of the direction that gives the score.
+    pub worst: usize,
+    /// Squeeze intensity lambda (N).
+    pub lambda: f64,
+    /// Elastic energy stored in the object at the end of the preload (J).
+    pub energy: f64,
+    pub contacts: Vec<ContactReport>,
+    /// Gains of every joint variable of the hand, in q order.
+    pub gains: Vec<JointGain>,
+    /// One result per task direction, in the task's order.
+    pub directions: Vec<DirectionResult>,
+    /// Contact forces at the end of the preload, per contact (f_x, f_y, f_z) in its
+    /// contact frame (N).
+    pub preload_forces: Vec<[f64; 3]>,
+    /// The design, to re-check or execute the grasp ([`check_grasp`]); not serialised
+    /// (`contacts`, `gains` and `lambda` carry it).
+    #[serde(skip)]
+    pub design: Design,
+}
+
+/// The outcome of evaluating a candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum Outcome {
+    Feasible(Candidate),
+    Infeasible(Infeasible),
+    /// Feasible, but its evaluation stopped early: its margin along some direction
+    /// (`bound`, an upper bound of its score) was already no better than the planner's
+    /// ranking needs. Only the planner prunes.
+    Pruned {
+        bound: f64,
+    },
+}
+
+/// The result of checking a grasp against a list of directions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Check {
+    /// min_j alpha_max(d_j) / s_j.
+    pub score: f64,
+    /// Whether every direction's alpha_max reaches its required magnitude (score >= 1).
+    pub holds: bool,
+    pub directions: Vec<DirectionResult>,
+}
+
+/// A grasp placed and preloaded once, to check against any number of directions.
+#[derive(Debug, Clone)]
+pub struct PreparedGrasp<'s> {
+    scenario: &'s Scenario,
+    pub design: Design,
+    pub grasp: Grasp<'s>,
+    pub preloaded: Preloaded,
+    /// Elastic energy stored in the object by the preload (J).
+    pub energy: f64,
+}
+
+impl<'s> PreparedGrasp<'s> {
+    /// Place and preload `design`. Errors: a design that does not fit the scenario, or
+    /// an infeasible grasp (the evaluator's error: unreachable contacts, a singular
+    /// finger, a preload above E_max, ...).
+    pub fn new(scenario: &'s Scenario, design: &Design) -> Result<Self> {
+        design.check(scenario)?;
+        prepare(scenario, design).map_err(|(_, e)| e)
+    }
+
+    /// alpha_max along every direction from the preloaded state, on `ws` (a workspace
+    /// of the scenario: [`workspace`]).
+    pub fn check(&self, directions: &[TaskDirection], ws: &mut Workspace) -> Result<Check> {
+        validate_directions(directions, &Source::Api)?;
+        let mut results = Vec::with_capacity(directions.len());
+        let mut score = f64::INFINITY;
+        for d in directions {
+            let r = self.direction(d, ws)?;
+            score = score.min(r.margin);
+            results.push(r);
+        }
+        Ok(Check {
+            score,
+            holds: score >= 1.0,
+            directions: results,
+        })
+    }
+
+    fn direction(&self, d: &TaskDirection, ws: &mut Workspace) -> Result<DirectionResult> {
+        let sc = self.scenario;
+        let r = if sc.linear {
+            alpha_max_linear(&self.grasp, &self.preloaded, &d.direction, &sc.settings, ws)?
+        } else {
+            alpha_max(&self.grasp, &self.preloaded, &d.direction, &sc.settings, ws)?
+        };
+        Ok(DirectionResult {
+            name: d.name.clone(),
+            alpha_max: r.alpha_max,
+            required: d.required,
+            margin: r.alpha_max / d.required,
+            binding: r.binding,
+            limit: label(&r.binding, self.grasp.hand, &self.grasp.fingers),
+        })
+    }
+
+    fn candidate(&self, directions: Vec<DirectionResult>) -> Candidate {
+        let sc = self.scenario;
+        let model = &sc.hand.model;
+        let (mut score, mut worst) = (f64::INFINITY, 0);
+        for (j, r) in directions.iter().enumerate() {
+            if r.margin < score {
+                score = r.margin;
+                worst = j;
+            }
+        }
+        let contacts = self
+            .design
+            .placements
+            .iter()
+            .zip(&self.grasp.object.x0_oc)
+            .zip(&sc.fingers)
+            .map(|((p, x0), &k)| {
+                let (x, side) = match p {
+                    Placement::Beam { x, side } => (Some(*x), Some(*side)),
+                    Placement::Given => (None, None),
+                };
+                let t = x0.translation.vector;
+                let z = x0.rotation * Vector3::z();
+                ContactReport {
+                    finger: model.fingers[k].name.clone(),
+                    x,
+                    side,
+                    p_oc: [t.x, t.y, t.z],
+                    normal_oc: [z.x, z.y, z.z],
+                }
+            })
+            .collect();
+        let gains = model
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(j, jv)| JointGain {
+                joint: jv.name.clone(),
+                kp: self.design.kp[j],
+                scale: self.design.kp[j] / sc.kp[j],
+            })
+            .collect();
+        Candidate {
+            index: 0,
+            phase: Phase::Single,
+            score,
+            worst,
+            lambda: self.design.lambda,
+            energy: self.energy,
+            contacts,
+            gains,
+            directions,
+            preload_forces: self
+                .preloaded
+                .f_c
+                .chunks(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect(),
+            design: self.design.clone(),
+        }
+    }
+}
+
+/// Place and preload a design that fits the scenario; an error with its reason when it
+/// is infeasible (including a preload above E_max).
+fn prepare<'s>(
+    scenario: &'s Scenario,
+    design: &Design,
+) -> std::result::Result<PreparedGrasp<'s>, (Reason, Error)> {
+    let with_reason = |e: Error| (Reason::of(&e), e);
+    let grasp = design.grasp(scenario).map_err(with_reason)?;
+    let squeeze = Squeeze {
+        lambda: design.lambda,
+        pattern: scenario.squeeze.pattern.clone(),
+    };
+    let preloaded =
+        preload(&grasp, &squeeze, &scenario.q_start, &scenario.settings).map_err(with_reason)?;
+    let energy = grasp
+        .object
+        .energy(&DVector::from_column_slice(&preloaded.f_c));
+    if energy > grasp.object.e_max {
+        return Err((
+            Reason::Energy,
+            Error::Numerical(format!(
+                "the preload stores {energy:.6e} J in the object, above E_max = {:.6e} J",
+                grasp.object.e_max
+            )),
+        ));
+    }
+    Ok(PreparedGrasp {
+        scenario,
+        design: design.clone(),
+        grasp,
+        preloaded,
+        energy,
+    })
+}
+
+/// Evaluate one design: place, preload and alpha_max along every direction; stop as
+/// soon as a direction's margin is <= `prune_at` (the outcome is then `Pruned`).
+/// Returns the outcome and the number of alpha_max evaluations made.
+pub(crate) fn evaluate_design(
+    scenario: &Scenario,
+    design: &Design,
+    directions: &[TaskDirection],
+    ws: &mut Workspace,
+    prune_at: f64,
+) -> (Outcome, usize) {
+    let prepared = match prepare(scenario, design) {
+        Ok(p) => p,
+        Err((reason, e)) => {
+            return (
+                Outcome::Infeasible(Infeasible {
+                    reason,
+                    message: e.to_string(),
+                }),
+                0,
+            );
+        }
+    };
+    let mut results = Vec::with_capacity(directions.len());
+    let mut bound = f64::INFINITY;
+    for (j, d) in directions.iter().enumerate() {
+        let r = match prepared.direction(d, ws) {
+            Ok(r) => r,
+            Err(e) => return (Outcome::Infeasible(Infeasible::of(&e)), j + 1),
+        };
+        if r.alpha_max == 0.0 && r.binding.kind == ConstraintKind::Energy {
+            return (
+                Outcome::Infeasible(Infeasible {
+                    reason: Reason::Energy,
+                    message: format!(
+                        "alpha_max = 0 along '{}': the preloaded object is at E_max = {:.6e} J",
+                        d.name, prepared.grasp.object.e_max
+                    ),
+                }),
+                j + 1,
+            );
+        }
+        bound = bound.min(r.margin);
+        results.push(r);
+        if bound <= prune_at && j + 1 < directions.len() {
+            return (Outcome::Pruned { bound }, j + 1);
+        }
+    }
+    (
+        Outcome::Feasible(prepared.candidate(results)),
+        directions.len(),
+    )
+}
+
+/// A workspace for evaluating the scenario's candidates (every candidate of a scenario
+/// has the same numbers of contacts and joints, so one workspace serves them all).
+pub fn workspace(scenario: &Scenario) -> Result<Workspace> {
+    Ok(Workspace::new(&scenario.grasp(None)?))
+}
+
+/// Evaluate one grasp design against `directions` (MODEL.md section 7): feasible when
+/// inverse kinematics places every contact within the joint limits and the preload
+/// stores at most E_max; then the score is min_j alpha_max(d_j) / s_j.
+///
+/// Errors: a design that does not fit the scenario, or bad directions. An infeasible
+/// grasp is an `Ok(Outcome::Infeasible)`, with its reason.
+pub fn evaluate_candidate(
+    scenario: &Scenario,
+    design: &Design,
+    directions: &[TaskDirection],
+    ws: &mut Workspace,
+) -> Result<Outcome> {
+    design.check(scenario)?;
+    validate_directions(directions, &Source::Api)?;
+    Ok(evaluate_design(scenario, design, directions, ws, f64::NEG_INFINITY).0)
+}
+
+/// Check a chosen grasp against new directions (a move's disturbances): place and
+/// preload it, then alpha_max along each. For many checks of one grasp, build a
+/// [`PreparedGrasp`] once and call [`PreparedGrasp::check`].
+pub fn check_grasp(
+    scenario: &Scenario,
+    design: &Design,
+    directions: &[TaskDirection],
+) -> Result<Check> {
+    let prepared = PreparedGrasp::new(scenario, design)?;
+    let mut ws = workspace(scenario)?;
+    prepared.check(directions, &mut ws)
+}
+
+/// Task directions must be a non-empty list of finite, nonzero directions with finite
+/// required magnitudes > 0. Errors name `origin` and the field
+/// (`directions[2].required`).
+pub fn validate_directions(directions: &[TaskDirection], origin: &Source) -> Result<()> {
+    if directions.is_empty() {
+        return Err(Error::input(
+            origin.clone(),
+            "directions",
+            "the task has no directions",
+        ));
+    }
+    for (j, d) in directions.iter().enumerate() {
+        let w = d.direction.wrench_w;
+        if w.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input(
+                origin.clone(),
+                format!("directions[{j}]"),
+                format!("'{}' has a non-finite component", d.name),
+            ));
+        }
+        if w.norm() == 0.0 {
+            return Err(Error::input(
+                origin.clone(),
+                format!("directions[{j}]"),
+                format!("'{}' is the zero vector", d.name),
+            ));
+        }
+        if !(d.required.is_finite() && d.required > 0.0) {
+            return Err(Error::input(
+                origin.clone(),
+                format!("directions[{j}].required"),
+                format!("{} must be finite and > 0", d.required),
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,626 @@
+//! The grasp planner (MODEL.md section 7): an outer search over contact placement on
+//! the object (for a beam: each contact's axial position and side), joint-gain scales
+//! and the squeeze intensity lambda, for the grasp with the best worst-case margin
+//! min_j alpha_max(d_j) / s_j over a task's directions.
+//!
+//! ```no_run
+//! use std::sync::Arc;
+//! use std::sync::atomic::AtomicBool;
+//! use graspwell::analysis::{Direction, TaskDirection};
+//! use graspwell::io::load_scenario;
+//! use graspwell::planner::Planner;
+//!
+//! # fn main() -> graspwell::Result<()> {
+//! let scenario = load_scenario("examples/paper_plan.toml".as_ref())?;
+//! let task = vec![TaskDirection {
+//!     name: "+x".into(),
+//!     direction: Direction::force([1.0, 0.0, 0.0]),
+//!     required: 5.0, // N
+//! }];
+//! let stop = Arc::new(AtomicBool::new(false));
+//! let result = Planner::from_scenario(&scenario, &task)? // the [search] table
+//!     .budget(500)
+//!     .seed(1)
+//!     .threads(2)
+//!     .on_progress(|done, total, best| {
+//!         eprintln!("{done}/{total}: best {:?}", best.map(|c| c.score));
+//!     })
+//!     .cancel_flag(stop.clone())
+//!     .run()?;
+//! if let Some(best) = &result.best {
+//!     println!("score {} at lambda = {} N", best.score, best.lambda);
+//! }
+//! # Ok(()) }
+//! ```
+//!
+//! ## Search
+//!
+//! 1. **Global sampling.** The unit cube of the space's coordinates (one per contact
+//!    axial range, one per gain scale, one for lambda, then one per contact with a choice
+//!    of sides, split into equal parts) is covered by a scrambled Halton sequence
+//!    (random digit permutations seeded by `seed`). Axial positions and lambda map
+//!    uniformly, gain scales log-uniformly. A share `1 - refine` of the budget goes here.
+//! 2. **Local refinement.** A compass (pattern) search from the best few candidates in
+//!    parallel, over the continuous coordinates (sides stay those of the start): each
+//!    round tries +-h along every coordinate of every start, moves a start to its best
+//!    improving trial, halves h where nothing improved, and replaces a start whose h has
+//!    shrunk below 1e-3 by the next candidate of the global phase's ranking (its best
+//!    max(top, 16)), until the budget is spent or no start is left. The first step is
+//!    h0 = 0.5 n_global^(-1/d) (about half the spacing of the global samples, d the
+//!    number of continuous coordinates), clamped to [0.01, 0.25].
+//!
+//! Candidates are evaluated in parallel with rayon, in batches whose composition does
+//! not depend on the thread count (a fixed batch size in the global phase, one
+//! compass round per batch in the refinement); every decision (ranking, moves, pruning
+//! thresholds) is taken between batches from results gathered in candidate order, and
+//! ties in score are broken by candidate index. So the result for a given seed is the
+//! same, bit for bit, whatever the number of threads.
+//!
+//! **Pruning.** A candidate's margin along any one direction bounds its score from
+//! above. Once the ranking holds `top` candidates, a candidate is evaluated direction
+//! by direction only while its running minimum margin stays above the `top`-th best
+//! score known at the start of its batch (in the refinement, also above its start's
+//! score); below that it cannot enter the ranking nor move a start, and is counted as
+//! pruned. [`Planner::prune`] switches this off.
+//!
+//! A candidate is feasible when inverse kinematics reaches its contacts within the
+//! joint limits, its finger configurations are not singular, the object model covers
+//! its layout, the squeeze pattern pushes at every contact, and its preload stores at
+//! most E_max in the object. Infeasible candidates are counted by [`Reason`].
+
+mod candidate;
+mod halton;
+mod space;
+
+pub use candidate::{
+    Candidate, Check, ContactReport, Design, DirectionResult, Infeasible, JointGain, Outcome,
+    Phase, Placement, PreparedGrasp, Reason, check_grasp, evaluate_candidate, validate_directions,
+    workspace,
+};
+pub use space::{
+    ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace, Side,
+    beam_contact_frame,
+};
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::analysis::{TaskDirection, Workspace};
+use crate::error::{Error, Result, Source};
+use crate::io::Scenario;
+use candidate::evaluate_design;
+use halton::ScrambledHalton;
+use space::Resolved;
+
+/// Default length of the ranked list.
+pub const DEFAULT_TOP: usize = 10;
+/// Default number of candidates per parallel batch in the global phase.
+pub const DEFAULT_BATCH: usize = 128;
+/// Starts refined at once.
+const STARTS: usize = 3;
+/// The planner ranks at least this many candidates internally (the refinement's starts
+/// come from the global phase's ranking, and pruning must not hide them).
+const START_POOL: usize = 16;
+/// A start is abandoned once its step (in unit-cube coordinates) is below this.
+const H_MIN: f64 = 1e-3;
+
+/// Progress callback: (candidates evaluated, budget, best so far).
+type Progress<'a> = Box<dyn FnMut(usize, usize, Option<&Candidate>) + 'a>;
+
+/// The planner: a scenario (hand, object, friction, pose, analysis settings), a task's
+/// directions and a search space. Configure with the builder methods, then
+/// [`Planner::run`].
+pub struct Planner<'a> {
+    scenario: &'a Scenario,
+    directions: Vec<TaskDirection>,
+    space: SearchSpace,
+    budget: usize,
+    seed: u64,
+    threads: Option<usize>,
+    top: usize,
+    batch: usize,
+    prune: bool,
+    progress: Option<Progress<'a>>,
+    cancel: Option<Arc<AtomicBool>>,
+}
+
+impl<'a> Planner<'a> {
+    /// A planner over `space` (budget and seed from it, until overridden) for the task
+    /// `directions` (wrenches in W, each with its required magnitude s_j).
+    pub fn new(scenario: &'a Scenario, directions: &[TaskDirection], space: SearchSpace) -> Self {
+        Planner {
+            scenario,
+            directions: directions.to_vec(),
+            budget: space.budget,
+            seed: space.seed,
+            space,
+            threads: None,
+            top: DEFAULT_TOP,
+            batch: DEFAULT_BATCH,
+            prune: true,
+            progress: None,
+            cancel: None,
+        }
+    }
+
+    /// A planner over the scenario's `[search]` table ([`SearchSpace::from_scenario`]).
+    pub fn from_scenario(scenario: &'a Scenario, directions: &[TaskDirection]) -> Result<Self> {
+        Ok(Self::new(
+            scenario,
+            directions,
+            SearchSpace::from_scenario(scenario)?,
+        ))
+    }
+
+    /// Candidates to evaluate in all (> 0). The planner evaluates fewer only when the
+    /// space has nothing to vary (one candidate), when every refinement start has
+    /// converged and no candidate is left to start from, or when cancelled.
+    pub fn budget(mut self, n: usize) -> Self {
+        self.budget = n;
+        self
+    }
+
+    /// Seed of the quasi-random sequence.
+    pub fn seed(mut self, s: u64) -> Self {
+        self.seed = s;
+        self
+    }
+
+    /// Run on a rayon thread pool of `t` threads (> 0) of its own; by default, on the
+    /// current rayon pool. The result does not depend on it.
+    pub fn threads(mut self, t: usize) -> Self {
+        self.threads = Some(t);
+        self
+    }
+
+    /// Length of the ranked list (> 0; default [`DEFAULT_TOP`]).
+    pub fn top(mut self, k: usize) -> Self {
+        self.top = k;
+        self
+    }
+
+    /// Candidates per parallel batch in the global phase (> 0; default
+    /// [`DEFAULT_BATCH`]). The result depends on it (through pruning and the progress
+    /// calls), not on the thread count.
+    pub fn batch_size(mut self, b: usize) -> Self {
+        self.batch = b;
+        self
+    }
+
+    /// Whether dominated candidates stop early (default true; see the module docs).
+    /// Pruning changes neither the best candidate nor the ranked list.
+    pub fn prune(mut self, on: bool) -> Self {
+        self.prune = on;
+        self
+    }
+
+    /// Called on the calling thread after each batch with (candidates evaluated so far,
+    /// budget, best candidate so far).
+    pub fn on_progress(mut self, f: impl FnMut(usize, usize, Option<&Candidate>) + 'a) -> Self {
+        self.progress = Some(Box::new(f));
+        self
+    }
+
+    /// Stop before the next batch once `flag` is set (e.g. by a Ctrl-C handler); the
+    /// result then holds the best so far and `interrupted = true`.
+    pub fn cancel_flag(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+
+    /// Run the search. Errors: bad directions, a space that does not fit the scenario
+    /// (fields named as in `[search]`), budget, threads, top or batch size 0 (named as
+    /// the builder methods).
+    pub fn run(mut self) -> Result<PlanResult> {
+        let sc = self.scenario;
+        validate_directions(&self.directions, &Source::Api)?;
+        for (name, v) in [
+            ("budget", self.budget),
+            ("top", self.top),
+            ("batch_size", self.batch),
+        ] {
+            if v == 0 {
+                return Err(Error::input(Source::Api, name, "must be at least 1"));
+            }
+        }
+        if self.threads == Some(0) {
+            return Err(Error::input(Source::Api, "threads", "must be at least 1"));
+        }
+        let mut space = self.space.clone();
+        space.budget = self.budget;
+        space.seed = self.seed;
+        let resolved = space.resolve(sc, &Source::Api)?;
+        let pool = match self.threads {
+            None => None,
+            Some(t) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .map_err(|e| Error::Internal(format!("cannot start {t} threads: {e}")))?,
+            ),
+        };
+        let base = sc.grasp(None)?;
+        let dirs = &self.directions;
+        let evaluate_batch = |jobs: &[Job]| -> Vec<(Outcome, usize)> {
+            let work = || {
+                jobs.par_iter()
+                    .map_init(
+                        || Workspace::new(&base),
+                        |ws, job| evaluate_design(sc, &job.design, dirs, ws, job.prune_at),
+                    )
+                    .collect()
+            };
+            match &pool {
+                Some(p) => p.install(work),
+                None => work(),
+            }
+        };
+
+        let dim = resolved.dim();
+        let d_cont = resolved.continuous.len();
+        let budget = self.budget;
+        let (n_global, n_refine) = if dim == 0 {
+            (1, 0)
+        } else if d_cont == 0 {
+            (budget, 0)
+        } else {
+            let r = ((budget as f64) * space.refine).round() as usize;
+            let r = r.min(budget - 1);
+            (budget - r, r)
+        };
+        let mut st = State::new(self.top.max(START_POOL), self.prune);
+        let halton = ScrambledHalton::new(dim, self.seed);
+        let cancelled =
+            |c: &Option<Arc<AtomicBool>>| c.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
+        let mut interrupted = false;
+
+        // 1. Global sampling.
+        let mut next = 0;
+        while next < n_global {
+            if cancelled(&self.cancel) {
+                interrupted = true;
+                break;
+            }
+            let end = (next + self.batch).min(n_global);
+            let prune_at = st.threshold();
+            let jobs: Vec<Job> = (next..end)
+                .map(|i| {
+                    let mut u = vec![0.0; dim];
+                    halton.point(i as u64, &mut u);
+                    Job {
+                        design: resolved.design(sc, &u),
+                        prune_at,
+                        point: u,
+                    }
+                })
+                .collect();
+            let out = evaluate_batch(&jobs);
+            for (job, o) in jobs.into_iter().zip(out) {
+                st.record(job.point, o, Phase::Global);
+            }
+            if let Some(f) = &mut self.progress {
+                f(st.evaluated(), budget, st.ranked.first());
+            }
+            next = end;
+        }
+
+        // 2. Local refinement: compass search from the best global candidates (the
+        // ranking at the end of the global phase, best first).
+        let h0 = (0.5 * (n_global as f64).powf(-1.0 / d_cont.max(1) as f64)).clamp(0.01, 0.25);
+        let mut queue: std::collections::VecDeque<(Vec<f64>, f64)> = st
+            .ranked
+            .iter()
+            .map(|c| (st.points[c.index].clone(), c.score))
+            .collect();
+        let mut starts: Vec<Start> = Vec::new();
+        let stop_at = st.evaluated() + n_refine;
+        while !interrupted && n_refine > 0 && st.evaluated() < stop_at {
+            if cancelled(&self.cancel) {
+                interrupted = true;
+                break;
+            }
+            starts.retain(|s| s.h >= H_MIN);
+            while starts.len() < STARTS {
+                match queue.pop_front() {
+                    Some((point, score)) => starts.push(Start {
+                        point,
+                        score,
+                        h: h0,
+                    }),
+                    None => break,
+                }
+            }
+            if starts.is_empty() {
+                break;
+            }
+            let threshold = st.threshold();
+            let mut jobs = Vec::new();
+            let mut owner = Vec::new();
+            for (s_idx, s) in starts.iter().enumerate() {
+                for k in 0..d_cont {
+                    for sign in [1.0, -1.0] {
+                        let v = (s.point[k] + sign * s.h).clamp(0.0, 1.0);
+                        if v == s.point[k] {
+                            continue;
+                        }
+                        let mut u = s.point.clone();
+                        u[k] = v;
+                        jobs.push(Job {
+                            design: resolved.design(sc, &u),
+                            prune_at: threshold.min(s.score),
+                            point: u,
+                        });
+                        owner.push(s_idx);
+                    }
+                }
+            }
+            jobs.truncate(stop_at - st.evaluated());
+            if jobs.is_empty() {
+                break;
+            }
+            let out = evaluate_batch(&jobs);
+            let mut best_move: Vec<Option<(f64, Vec<f64>)>> = vec![None; starts.len()];
+            for ((job, o), &s_idx) in jobs.into_iter().zip(out).zip(&owner) {
+                let score = match &o.0 {
+                    Outcome::Feasible(c) => Some(c.score),
+                    _ => None,
+                };
+                if let Some(score) = score {
+                    let beats = match &best_move[s_idx] {
+                        Some((b, _)) => score > *b,
+                        None => score > starts[s_idx].score,
+                    };
+                    if beats {
+                        best_move[s_idx] = Some((score, job.point.clone()));
+                    }
+                }
+                st.record(job.point, o, Phase::Refine);
+            }
+            for (s, m) in starts.iter_mut().zip(best_move) {
+                match m {
+                    Some((score, point)) => {
+                        s.score = score;
+                        s.point = point;
+                    }
+                    None => s.h *= 0.5,
+                }
+            }
+            if let Some(f) = &mut self.progress {
+                f(st.evaluated(), budget, st.ranked.first());
+            }
+        }
+
+        Ok(PlanResult {
+            scenario: sc.path.clone(),
+            seed: self.seed,
+            budget,
+            space,
+            directions: self
+                .directions
+                .iter()
+                .map(|d| TaskReport {
+                    name: d.name.clone(),
+                    wrench: d.direction.wrench_w.into(),
+                    required: d.required,
+                })
+                .collect(),
+            best: st.ranked.first().cloned(),
+            counts: st.counts(),
+            infeasible_examples: st.examples.into_iter().flatten().collect(),
+            top: st.ranked.into_iter().take(self.top).collect(),
+            interrupted,
+        })
+    }
+}
+
+/// One candidate to evaluate.
+struct Job {
+    design: Design,
+    prune_at: f64,
+    point: Vec<f64>,
+}
+
+/// A refinement start.
+struct Start {
+    point: Vec<f64>,
+    score: f64,
+    h: f64,
+}
+
+/// What the search has seen, in candidate order.
+struct State {
+    /// Length of the ranking.
+    k: usize,
+    prune: bool,
+    /// The best candidates so far, best first (ties: smaller index first).
+    ranked: Vec<Candidate>,
+    /// Unit-cube point of every evaluated candidate.
+    points: Vec<Vec<f64>>,
+    feasible: usize,
+    pruned: usize,
+    global: usize,
+    refine: usize,
+    infeasible: [usize; 7],
+    examples: [Option<InfeasibleExample>; 7],
+    alpha_max_evaluations: usize,
+}
+
+impl State {
+    fn new(k: usize, prune: bool) -> Self {
+        State {
+            k,
+            prune,
+            ranked: Vec::with_capacity(k + 1),
+            points: Vec::new(),
+            feasible: 0,
+            pruned: 0,
+            global: 0,
+            refine: 0,
+            infeasible: [0; 7],
+            examples: Default::default(),
+            alpha_max_evaluations: 0,
+        }
+    }
+
+    fn evaluated(&self) -> usize {
+        self.points.len()
+    }
+
+    /// The score a candidate must beat to enter the ranking (-inf while it is not full
+    /// or without pruning).
+    fn threshold(&self) -> f64 {
+        if self.prune && self.ranked.len() >= self.k {
+            self.ranked[self.k - 1].score
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
+    fn record(&mut self, point: Vec<f64>, (outcome, n_alpha): (Outcome, usize), phase: Phase) {
+        let index = self.points.len();
+        self.points.push(point);
+        self.alpha_max_evaluations += n_alpha;
+        match phase {
+            Phase::Refine => self.refine += 1,
+            _ => self.global += 1,
+        }
+        match outcome {
+            Outcome::Feasible(mut c) => {
+                self.feasible += 1;
+                c.index = index;
+                c.phase = phase;
+                // Sorted by score, descending; an equal score ranks after (larger index).
+                let at = self.ranked.partition_point(|t| t.score >= c.score);
+                if at < self.k {
+                    self.ranked.insert(at, c);
+                    self.ranked.truncate(self.k);
+                }
+            }
+            Outcome::Pruned { .. } => self.pruned += 1,
+            Outcome::Infeasible(inf) => {
+                let r = Reason::ALL
+                    .iter()
+                    .position(|&r| r == inf.reason)
+                    .unwrap_or(6);
+                self.infeasible[r] += 1;
+                if self.examples[r].is_none() {
+                    self.examples[r] = Some(InfeasibleExample {
+                        reason: inf.reason,
+                        index,
+                        message: inf.message,
+                    });
+                }
+            }
+        }
+    }
+
+    fn counts(&self) -> Counts {
+        let f = |r: Reason| self.infeasible[Reason::ALL.iter().position(|&x| x == r).unwrap()];
+        Counts {
+            evaluated: self.evaluated(),
+            global: self.global,
+            refine: self.refine,
+            feasible: self.feasible,
+            pruned: self.pruned,
+            infeasible: self.infeasible.iter().sum(),
+            by_reason: InfeasibleCounts {
+                unreachable: f(Reason::Unreachable),
+                singular: f(Reason::Singular),
+                energy: f(Reason::Energy),
+                layout: f(Reason::Layout),
+                no_squeeze: f(Reason::NoSqueeze),
+                unstable: f(Reason::Unstable),
+                other: f(Reason::Other),
+            },
+            alpha_max_evaluations: self.alpha_max_evaluations,
+        }
+    }
+}
+
+/// A task direction as the result reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TaskReport {
+    pub name: String,
+    /// Direction wrench in W: force (N per unit alpha), moment about O's origin (N m).
+    pub wrench: [f64; 6],
+    /// Required magnitude s_j.
+    pub required: f64,
+}
+
+/// Infeasible candidates by reason.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct InfeasibleCounts {
+    pub unreachable: usize,
+    pub singular: usize,
+    pub energy: usize,
+    pub layout: usize,
+    pub no_squeeze: usize,
+    pub unstable: usize,
+    pub other: usize,
+}
+
+/// What the search evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    /// Candidates evaluated: global + refine = feasible + pruned + infeasible.
+    pub evaluated: usize,
+    pub global: usize,
+    pub refine: usize,
+    /// Feasible and evaluated along every direction.
+    pub feasible: usize,
+    /// Feasible so far, stopped early as dominated (see the module docs).
+    pub pruned: usize,
+    pub infeasible: usize,
+    pub by_reason: InfeasibleCounts,
+    /// alpha_max evaluations made in all.
+    pub alpha_max_evaluations: usize,
+}
+
+/// The first infeasible candidate of a reason, for diagnostics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InfeasibleExample {
+    pub reason: Reason,
+    /// The candidate's index.
+    pub index: usize,
+    pub message: String,
+}
+
+/// The planner's result. Its JSON (serde) is the same, byte for byte, for the same
+/// scenario, task, space, budget, seed, top and batch size, whatever the thread count.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanResult {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    pub seed: u64,
+    pub budget: usize,
+    /// The space searched (budget and seed as run).
+    pub space: SearchSpace,
+    pub directions: Vec<TaskReport>,
+    /// The best candidate (`None` when none was feasible).
+    pub best: Option<Candidate>,
+    /// The ranked list, best first (ties: earlier candidate first).
+    pub top: Vec<Candidate>,
+    pub counts: Counts,
+    /// The first infeasible candidate of each reason met.
+    pub infeasible_examples: Vec<InfeasibleExample>,
+    /// Whether the run was cancelled before spending its budget.
+    pub interrupted: bool,
+}
+
+impl PlanResult {
+    /// The best design, to check or execute ([`check_grasp`], [`PreparedGrasp`]).
+    pub fn best_design(&self) -> Option<&Design> {
+        self.best.as_ref().map(|c| &c.design)
+    }
+}
+
+#[allow(dead_code)]
+fn _assert_send_sync() {
+    fn s<T: Send + Sync>() {}
+    s::<Scenario>();
+    s::<Resolved>();
+}
