@@ -12,12 +12,17 @@ mod constraints;
 mod continuation;
 mod evaluate;
 mod linear;
+mod optimal;
 mod preload;
 
 pub use constraints::{Binding, ConstraintKind, label};
 pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};
 pub use evaluate::{State, Workspace};
 pub use linear::alpha_max_linear;
+pub use optimal::{
+    DirectionRef, Infeasibility, LinearMargin, OptimalSqueeze, SolverReport, SqueezeOptions,
+    SqueezeStatus, linear_margin, optimal_squeeze, optimal_squeeze_with,
+};
 pub use preload::{Preloaded, Squeeze, preload};
 
 use nalgebra::{Isometry3, Vector6};
