@@ -1,4 +1,5 @@
-//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate` and `sweep`.
+//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`
+//! and `optimize-squeeze`.
 //!
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
@@ -10,6 +11,7 @@
 mod evaluate;
 mod input;
 mod kinematics;
+mod plan;
 mod summary;
 mod urdf_hint;
 
@@ -103,6 +105,50 @@ enum Command {
         /// Closed-form linear mode instead of the continuation.
         #[arg(long)]
         linear: bool,
+    },
+    /// Search contact placement, gains and squeeze for the grasp with the best
+    /// worst-case margin min_j alpha_max(d_j) / s_j over a task's directions; the
+    /// search space is the scenario's [search] table.
+    #[command(
+        after_help = "Example:\n  graspwell plan examples/paper_plan.toml --task examples/paper_task.toml --budget 2000 --out best.json"
+    )]
+    Plan {
+        /// Scenario file (.toml) with a [search] table.
+        scenario: PathBuf,
+        /// Task file (.toml): directions with required magnitudes, or a move.
+        #[arg(long)]
+        task: PathBuf,
+        /// Candidates to evaluate (overrides search.budget).
+        #[arg(long)]
+        budget: Option<usize>,
+        /// Worker threads (default: all cores). The result does not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Seed of the quasi-random sampling (overrides search.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Length of the ranked list of best grasps.
+        #[arg(long)]
+        top: Option<usize>,
+        /// Write the result as JSON here, atomically, refreshed with the best so far
+        /// after every batch (an interrupted run still leaves a valid file).
+        #[arg(long, value_name = "FILE.json")]
+        out: Option<PathBuf>,
+        /// Print the result as JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The cone programme alone (MODEL.md section 6): the internal forces that
+    /// maximise the worst-case linear margin over a task, for the scenario's grasp.
+    OptimizeSqueeze {
+        /// Scenario file (.toml).
+        scenario: PathBuf,
+        /// Task file (.toml).
+        #[arg(long)]
+        task: PathBuf,
+        /// Print JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -247,6 +293,30 @@ fn execute(cmd: &Command) -> Result<String> {
                 None => Ok(text),
             }
         }
+        Command::Plan {
+            scenario,
+            task,
+            budget,
+            threads,
+            seed,
+            top,
+            out,
+            json,
+        } => plan::plan(&plan::PlanArgs {
+            scenario,
+            task,
+            budget: *budget,
+            threads: *threads,
+            seed: *seed,
+            top: *top,
+            out: out.as_ref(),
+            json: *json,
+        }),
+        Command::OptimizeSqueeze {
+            scenario,
+            task,
+            json,
+        } => plan::optimize_squeeze(scenario, task, *json),
     }
 }
 

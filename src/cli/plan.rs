@@ -1,0 +1,255 @@
+//! `graspwell plan` (the parallel grasp search) and `graspwell optimize-squeeze` (the
+//! cone programme of MODEL.md section 6 alone).
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::analysis::{Workspace, optimal_squeeze, preload};
+use crate::error::{Error, Result, Source};
+use crate::planner::{Candidate, PlanResult, Planner};
+
+/// Command-line options of `plan`.
+pub struct PlanArgs<'a> {
+    pub scenario: &'a Path,
+    pub task: &'a Path,
+    pub budget: Option<usize>,
+    pub threads: Option<usize>,
+    pub seed: Option<u64>,
+    pub top: Option<usize>,
+    pub out: Option<&'a PathBuf>,
+    pub json: bool,
+}
+
+/// The JSON file `--out` writes: the plan result and whether the run is complete.
+#[derive(serde::Serialize)]
+struct OutFile<'a> {
+    /// "running" (best so far, refreshed after each batch), "finished" or "interrupted".
+    status: &'a str,
+    units: &'static str,
+    /// Candidates evaluated so far, of the budget.
+    done: usize,
+    total: usize,
+    /// The best candidate so far (while running) ...
+    #[serde(skip_serializing_if = "Option::is_none")]
+    best_so_far: Option<&'a Candidate>,
+    /// ... and the whole result at the end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    result: Option<&'a PlanResult>,
+}
+
+const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
+
+/// Run the planner; returns the text for stdout.
+pub fn plan(a: &PlanArgs) -> Result<String> {
+    let cl = |field: &str, msg: String| Error::input(Source::CommandLine, field, msg);
+    if a.budget == Some(0) {
+        return Err(cl("--budget", "must be at least 1 candidate".into()));
+    }
+    if a.threads == Some(0) {
+        return Err(cl("--threads", "must be at least 1".into()));
+    }
+    if a.top == Some(0) {
+        return Err(cl("--top", "must be at least 1".into()));
+    }
+    // Declared before the planner, whose progress callback borrows them.
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} candidates, {elapsed} ({eta} left) {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let mut write_error: Option<Error> = None;
+    let sc = crate::io::load_scenario(a.scenario)?;
+    let task = crate::io::load_task(a.task)?;
+    let mut planner = Planner::from_scenario(&sc, &task.directions)?;
+    if let Some(b) = a.budget {
+        planner = planner.budget(b);
+    }
+    if let Some(t) = a.threads {
+        planner = planner.threads(t);
+    }
+    if let Some(s) = a.seed {
+        planner = planner.seed(s);
+    }
+    if let Some(k) = a.top {
+        planner = planner.top(k);
+    }
+    // Ctrl-C stops the search after the current batch; the result is the best so far.
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let flag = cancel.clone();
+        // Fails only if a handler is already installed (a second plan in one process).
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    }
+    let out = a.out.cloned();
+    let bar_ref = bar.as_ref();
+    let write_error_ref = &mut write_error;
+    planner = planner
+        .cancel_flag(cancel.clone())
+        .on_progress(move |done, total, best| {
+            if let Some(b) = bar_ref {
+                b.set_length(total as u64);
+                b.set_position(done as u64);
+                if let Some(c) = best {
+                    b.set_message(format!("best margin {:.4}", c.score));
+                }
+            }
+            if let Some(path) = &out {
+                let file = OutFile {
+                    status: "running",
+                    units: UNITS,
+                    done,
+                    total,
+                    best_so_far: best,
+                    result: None,
+                };
+                if let Err(e) =
+                    super::to_json(&file).and_then(|t| super::evaluate::write_atomic(path, &t))
+                {
+                    write_error_ref.get_or_insert(e);
+                }
+            }
+        });
+    let result = planner.run()?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    if let Some(path) = a.out {
+        let file = OutFile {
+            status: if result.interrupted {
+                "interrupted"
+            } else {
+                "finished"
+            },
+            units: UNITS,
+            done: result.counts.evaluated,
+            total: result.budget,
+            best_so_far: None,
+            result: Some(&result),
+        };
+        super::evaluate::write_atomic(path, &super::to_json(&file)?)?;
+        eprintln!("wrote {}", path.display());
+    }
+    if a.json {
+        return super::to_json(&result);
+    }
+    Ok(summary(&sc, &result))
+}
+
+/// The summary table of a plan, for people.
+fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
+    let mut s = String::new();
+    let c = &r.counts;
+    let _ = writeln!(
+        s,
+        "{}: {} candidates evaluated (seed {}){}: {} feasible, {} infeasible {}",
+        sc.path.display(),
+        c.evaluated,
+        r.seed,
+        if r.interrupted { ", interrupted" } else { "" },
+        c.feasible,
+        c.infeasible,
+        serde_json::to_string(&c.by_reason).unwrap_or_default()
+    );
+    let Some(best) = &r.best else {
+        let _ = writeln!(s, "no feasible grasp found");
+        return s;
+    };
+    let _ = writeln!(
+        s,
+        "best grasp: worst-case margin {:.4} (min over directions of alpha_max / required), squeeze lambda = {:.3} N, stored energy {:.3e} J",
+        best.score, best.lambda, best.energy
+    );
+    let _ = writeln!(s, "contacts:");
+    for ct in &best.contacts {
+        match (ct.x, ct.side) {
+            (Some(x), Some(side)) => {
+                let _ = writeln!(s, "  {:8} x = {x:+.4} m, side {}", ct.finger, side.name());
+            }
+            _ => {
+                let p = ct.p_oc;
+                let _ = writeln!(
+                    s,
+                    "  {:8} p_OC = ({:.4}, {:.4}, {:.4}) m",
+                    ct.finger, p[0], p[1], p[2]
+                );
+            }
+        }
+    }
+    let _ = writeln!(s, "gains (N m/rad):");
+    for g in &best.gains {
+        let _ = writeln!(s, "  {:12} {:10.3}  (x{:.3})", g.joint, g.kp, g.scale);
+    }
+    let _ = writeln!(
+        s,
+        "{:24} {:>12} {:>10} {:>8}  binding",
+        "direction", "alpha_max", "required", "margin"
+    );
+    for d in &best.directions {
+        let _ = writeln!(
+            s,
+            "{:24} {:12.4} {:10.4} {:8.4}  {}",
+            d.name, d.alpha_max, d.required, d.margin, d.limit
+        );
+    }
+    s
+}
+
+/// `optimize-squeeze`: the cone programme for the scenario's own grasp and a task.
+pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<String> {
+    let sc = crate::io::load_scenario(scenario)?;
+    let task = crate::io::load_task(task)?;
+    let grasp = sc.grasp(None)?;
+    let pre =
+        preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
+    let mut ws = Workspace::new(&grasp);
+    let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+    if json {
+        return super::to_json(&r);
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: optimal internal forces (linear mode at the preloaded geometry, MODEL.md section 6): {:?}",
+        sc.path.display(),
+        r.status
+    );
+    if !r.status.has_solution() {
+        return Ok(s);
+    }
+    let _ = writeln!(
+        s,
+        "worst-case margin t = {:.4}, lambda = {:.4} N, object energy {:.3e} J",
+        r.margin, r.lambda, r.energy
+    );
+    for (i, f) in r.f_int.chunks(3).enumerate() {
+        let finger = &sc.hand.model.fingers[sc.fingers[i]].name;
+        let _ = writeln!(
+            s,
+            "  f_int at contact {i} ({finger}): ({:.4}, {:.4}, {:.4}) N",
+            f[0], f[1], f[2]
+        );
+    }
+    // alpha_linear: the closed-form alpha_max with this squeeze (the programme's own
+    // alpha_j only has to exceed t s_j where it does not bind).
+    let _ = writeln!(
+        s,
+        "{:24} {:>12} {:>10}  binding",
+        "direction", "alpha_max", "required"
+    );
+    for ((d, a), b) in task.directions.iter().zip(&r.alpha_linear).zip(&r.binding) {
+        let what = crate::analysis::label(b, &sc.hand.model, &sc.fingers);
+        let _ = writeln!(s, "{:24} {a:12.4} {:10.4}  {what}", d.name, d.required);
+    }
+    Ok(s)
+}
