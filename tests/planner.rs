@@ -396,6 +396,7 @@ fn cancelling_returns_the_best_so_far() {
     let dirs = eq26();
     let flag = Arc::new(AtomicBool::new(false));
     let mut calls = Vec::new();
+    let mut snapshots = Vec::new();
     let result = {
         let f = flag.clone();
         Planner::from_scenario(&sc, &dirs)
@@ -408,10 +409,17 @@ fn cancelling_returns_the_best_so_far() {
                 calls.push((done, total, best.map(|c| c.score)));
                 f.store(true, Ordering::SeqCst);
             })
+            .on_snapshot(|r| snapshots.push(r.clone()))
             .run()
             .unwrap()
     };
-    assert!(result.interrupted);
+    assert!(result.interrupted && !result.complete);
+    // The snapshot after the batch is the result, but for the flags.
+    assert_eq!(snapshots.len(), 1);
+    let mut snap = snapshots[0].clone();
+    assert!(!snap.interrupted && !snap.complete);
+    snap.interrupted = true;
+    assert_eq!(json(&snap), json(&result));
     assert_eq!(
         calls,
         vec![(16, 1000, result.best.as_ref().map(|c| c.score))]
@@ -433,7 +441,7 @@ fn cancelling_returns_the_best_so_far() {
         .cancel_flag(flag)
         .run()
         .unwrap();
-    assert!(!whole.interrupted);
+    assert!(!whole.interrupted && whole.complete);
 }
 
 #[test]

@@ -110,6 +110,8 @@ const H_MIN: f64 = 1e-3;
 
 /// Progress callback: (candidates evaluated, budget, best so far).
 type Progress<'a> = Box<dyn FnMut(usize, usize, Option<&Candidate>) + 'a>;
+/// Snapshot callback: the result so far.
+type Snapshot<'a> = Box<dyn FnMut(&PlanResult) + 'a>;
 
 /// The planner: a scenario (hand, object, friction, pose, analysis settings), a task's
 /// directions and a search space. Configure with the builder methods, then
@@ -125,6 +127,7 @@ pub struct Planner<'a> {
     batch: usize,
     prune: bool,
     progress: Option<Progress<'a>>,
+    snapshot: Option<Snapshot<'a>>,
     cancel: Option<Arc<AtomicBool>>,
 }
 
@@ -143,6 +146,7 @@ impl<'a> Planner<'a> {
             batch: DEFAULT_BATCH,
             prune: true,
             progress: None,
+            snapshot: None,
             cancel: None,
         }
     }
@@ -205,6 +209,15 @@ impl<'a> Planner<'a> {
         self
     }
 
+    /// Called on the calling thread after each batch (after the progress callback)
+    /// with the result so far, `complete = false`: the same schema as the final result,
+    /// e.g. to keep a best-so-far file that survives a killed run. Costs a copy of the
+    /// ranking per batch.
+    pub fn on_snapshot(mut self, f: impl FnMut(&PlanResult) + 'a) -> Self {
+        self.snapshot = Some(Box::new(f));
+        self
+    }
+
     /// Stop before the next batch once `flag` is set (e.g. by a Ctrl-C handler); the
     /// result then holds the best so far and `interrupted = true`.
     pub fn cancel_flag(mut self, flag: Arc<AtomicBool>) -> Self {
@@ -234,6 +247,21 @@ impl<'a> Planner<'a> {
         space.budget = self.budget;
         space.seed = self.seed;
         let resolved = space.resolve(sc, &Source::Api)?;
+        let head = Head {
+            scenario: sc.path.clone(),
+            seed: self.seed,
+            budget: self.budget,
+            space: space.clone(),
+            directions: self
+                .directions
+                .iter()
+                .map(|d| TaskReport {
+                    name: d.name.clone(),
+                    wrench: d.direction.wrench_w.into(),
+                    required: d.required,
+                })
+                .collect(),
+        };
         let pool = match self.threads {
             None => None,
             Some(t) => Some(
@@ -304,6 +332,9 @@ impl<'a> Planner<'a> {
             }
             if let Some(f) = &mut self.progress {
                 f(st.evaluated(), budget, st.ranked.first());
+            }
+            if let Some(f) = &mut self.snapshot {
+                f(&st.result(&head, self.top, false, false));
             }
             next = end;
         }
@@ -392,29 +423,22 @@ impl<'a> Planner<'a> {
             if let Some(f) = &mut self.progress {
                 f(st.evaluated(), budget, st.ranked.first());
             }
+            if let Some(f) = &mut self.snapshot {
+                f(&st.result(&head, self.top, false, false));
+            }
         }
 
-        Ok(PlanResult {
-            scenario: sc.path.clone(),
-            seed: self.seed,
-            budget,
-            space,
-            directions: self
-                .directions
-                .iter()
-                .map(|d| TaskReport {
-                    name: d.name.clone(),
-                    wrench: d.direction.wrench_w.into(),
-                    required: d.required,
-                })
-                .collect(),
-            best: st.ranked.first().cloned(),
-            counts: st.counts(),
-            infeasible_examples: st.examples.into_iter().flatten().collect(),
-            top: st.ranked.into_iter().take(self.top).collect(),
-            interrupted,
-        })
+        Ok(st.result(&head, self.top, interrupted, !interrupted))
     }
+}
+
+/// What every result of a run repeats.
+struct Head {
+    scenario: PathBuf,
+    seed: u64,
+    budget: usize,
+    space: SearchSpace,
+    directions: Vec<TaskReport>,
 }
 
 /// One candidate to evaluate.
@@ -518,6 +542,22 @@ impl State {
         }
     }
 
+    fn result(&self, head: &Head, top: usize, interrupted: bool, complete: bool) -> PlanResult {
+        PlanResult {
+            scenario: head.scenario.clone(),
+            seed: head.seed,
+            budget: head.budget,
+            space: head.space.clone(),
+            directions: head.directions.clone(),
+            best: self.ranked.first().cloned(),
+            top: self.ranked.iter().take(top).cloned().collect(),
+            counts: self.counts(),
+            infeasible_examples: self.examples.iter().flatten().cloned().collect(),
+            interrupted,
+            complete,
+        }
+    }
+
     fn counts(&self) -> Counts {
         let f = |r: Reason| self.infeasible[Reason::ALL.iter().position(|&x| x == r).unwrap()];
         Counts {
@@ -609,6 +649,9 @@ pub struct PlanResult {
     pub infeasible_examples: Vec<InfeasibleExample>,
     /// Whether the run was cancelled before spending its budget.
     pub interrupted: bool,
+    /// Whether this is the result of a finished run (false for an interrupted run and
+    /// for the snapshots of [`Planner::on_snapshot`]).
+    pub complete: bool,
 }
 
 impl PlanResult {
