@@ -61,7 +61,16 @@ fn feasible(o: Outcome) -> graspwell::planner::Candidate {
 /// A scenario file in a fresh temporary directory: `base` (a file under the crate root,
 /// its hand path made absolute) with `extra` appended.
 fn scenario_file(name: &str, base: &str, extra: &str) -> PathBuf {
-    let text = std::fs::read_to_string(root().join(base)).unwrap();
+    scenario_file_with(name, base, extra, ("", ""))
+}
+
+/// [`scenario_file`] with the text `replace.0` replaced by `replace.1` first.
+fn scenario_file_with(name: &str, base: &str, extra: &str, replace: (&str, &str)) -> PathBuf {
+    let mut text = std::fs::read_to_string(root().join(base)).unwrap();
+    if !replace.0.is_empty() {
+        assert!(text.contains(replace.0));
+        text = text.replace(replace.0, replace.1);
+    }
     let hand = root().join("robots/paper_hand.toml");
     let text: String = text
         .lines()
@@ -152,7 +161,45 @@ fn small_space(sc: &Scenario) -> SearchSpace {
 
 #[test]
 fn planner_finds_the_grid_optimum() {
-    let sc = plan_scenario();
+    // With E_max = 0.01 J the optimum is at the hardest squeeze, x3 just short of where
+    // the energy limit takes over.
+    grid_versus_planner(&plan_scenario(), 600);
+}
+
+#[test]
+fn planner_finds_the_grid_optimum_on_the_energy_limit() {
+    // With E_max = 0.003 J the energy limit bounds the squeeze: the optimum lies on the
+    // crease where, along (1, 0, 0), the object's energy takes over from friction as
+    // the binding constraint (alpha_max drops steeply past it), a curve across the
+    // (lambda, x3) square ending at x3 = 0.06 m.
+    let path = scenario_file_with(
+        "tight_energy",
+        "examples/paper_plan.toml",
+        "",
+        ("e_max = 0.01 ", "e_max = 0.003 "),
+    );
+    let sc = load_scenario(&path).unwrap();
+    let (grid, best) = grid_versus_planner(&sc, 600);
+    // The energy limit, not the range, bounds lambda at both optima.
+    assert!(
+        grid.1 < 39.0 && best.lambda < 39.0,
+        "{grid:?}, {}",
+        best.lambda
+    );
+}
+
+/// The planner's best on `small_space` (budget `budget`) against an exhaustive 31 x 31
+/// grid over the same square, for the directions (1, 0, 0) and (-s, 0, s): within 1 %.
+/// Returns (grid best score, lambda, x3) and the planner's best.
+///
+/// Both optima lie on a crease (where the object's energy takes over from friction
+/// along (1, 0, 0), alpha_max falls steeply) that meets a bound of the square; 600
+/// candidates (fewer than the grid's 961) find them within 1 % for each of the 30
+/// seeds tried while writing this test (within 0.7 % of the grid, often above it).
+fn grid_versus_planner(
+    sc: &Scenario,
+    budget: usize,
+) -> ((f64, f64, f64), graspwell::planner::Candidate) {
     let dirs: Vec<TaskDirection> = eq26().into_iter().skip(3).take(2).collect();
     // Exhaustive grid with evaluate_candidate (independent of the search), in two
     // threads.
@@ -170,7 +217,7 @@ fn planner_finds_the_grid_optimum() {
         let handles: Vec<_> = points
             .chunks(points.len().div_ceil(2))
             .map(|chunk| {
-                let (sc, dirs) = (&sc, &dirs);
+                let dirs = &dirs;
                 s.spawn(move || {
                     let mut ws = workspace(sc).unwrap();
                     let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
@@ -197,8 +244,8 @@ fn planner_finds_the_grid_optimum() {
             |a, b| if b.0 > a.0 { b } else { a },
         )
     });
-    let result = Planner::new(&sc, &dirs, small_space(&sc))
-        .budget(120)
+    let result = Planner::new(sc, &dirs, small_space(sc))
+        .budget(budget)
         .seed(3)
         .threads(2)
         .run()
@@ -223,12 +270,13 @@ fn planner_finds_the_grid_optimum() {
         grid_best.0
     );
     // The reported best is a real evaluation of its design.
-    let mut ws = workspace(&sc).unwrap();
-    let again = feasible(evaluate_candidate(&sc, &best.design, &dirs, &mut ws).unwrap());
+    let mut ws = workspace(sc).unwrap();
+    let again = feasible(evaluate_candidate(sc, &best.design, &dirs, &mut ws).unwrap());
     assert_eq!(again.score, best.score);
     assert_eq!(again.directions, best.directions);
-    assert_eq!(result.counts.evaluated, 120);
+    assert_eq!(result.counts.evaluated, budget);
     assert!(result.counts.refine > 0 && result.counts.global > 0);
+    (grid_best, best.clone())
 }
 
 #[test]

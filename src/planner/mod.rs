@@ -40,28 +40,38 @@
 //!    of sides, split into equal parts) is covered by a scrambled Halton sequence
 //!    (random digit permutations seeded by `seed`). Axial positions and lambda map
 //!    uniformly, gain scales log-uniformly. A share `1 - refine` of the budget goes here.
-//! 2. **Local refinement.** A compass (pattern) search from the best few candidates in
-//!    parallel, over the continuous coordinates (sides stay those of the start): each
-//!    round tries +-h along every coordinate of every start, moves a start to its best
-//!    improving trial, halves h where nothing improved, and replaces a start whose h has
-//!    shrunk below 1e-3 by the next candidate of the global phase's ranking (its best
-//!    max(top, 16)), until the budget is spent or no start is left. The first step is
-//!    h0 = 0.5 n_global^(-1/d) (about half the spacing of the global samples, d the
-//!    number of continuous coordinates), clamped to [0.01, 0.25].
-//!
+//! 2. **Local refinement.** A pattern search from the best few candidates in parallel,
+//!    over the continuous coordinates (sides stay those of the start). Each round polls,
+//!    for each of 4 starts, +-h along an orthonormal basis: the coordinate axes on even
+//!    rounds, a random basis (a Householder reflection seeded by `seed` and the round)
+//!    on odd rounds, so that ridges that are not axis-aligned are followed too; after a
+//!    successful round it also tries the pattern moves u + m and u + 2 m along the last
+//!    displacement m (Hooke and Jeeves), which run along a ridge once a poll has found
+//!    its direction. A start moves to its best improving trial (doubling h, up to h0)
+//!    or halves h; a start whose h falls below 1e-3 is replaced by the next candidate
+//!    of the global phase's ranking (its best max(top, 16)), until the budget is spent
+//!    or no start is left. h0 = 0.5 n_global^(-1/d) (about half the spacing of the
+//!    global samples, d the number of continuous coordinates), clamped to [0.01, 0.25].
+//!    Optima of these grasps typically lie on a crease (where the object's energy takes
+//!    over from friction as the binding constraint, alpha_max falls steeply), which an
+//!    axis-aligned compass search cannot follow.
+
 //! Candidates are evaluated in parallel with rayon, in batches whose composition does
 //! not depend on the thread count (a fixed batch size in the global phase, one
-//! compass round per batch in the refinement); every decision (ranking, moves, pruning
+//! refinement round per batch); every decision (ranking, moves, pruning
 //! thresholds) is taken between batches from results gathered in candidate order, and
 //! ties in score are broken by candidate index. So the result for a given seed is the
 //! same, bit for bit, whatever the number of threads.
 //!
 //! **Pruning.** A candidate's margin along any one direction bounds its score from
-//! above. Once the ranking holds `top` candidates, a candidate is evaluated direction
-//! by direction only while its running minimum margin stays above the `top`-th best
-//! score known at the start of its batch (in the refinement, also above its start's
-//! score); below that it cannot enter the ranking nor move a start, and is counted as
-//! pruned. [`Planner::prune`] switches this off.
+//! above. The planner ranks the best K = max(top, 16) candidates; once K are ranked, a
+//! candidate is evaluated direction by direction only while its running minimum margin
+//! stays above the K-th best score known at the start of its batch (in the
+//! refinement, also above its start's score). Below that it can neither enter the
+//! ranking nor move a start nor become one, and is counted as pruned: pruning changes
+//! the counts (a candidate whose evaluation would have failed along a later direction
+//! is counted pruned, not infeasible), never the best candidate, the ranked list or the
+//! search path. [`Planner::prune`] switches it off.
 //!
 //! A candidate is feasible when inverse kinematics reaches its contacts within the
 //! joint limits, its finger configurations are not singular, the object model covers
@@ -93,7 +103,7 @@ use crate::analysis::{TaskDirection, Workspace};
 use crate::error::{Error, Result, Source};
 use crate::io::Scenario;
 use candidate::evaluate_design;
-use halton::ScrambledHalton;
+use halton::{ScrambledHalton, SplitMix64};
 use space::Resolved;
 
 /// Default length of the ranked list.
@@ -101,7 +111,7 @@ pub const DEFAULT_TOP: usize = 10;
 /// Default number of candidates per parallel batch in the global phase.
 pub const DEFAULT_BATCH: usize = 128;
 /// Starts refined at once.
-const STARTS: usize = 3;
+const STARTS: usize = 4;
 /// The planner ranks at least this many candidates internally (the refinement's starts
 /// come from the global phase's ranking, and pruning must not hide them).
 const START_POOL: usize = 16;
@@ -188,8 +198,9 @@ impl<'a> Planner<'a> {
     }
 
     /// Candidates per parallel batch in the global phase (> 0; default
-    /// [`DEFAULT_BATCH`]). The result depends on it (through pruning and the progress
-    /// calls), not on the thread count.
+    /// [`DEFAULT_BATCH`]). Larger batches balance the threads better; smaller ones
+    /// call back and check the cancel flag more often and prune more. Through pruning
+    /// it changes the counts, not the candidates found.
     pub fn batch_size(mut self, b: usize) -> Self {
         self.batch = b;
         self
@@ -273,6 +284,7 @@ impl<'a> Planner<'a> {
         };
         let base = sc.grasp(None)?;
         let dirs = &self.directions;
+        // Evaluate a batch in parallel; results in job order.
         let evaluate_batch = |jobs: &[Job]| -> Vec<(Outcome, usize)> {
             let work = || {
                 jobs.par_iter()
@@ -348,6 +360,7 @@ impl<'a> Planner<'a> {
             .map(|c| (st.points[c.index].clone(), c.score))
             .collect();
         let mut starts: Vec<Start> = Vec::new();
+        let mut round: u64 = 0;
         let stop_at = st.evaluated() + n_refine;
         while !interrupted && n_refine > 0 && st.evaluated() < stop_at {
             if cancelled(&self.cancel) {
@@ -361,6 +374,7 @@ impl<'a> Planner<'a> {
                         point,
                         score,
                         h: h0,
+                        momentum: None,
                     }),
                     None => break,
                 }
@@ -371,22 +385,49 @@ impl<'a> Planner<'a> {
             let threshold = st.threshold();
             let mut jobs = Vec::new();
             let mut owner = Vec::new();
+            round += 1;
+            let mut rng = SplitMix64::new(self.seed ^ round.wrapping_mul(0xA076_1D64_78BD_642F));
             for (s_idx, s) in starts.iter().enumerate() {
+                // Poll directions: the coordinate axes on even rounds, a random
+                // orthonormal basis (a Householder reflection of them) on odd rounds, so
+                // that ridges not aligned with the axes are followed too; after a
+                // success, also the pattern moves u + m and u + 2 m along the last
+                // displacement m (Hooke and Jeeves), which follow a ridge once a poll
+                // has found its direction.
+                let v = (round % 2 == 1).then(|| random_unit(&mut rng, d_cont));
+                let mut trials: Vec<Vec<f64>> = Vec::with_capacity(2 * d_cont + 2);
                 for k in 0..d_cont {
                     for sign in [1.0, -1.0] {
-                        let v = (s.point[k] + sign * s.h).clamp(0.0, 1.0);
-                        if v == s.point[k] {
-                            continue;
-                        }
                         let mut u = s.point.clone();
-                        u[k] = v;
-                        jobs.push(Job {
-                            design: resolved.design(sc, &u),
-                            prune_at: threshold.min(s.score),
-                            point: u,
-                        });
-                        owner.push(s_idx);
+                        for (c, uc) in u[..d_cont].iter_mut().enumerate() {
+                            let e = match &v {
+                                None => (c == k) as u8 as f64,
+                                Some(v) => (c == k) as u8 as f64 - 2.0 * v[c] * v[k],
+                            };
+                            *uc = (*uc + sign * s.h * e).clamp(0.0, 1.0);
+                        }
+                        trials.push(u);
                     }
+                }
+                if let Some(m) = &s.momentum {
+                    for f in [1.0, 2.0] {
+                        let mut u = s.point.clone();
+                        for (uc, mc) in u.iter_mut().zip(m) {
+                            *uc = (*uc + f * mc).clamp(0.0, 1.0);
+                        }
+                        trials.push(u);
+                    }
+                }
+                for u in trials {
+                    if u == s.point {
+                        continue;
+                    }
+                    jobs.push(Job {
+                        design: resolved.design(sc, &u),
+                        prune_at: threshold.min(s.score),
+                        point: u,
+                    });
+                    owner.push(s_idx);
                 }
             }
             jobs.truncate(stop_at - st.evaluated());
@@ -414,10 +455,15 @@ impl<'a> Planner<'a> {
             for (s, m) in starts.iter_mut().zip(best_move) {
                 match m {
                     Some((score, point)) => {
+                        s.momentum = Some((0..d_cont).map(|c| point[c] - s.point[c]).collect());
                         s.score = score;
                         s.point = point;
+                        s.h = (2.0 * s.h).min(h0);
                     }
-                    None => s.h *= 0.5,
+                    None => {
+                        s.h *= 0.5;
+                        s.momentum = None;
+                    }
                 }
             }
             if let Some(f) = &mut self.progress {
@@ -429,6 +475,24 @@ impl<'a> Planner<'a> {
         }
 
         Ok(st.result(&head, self.top, interrupted, !interrupted))
+    }
+}
+
+/// A random unit vector in `d` dimensions (normalised Gaussian components, Box-Muller).
+fn random_unit(rng: &mut SplitMix64, d: usize) -> Vec<f64> {
+    loop {
+        let mut v: Vec<f64> = (0..d)
+            .map(|_| {
+                let u1 = ((rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+                let u2 = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+            })
+            .collect();
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n > 1e-6 {
+            v.iter_mut().for_each(|x| *x /= n);
+            return v;
+        }
     }
 }
 
@@ -445,6 +509,7 @@ struct Head {
 struct Job {
     design: Design,
     prune_at: f64,
+    /// Its unit-cube point.
     point: Vec<f64>,
 }
 
@@ -453,6 +518,9 @@ struct Start {
     point: Vec<f64>,
     score: f64,
     h: f64,
+    /// The last successful displacement (continuous coordinates), if the last round
+    /// improved.
+    momentum: Option<Vec<f64>>,
 }
 
 /// What the search has seen, in candidate order.
