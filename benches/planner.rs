@@ -6,11 +6,13 @@
 //!   seed 1), spread over a rayon pool of 1 or 2 threads with one workspace per thread;
 //!   throughput in alpha_max evaluations per second. The 2-thread speed-up is printed
 //!   at the end.
-//! - `plan/5000_candidates_{2,1}_threads`: a full plan, 5000 candidates (20 %
-//!   refinement), pruning on, as `graspwell plan` runs it.
+//! - `plan/5000_candidates_{2,1}_threads`: a full plan, 5000 candidates (the
+//!   scenario's 40 % refinement), pruning on, as `graspwell plan` runs it.
 //!
 //! Targets (issue 4): >= 20,000 alpha_max/s on 2 cores, speed-up >= 1.8, full plan
 //! <= 5 s on 2 cores. Run on an otherwise idle machine: `cargo bench --bench planner`.
+//! The summary after the criterion groups takes the best of 15 repetitions of each
+//! throughput sweep, which filters out some of the noise of a shared machine.
 
 use std::hint::black_box;
 use std::path::Path;
