@@ -55,7 +55,7 @@
 //!    Optima of these grasps typically lie on a crease (where the object's energy takes
 //!    over from friction as the binding constraint, alpha_max falls steeply), which an
 //!    axis-aligned compass search cannot follow.
-
+//!
 //! Candidates are evaluated in parallel with rayon, in batches whose composition does
 //! not depend on the thread count (a fixed batch size in the global phase, one
 //! refinement round per batch); every decision (ranking, moves, pruning
