@@ -197,17 +197,10 @@ impl ObjectModel {
             ObjectKind::Rigid => out.copy_from_slice(&self.x0_oc),
             ObjectKind::Beam(b) => b.deformed_frames(&self.x0_oc, f_o, w_f_o, out),
             ObjectKind::Matrix => {
-                let c = self.c_obj.as_ref().expect("matrix object has a compliance");
-                let n = self.x0_oc.len();
                 // Frames do not rotate, so the contact-frame components are fixed.
-                for i in 0..n {
-                    let mut d = Vector3::zeros();
-                    for j in 0..n {
-                        let fj = self.x0_oc[j].rotation.inverse() * f_o[j];
-                        d += c.fixed_view::<3, 3>(3 * i, 3 * j) * fj;
-                    }
+                for i in 0..self.x0_oc.len() {
                     let x0 = &self.x0_oc[i];
-                    let p = x0.translation.vector + x0.rotation * d;
+                    let p = x0.translation.vector + self.matrix_displacement(i, f_o);
                     out[i] = Isometry3::from_parts(p.into(), x0.rotation);
                 }
             }
@@ -234,19 +227,24 @@ impl ObjectModel {
             ObjectKind::Beam(b) => {
                 b.contact_points_jvp(&self.x0_oc, frames, f_o, w_f_o, df_o, dw_f, out)
             }
+            // The displacement is linear in the forces: its derivative is itself.
             ObjectKind::Matrix => {
-                let c = self.c_obj.as_ref().expect("matrix object has a compliance");
-                let n = self.x0_oc.len();
-                for i in 0..n {
-                    let mut d = Vector3::zeros();
-                    for j in 0..n {
-                        let dfj = self.x0_oc[j].rotation.inverse() * df_o[j];
-                        d += c.fixed_view::<3, 3>(3 * i, 3 * j) * dfj;
-                    }
-                    out[i] = self.x0_oc[i].rotation * d;
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = self.matrix_displacement(i, df_o);
                 }
             }
         }
+    }
+
+    /// Displacement of contact i's point of a matrix object (m, in O) under contact
+    /// forces `f_o` (vectors in O, N): R0_OCi sum_j C_ij R0_OCj^T F_j.
+    fn matrix_displacement(&self, i: usize, f_o: &[Vector3<f64>]) -> Vector3<f64> {
+        let c = self.c_obj.as_ref().expect("matrix object has a compliance");
+        let mut d = Vector3::zeros();
+        for (j, f) in f_o.iter().enumerate() {
+            d += c.fixed_view::<3, 3>(3 * i, 3 * j) * (self.x0_oc[j].rotation.inverse() * f);
+        }
+        self.x0_oc[i].rotation * d
     }
 
     /// Elastic energy stored in the object, E_obj = 1/2 f^T C_obj f (J), with f the
