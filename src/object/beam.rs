@@ -10,7 +10,7 @@
 //! simply supported beam directly (Macaulay brackets), which agrees with eq. 22 and
 //! with the textbook deflection F a^2 b^2 / (3 E J_z L) under a single load.
 
-use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
+use nalgebra::{Isometry3, Quaternion, Unit, UnitQuaternion, Vector3};
 
 /// Second moment of area of a solid circular section of diameter `d` (m): pi d^4 / 64 (m^4).
 pub fn circle_second_moment(d: f64) -> f64 {
@@ -183,7 +183,14 @@ impl Beam {
     /// (`f_o`, N) and the external force in O (`w_f_o`, N): each frame's origin moves
     /// along its undeformed inward normal by k_i^-1 f_iz and the frame rotates about
     /// e_x x e_d by atan v'(x_i). The normal components f_iz depend on the frames they
-    /// define, so frames and components are solved as a fixed point.
+    /// define; all of them follow from the load's push f_1z, which is the root of the
+    /// scalar equation z_1(theta_1(f_1z)) . F_1 = f_1z, solved by Newton's method
+    /// (the plain fixed point contracts slowly on soft beams, and this runs at every
+    /// state of a path).
+    ///
+    /// The rotations need no trigonometry: with theta = atan v, cos theta =
+    /// 1 / sqrt(1 + v^2), sin theta = v cos theta, and the half-angle quaternion is
+    /// (cos theta/2, e_a sin theta / (2 cos theta/2)), exact for |theta| < pi/2.
     pub fn deformed_frames(
         &self,
         x0_oc: &[Isometry3<f64>],
@@ -191,26 +198,53 @@ impl Beam {
         w_f_o: &Vector3<f64>,
         out: &mut [Isometry3<f64>],
     ) {
-        let e_a = self.e_a;
+        let e_a = self.e_a.into_inner();
+        let ld = self.layout.load;
         let w_d = w_f_o.dot(&self.layout.e_d);
-        out.copy_from_slice(x0_oc);
-        let mut f1z_prev = f64::NAN;
-        for _ in 0..20 {
-            let f1z = (out[self.layout.load].rotation * Vector3::z()).dot(&f_o[self.layout.load]);
-            // Converged: the frames in `out` were built from this same normal force.
-            if (f1z - f1z_prev).abs() <= 1e-15 * f1z.abs() {
+        let f1 = f_o[ld];
+        // z_1(theta) = cos(theta) z0 + sin(theta) (e_a x z0) + (1 - cos(theta)) (e_a . z0) e_a
+        // (Rodrigues), dotted with F_1: three fixed projections.
+        let z0 = x0_oc[ld].rotation * Vector3::z();
+        let (pz, px, pa) = (
+            z0.dot(&f1),
+            e_a.cross(&z0).dot(&f1),
+            e_a.dot(&z0) * e_a.dot(&f1),
+        );
+        let (sp, se) = (self.slope_per_push[ld], self.slope_per_external[ld]);
+        // Start from the undeformed frame's push, as the beam is first loaded.
+        let mut f1z = pz;
+        for _ in 0..50 {
+            let v = sp * f1z + se * w_d;
+            let c = 1.0 / (1.0 + v * v).sqrt();
+            let s = v * c;
+            let r = c * pz + s * px + (1.0 - c) * pa - f1z;
+            // d r / d f1z = (dz_1/dtheta . F_1) dtheta/df1z - 1, dtheta/df1z = sp c^2.
+            let dr = (-s * pz + c * px + s * pa) * sp * c * c - 1.0;
+            let step = r / dr;
+            if !step.is_finite() {
                 break;
             }
-            f1z_prev = f1z;
-            let theta = self.slope_angles(f1z, w_d);
-            for i in 0..3 {
-                let rot = Rotation3::from_axis_angle(&e_a, theta[i]);
-                let r = rot * x0_oc[i].rotation.to_rotation_matrix();
-                let fz = (r * Vector3::z()).dot(&f_o[i]);
-                let z0 = x0_oc[i].rotation * Vector3::z();
-                let p = x0_oc[i].translation.vector + z0 * (self.k_inv[i] * fz);
-                out[i] = Isometry3::from_parts(p.into(), r.into());
+            f1z -= step;
+            if step.abs() <= 1e-15 * f1z.abs() {
+                break;
             }
+        }
+        for i in 0..3 {
+            let v = self.slope(i, f1z, w_d);
+            let c = 1.0 / (1.0 + v * v).sqrt();
+            let ch = (0.5 * (1.0 + c)).sqrt();
+            let sh = v * c / (2.0 * ch);
+            let turn = UnitQuaternion::new_unchecked(Quaternion::new(
+                ch,
+                e_a.x * sh,
+                e_a.y * sh,
+                e_a.z * sh,
+            ));
+            let r = turn * x0_oc[i].rotation;
+            let fz = (r * Vector3::z()).dot(&f_o[i]);
+            let z0 = x0_oc[i].rotation * Vector3::z();
+            let p = x0_oc[i].translation.vector + z0 * (self.k_inv[i] * fz);
+            out[i] = Isometry3::from_parts(p.into(), r);
         }
     }
 }
@@ -238,7 +272,9 @@ impl Beam {
         let ld = self.layout.load;
         let e_d = self.layout.e_d.into_inner();
         let (w_d, dw_d) = (w_f_o.dot(&e_d), dw_f.dot(&e_d));
-        let z = |i: usize| frames[i].rotation * Vector3::z();
+        // Each normal once: this runs six times per tangent.
+        let zs: [Vector3<f64>; 3] = std::array::from_fn(|i| frames[i].rotation * Vector3::z());
+        let z = |i: usize| zs[i];
         let f1z = z(ld).dot(&f_o[ld]);
         // d theta_i = (s_push,i d f1z + s_ext,i d w_d) / (1 + v'_i^2).
         let dtheta = |i: usize, df1z: f64| {
