@@ -7,12 +7,12 @@
 //! Contact forces f (3n) are those of the fingers on the object, contact i expressed in
 //! C_i. Wrenches are (force; moment) about O's origin, in O.
 
-use nalgebra::{
-    DMatrix, DVector, Isometry3, Matrix3, Matrix3xX, Matrix6, Point3, Rotation3, Unit, Vector3,
-};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Rotation3, Unit, Vector3};
 
 use crate::error::{Error, Result};
-use crate::hand::{HandData, HandModel, IkSettings, IkTarget, inverse_kinematics, point_jacobian};
+use crate::hand::{
+    HandData, HandModel, IkSettings, IkTarget, for_each_point_jacobian_column, inverse_kinematics,
+};
 
 /// Contact frame from a point and an inward normal: z = `z_oc`, x = `x_hint` made
 /// orthogonal to z (if `x_hint` is nearly parallel to z, another axis is used), y = z x x.
@@ -132,7 +132,6 @@ pub struct GraspData {
     /// Whether [`stiffness`] forms K explicitly. The analysis only needs K_O and solves
     /// with C's factor ([`solve_compliance`]), so it switches this off.
     pub want_k: bool,
-    jac_w: Matrix3xX<f64>,
     /// K G^T = C^-1 G^T (3n x 6): the contact force change per unit object twist is
     /// df = -K G^T dX.
     pub kgt: DMatrix<f64>,
@@ -151,7 +150,6 @@ impl GraspData {
             c: DMatrix::zeros(m, m),
             k: DMatrix::zeros(m, m),
             k_o: Matrix6::zeros(),
-            jac_w: Matrix3xX::zeros(model.nq()),
             want_k: true,
             y: DMatrix::zeros(m, 6),
             kgt: DMatrix::zeros(m, 6),
@@ -176,12 +174,17 @@ pub fn hand_jacobian(
     gd: &mut GraspData,
 ) {
     for (i, &k) in fingers.iter().enumerate() {
-        point_jacobian(model, data, k, &p_tc[i], &mut gd.jac_w);
         let r_cw = (x_wo.rotation * x_oc[i].rotation)
             .inverse()
             .to_rotation_matrix();
-        let mut rows = gd.j.fixed_rows_mut::<3>(3 * i);
-        rows.gemm(1.0, r_cw.matrix(), &gd.jac_w, 0.0);
+        // Contact i's rows are nonzero only in its finger's chain: rotate those columns
+        // alone (this runs at every state of a path).
+        gd.j.fixed_rows_mut::<3>(3 * i).fill(0.0);
+        let j = &mut gd.j;
+        for_each_point_jacobian_column(model, data, k, &p_tc[i], |var, col_w| {
+            let mut c = j.fixed_view_mut::<3, 1>(3 * i, var);
+            c += r_cw * col_w;
+        });
     }
 }
 
@@ -244,11 +247,27 @@ pub fn contact_compliance(
 /// one). Prerequisites: [`grasp_matrix`] into `gd.g`, [`contact_compliance`].
 pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     let m = gd.c.nrows();
+    // Fixed sizes for the usual contact counts: the loops unroll and lose their bounds
+    // checks, which on these tiny matrices cost more than the arithmetic.
+    let fixed = match m {
+        6 => Some(stiffness_fixed::<6>(gd)),
+        9 => Some(stiffness_fixed::<9>(gd)),
+        12 => Some(stiffness_fixed::<12>(gd)),
+        15 => Some(stiffness_fixed::<15>(gd)),
+        _ => None,
+    };
+    if let Some(ok) = fixed {
+        if !ok {
+            return Err(not_positive_definite());
+        }
+        if gd.want_k {
+            compliance_inverse(gd);
+        }
+        return Ok(());
+    }
     gd.chol.copy_from(&gd.c);
     if !crate::linalg::cholesky_in_place(&mut gd.chol, 1e-13) {
-        return Err(Error::Numerical(
-            "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: some contact direction has zero or negative compliance".into(),
-        ));
+        return Err(not_positive_definite());
     }
     // K_O = G C^-1 G^T = Y^T Y with Y = L^-1 G^T: six triangular solves, no inverse.
     // Column-major slices: this runs at every state of the path.
@@ -289,6 +308,21 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
         }
     }
     if gd.want_k {
+        compliance_inverse(gd);
+    }
+    Ok(())
+}
+
+fn not_positive_definite() -> Error {
+    Error::Numerical(
+        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: some contact direction has zero or negative compliance".into(),
+    )
+}
+
+/// K = C^-1 into `gd.k` from the factor in `gd.chol`.
+fn compliance_inverse(gd: &mut GraspData) {
+    let m = gd.c.nrows();
+    {
         gd.k.fill(0.0);
         for c in 0..m {
             gd.k[(c, c)] = 1.0;
@@ -304,7 +338,85 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
             }
         }
     }
-    Ok(())
+}
+
+/// [`stiffness`] for m = M contact force components, on stack arrays: the Cholesky
+/// factor L of C (same test as [`crate::linalg::cholesky_in_place`]), Y = L^-1 G^T,
+/// K_O = Y^T Y and K G^T = L^-T Y, written back to `gd` (chol, y, k_o, kgt). Returns
+/// false if C is not positive definite.
+fn stiffness_fixed<const M: usize>(gd: &mut GraspData) -> bool {
+    // l[j][i] = L(i, j): columns, as in the column-major DMatrix.
+    let mut l = [[0.0f64; M]; M];
+    for (j, col) in l.iter_mut().enumerate() {
+        col.copy_from_slice(&gd.c.as_slice()[j * M..(j + 1) * M]);
+    }
+    let scale = (0..M).map(|i| l[i][i].abs()).fold(0.0, f64::max);
+    if !(scale.is_finite() && scale > 0.0) {
+        return false;
+    }
+    let tol = 1e-13 * scale;
+    for j in 0..M {
+        let mut d = l[j][j];
+        for k in 0..j {
+            d -= l[k][j] * l[k][j];
+        }
+        // A NaN pivot counts as not positive definite.
+        if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        let d = d.sqrt();
+        l[j][j] = d;
+        for i in j + 1..M {
+            let mut s = l[j][i];
+            for k in 0..j {
+                s -= l[k][i] * l[k][j];
+            }
+            l[j][i] = s / d;
+        }
+    }
+    // Y = L^-1 G^T, column c of Y from row c of G.
+    let mut y = [[0.0f64; M]; 6];
+    for (c, yc) in y.iter_mut().enumerate() {
+        for r in 0..M {
+            let mut v = gd.g[(c, r)];
+            for k in 0..r {
+                v -= l[k][r] * yc[k];
+            }
+            yc[r] = v / l[r][r];
+        }
+    }
+    for r in 0..6 {
+        for c in r..6 {
+            let mut v = 0.0;
+            for k in 0..M {
+                v += y[r][k] * y[c][k];
+            }
+            gd.k_o[(r, c)] = v;
+            gd.k_o[(c, r)] = v;
+        }
+    }
+    // K G^T = L^-T Y.
+    let kgt = gd.kgt.as_mut_slice();
+    for (c, yc) in y.iter().enumerate() {
+        let mut z = [0.0f64; M];
+        for r in (0..M).rev() {
+            let mut v = yc[r];
+            for k in r + 1..M {
+                v -= l[r][k] * z[k];
+            }
+            z[r] = v / l[r][r];
+        }
+        kgt[c * M..(c + 1) * M].copy_from_slice(&z);
+    }
+    let ys = gd.y.as_mut_slice();
+    for (c, yc) in y.iter().enumerate() {
+        ys[c * M..(c + 1) * M].copy_from_slice(yc);
+    }
+    let ls = gd.chol.as_mut_slice();
+    for (j, col) in l.iter().enumerate() {
+        ls[j * M..(j + 1) * M].copy_from_slice(col);
+    }
+    true
 }
 
 /// Solve C x = b in place with the factor of the last [`stiffness`] (b receives x):

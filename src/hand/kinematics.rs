@@ -133,6 +133,25 @@ pub fn point_jacobian(
 ) {
     debug_assert_eq!(jac.ncols(), model.nq());
     jac.fill(0.0);
+    for_each_point_jacobian_column(model, data, finger, p_tp, |var, col| {
+        let mut c = jac.column_mut(var);
+        c += col;
+    });
+}
+
+/// The nonzero columns of [`point_jacobian`], one call per joint of the finger's chain
+/// with the joint variable's index and the joint's contribution (in W; a mimic joint's
+/// already times its multiplier). A variable that appears twice in the chain (mimic)
+/// is visited twice: callers add. For callers that only need the chain's columns.
+///
+/// Prerequisite: [`forward_kinematics`] at the current q.
+pub fn for_each_point_jacobian_column(
+    model: &HandModel,
+    data: &HandData,
+    finger: usize,
+    p_tp: &Vector3<f64>,
+    mut visit: impl FnMut(usize, Vector3<f64>),
+) {
     let p_wp = data.x_wt[finger] * Point3::from(*p_tp);
     for (i, j) in model.fingers[finger].joints.iter().enumerate() {
         let a = data.axis_w[finger][i];
@@ -140,8 +159,7 @@ pub fn point_jacobian(
             JointKind::Revolute => a.cross(&(p_wp - data.origin_w[finger][i])),
             JointKind::Prismatic => a,
         };
-        let mut c = jac.column_mut(j.var);
-        c += col * j.multiplier;
+        visit(j.var, col * j.multiplier);
     }
 }
 

@@ -8,8 +8,9 @@ pub mod urdf;
 
 pub use description::{LoadedHand, load_hand, read_toml};
 pub use kinematics::{
-    HandData, IkSettings, IkTarget, angular_jacobian, check_configuration, forward_kinematics,
-    inverse_kinematics, inverse_kinematics_points, point_jacobian,
+    HandData, IkSettings, IkTarget, angular_jacobian, check_configuration,
+    for_each_point_jacobian_column, forward_kinematics, inverse_kinematics,
+    inverse_kinematics_points, point_jacobian,
 };
 pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
 pub use urdf::{FingerSpec, build_hand, read_urdf};
