@@ -235,12 +235,14 @@ fn first_step(v1: &Increment, f_scale: f64, cap: f64) -> f64 {
     }
 }
 
-/// Step-size factor from an error estimate (the Euler-Heun difference is O(h^2)).
+/// Step-size factor from an error estimate (the Euler-Heun difference is O(h^2), and
+/// reliably so on these smooth paths: a rejected step may shrink twentyfold at once
+/// rather than being retried at a fifth several times).
 fn step_factor(err: f64, tol: f64) -> f64 {
     if err <= 0.0 {
         4.0
     } else {
-        (0.9 * (tol / err).sqrt()).clamp(0.2, 4.0)
+        (0.9 * (tol / err).sqrt()).clamp(0.05, 4.0)
     }
 }
 
