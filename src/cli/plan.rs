@@ -150,16 +150,36 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
 fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
     let mut s = String::new();
     let c = &r.counts;
+    let b = &c.by_reason;
+    let reasons: Vec<String> = [
+        ("unreachable", b.unreachable),
+        ("singular", b.singular),
+        ("energy", b.energy),
+        ("layout", b.layout),
+        ("no squeeze", b.no_squeeze),
+        ("unstable", b.unstable),
+        ("other", b.other),
+    ]
+    .iter()
+    .filter(|(_, k)| *k > 0)
+    .map(|(what, k)| format!("{what} {k}"))
+    .collect();
     let _ = writeln!(
         s,
-        "{}: {} candidates evaluated (seed {}){}: {} feasible, {} infeasible {}",
+        "{}: {} candidates evaluated (seed {}){}: {} feasible, {} pruned (dominated, stopped early), {} infeasible{}; {} alpha_max evaluations",
         sc.path.display(),
         c.evaluated,
         r.seed,
         if r.interrupted { ", interrupted" } else { "" },
         c.feasible,
+        c.pruned,
         c.infeasible,
-        serde_json::to_string(&c.by_reason).unwrap_or_default()
+        if reasons.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", reasons.join(", "))
+        },
+        c.alpha_max_evaluations
     );
     let Some(best) = &r.best else {
         let _ = writeln!(s, "no feasible grasp found");
