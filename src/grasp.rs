@@ -38,14 +38,14 @@ pub fn contact_frame(
     Isometry3::from_parts(p_oc.coords.into(), r.into())
 }
 
-/// Skew-symmetric matrix [p]x with [p]x v = p x v.
+/// Skew-symmetric matrix `[p]x` with `[p]x v = p x v`.
 #[inline]
 pub fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -p.z, p.y, p.z, 0.0, -p.x, -p.y, p.x, 0.0)
 }
 
 /// Grasp matrix G (6 x 3n) of contacts with frames `x_oc` in O: block i is
-/// G_i = [R_OCi ; [p_OCi]x R_OCi] (MODEL.md section 1), so that G f is the wrench of the
+/// `G_i = [R_OCi ; [p_OCi]x R_OCi]` (MODEL.md section 1), so that G f is the wrench of the
 /// contact forces on the object about O's origin, in O.
 pub fn grasp_matrix(x_oc: &[Isometry3<f64>], g: &mut DMatrix<f64>) {
     debug_assert_eq!(g.shape(), (6, 3 * x_oc.len()));

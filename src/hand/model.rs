@@ -55,7 +55,7 @@ pub struct ChainJoint {
     pub kind: JointKind,
     /// Index of the variable in q that drives this joint.
     pub var: usize,
-    /// Joint value = multiplier * q[var] + offset (1 and 0 unless the joint is a mimic).
+    /// Joint value = `multiplier * q[var] + offset` (1 and 0 unless the joint is a mimic).
     pub multiplier: f64,
     pub offset: f64,
 }

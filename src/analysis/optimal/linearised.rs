@@ -1,0 +1,416 @@
+//! The linearised grasp shared by the cone programme and its closed-form check: the
+//! null-space basis, the linear-mode response per task direction, and the constraint
+//! data (friction, energy factor, efforts, joint limits) at the preloaded state.
+
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+
+use super::super::constraints::{Binding, ConstraintKind};
+use super::super::evaluate::{Increment, Workspace, evaluate, respond};
+use super::super::{Grasp, Preloaded, Settings, TaskDirection};
+
+use crate::error::{Error, Result, Source};
+use crate::grasp::null_space;
+
+use super::LinearMargin;
+
+/// Relative size below which a singular value of G counts as zero (as in the preload).
+const RANK_TOL: f64 = 1e-9;
+/// Eigenvalues of C_obj below this fraction of the largest are dropped from its factor.
+const FACTOR_TOL: f64 = 1e-12;
+/// Relative tolerance with which the closed form accepts a constraint at alpha = 0 as
+/// holding (the solver's optimum lies on its bounds to within its own tolerance).
+const AT_BOUND: f64 = 1e-7;
+
+pub(super) struct Linearised {
+    pub(super) n: usize,
+    /// N, orthonormal basis of null(G) at `pre` (3n x m).
+    pub(super) basis: DMatrix<f64>,
+    /// df_1,j per direction (3n, contact frames, N per unit alpha).
+    pub(super) df: Vec<DVector<f64>>,
+    /// dq_1,j per direction (rad or m per unit alpha).
+    pub(super) dq: Vec<Vec<f64>>,
+    /// Directions with a component outside range(G).
+    pub(super) uncontrollable: Vec<bool>,
+    /// J at `pre` (3n x n_q, contact frames).
+    pub(super) j: DMatrix<f64>,
+    /// Joint values at `pre`.
+    pub(super) q: Vec<f64>,
+    pub(super) mu: Vec<f64>,
+    /// C_obj (m/N) and its factor F (r x 3n), C_obj = F^T F, when E_max is finite and
+    /// C_obj is not zero.
+    pub(super) energy: Option<(DMatrix<f64>, DMatrix<f64>)>,
+    pub(super) e_max: f64,
+    /// Joint variables of the fingers in contact with a finite effort: (k, effort).
+    pub(super) efforts: Vec<(usize, f64)>,
+    /// ... with a finite limit: (k, lower, upper).
+    pub(super) limits: Vec<(usize, f64, f64)>,
+    /// Per direction, the first alpha at which a joint reaches a limit,
+    /// q_k + alpha dq_1,j,k = lower_k or upper_k (units of alpha; infinite if none, 0 if
+    /// a limit is already passed at `pre` and the joint moves further out).
+    pub(super) joint_bound: Vec<f64>,
+    pub(super) required: Vec<f64>,
+    pub(super) names: Vec<String>,
+    pub(super) alpha_cap: f64,
+}
+
+pub(super) fn bad(field: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::input(Source::Api, field, message)
+}
+
+pub(super) fn linearise(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    directions: &[TaskDirection],
+    settings: &Settings,
+    ws: &mut Workspace,
+) -> Result<Linearised> {
+    if directions.is_empty() {
+        return Err(bad("directions", "the task has no direction"));
+    }
+    for (k, d) in directions.iter().enumerate() {
+        let w = &d.direction.wrench_w;
+        if w.iter().any(|v| !v.is_finite()) || w.norm() == 0.0 {
+            return Err(bad(
+                format!("directions[{k}].direction"),
+                format!("direction '{}' must be finite and non-zero", d.name),
+            ));
+        }
+        if !(d.required.is_finite() && d.required > 0.0) {
+            return Err(bad(
+                format!("directions[{k}].required"),
+                format!(
+                    "required magnitude {} of direction '{}' must be finite and > 0",
+                    d.required, d.name
+                ),
+            ));
+        }
+    }
+    if !(settings.alpha_cap.is_finite() && settings.alpha_cap > 0.0) {
+        return Err(bad(
+            "settings.alpha_cap",
+            format!("alpha_cap {} must be finite and > 0", settings.alpha_cap),
+        ));
+    }
+    let n = grasp.n_contacts();
+    let nq = grasp.hand.nq();
+    let ev = &mut ws.eval;
+    ev.start_path(directions[0].direction, true);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, ev)?;
+    let (basis, rank) = null_space(&ev.grasp.g, RANK_TOL)?;
+    if rank != pre.g_rank {
+        return Err(Error::Numerical(format!(
+            "the grasp matrix at the preloaded state has rank {rank}, the preload found {}",
+            pre.g_rank
+        )));
+    }
+    let r_ow = pre.state.x_wo.rotation.inverse();
+    let mut inc = Increment::new(n, nq);
+    let mut df = Vec::with_capacity(directions.len());
+    let mut dq = Vec::with_capacity(directions.len());
+    let mut uncontrollable = Vec::with_capacity(directions.len());
+    for d in directions {
+        let w = &d.direction.wrench_w;
+        let af = r_ow * Vector3::new(w[0], w[1], w[2]);
+        let am = r_ow * Vector3::new(w[3], w[4], w[5]);
+        let a_o = Vector6::new(af.x, af.y, af.z, am.x, am.y, am.z);
+        let a = ev.p_range * a_o;
+        uncontrollable.push((a_o - a).norm() > 1e-9 * a_o.norm());
+        respond(grasp, ev, &a, &mut inc)?;
+        df.push(inc.df_c.clone());
+        dq.push(inc.dq.clone());
+    }
+    let e_max = grasp.object.e_max;
+    let energy = match &grasp.object.c_obj {
+        Some(c) if e_max.is_finite() => {
+            let eig = c.clone().symmetric_eigen();
+            let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
+            let keep: Vec<usize> = (0..c.nrows())
+                .filter(|&k| top > 0.0 && eig.eigenvalues[k] > FACTOR_TOL * top)
+                .collect();
+            if keep.is_empty() {
+                None
+            } else {
+                let f = DMatrix::from_fn(keep.len(), c.ncols(), |r, col| {
+                    eig.eigenvalues[keep[r]].sqrt() * eig.eigenvectors[(col, keep[r])]
+                });
+                Some((c.clone(), f))
+            }
+        }
+        _ => None,
+    };
+    let mut used = vec![false; nq];
+    for &k in &grasp.fingers {
+        for jt in &grasp.hand.fingers[k].joints {
+            used[jt.var] = true;
+        }
+    }
+    let joints = &grasp.hand.joints;
+    let efforts = (0..nq)
+        .filter(|&k| used[k] && joints[k].effort.is_finite())
+        .map(|k| (k, joints[k].effort))
+        .collect();
+    let limits: Vec<(usize, f64, f64)> = (0..nq)
+        .filter(|&k| used[k] && (joints[k].lower.is_finite() || joints[k].upper.is_finite()))
+        .map(|k| (k, joints[k].lower, joints[k].upper))
+        .collect();
+    // A joint's deflection rate dq_1,j,k = -(J^T df_1,j)_k / kp_k at round-off level
+    // (|J_k . df| <= 1e-12 |J_k| |df|: the joint does not carry this load) counts as
+    // zero, so that it bounds neither alpha nor the recession cone.
+    let q = &pre.state.q;
+    let jm = &ev.grasp.j;
+    let joint_bound = df
+        .iter()
+        .zip(&dq)
+        .map(|(dfj, dqj)| {
+            limits
+                .iter()
+                .map(|&(k, lo, hi)| {
+                    let col = jm.column(k);
+                    let d = if col.dot(dfj).abs() <= 1e-12 * col.norm() * dfj.norm() {
+                        0.0
+                    } else {
+                        dqj[k]
+                    };
+                    if d > 0.0 && hi.is_finite() {
+                        (hi - q[k]).max(0.0) / d
+                    } else if d < 0.0 && lo.is_finite() {
+                        (q[k] - lo).max(0.0) / -d
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    Ok(Linearised {
+        n,
+        basis,
+        df,
+        dq,
+        uncontrollable,
+        j: ev.grasp.j.clone(),
+        q: pre.state.q.clone(),
+        mu: grasp.mu.clone(),
+        energy,
+        e_max,
+        efforts,
+        limits,
+        joint_bound,
+        required: directions.iter().map(|d| d.required).collect(),
+        names: directions.iter().map(|d| d.name.clone()).collect(),
+        alpha_cap: settings.alpha_cap,
+    })
+}
+
+// ---------------------------------------------------------------------------------
+// Closed form for a fixed internal force.
+// ---------------------------------------------------------------------------------
+
+/// The largest a >= 0 such that p(x) = qa x^2 + qb x + qc <= 0 on [0, a] (infinite
+/// if p stays <= 0). p(0) within `tol` above zero counts as on the bound; above that
+/// the constraint is violated at 0 and the answer is 0.
+fn quad_limit(qa: f64, qb: f64, qc: f64, tol: f64) -> f64 {
+    if qc > tol {
+        return 0.0;
+    }
+    let qc = qc.min(0.0);
+    let scale = qa.abs().max(qb.abs()).max(qc.abs());
+    if scale == 0.0 {
+        return f64::INFINITY;
+    }
+    let (a, b, c) = (qa / scale, qb / scale, qc / scale);
+    if c == 0.0 {
+        // p(x) = x (a x + b): on the bound at 0.
+        return if b > 0.0 || (b == 0.0 && a > 0.0) {
+            0.0
+        } else if a > 0.0 {
+            -b / a
+        } else {
+            f64::INFINITY
+        };
+    }
+    if a == 0.0 {
+        return if b > 0.0 { -c / b } else { f64::INFINITY };
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return f64::INFINITY;
+    }
+    let qq = -0.5 * (b + b.signum() * disc.sqrt());
+    let r2 = if qq != 0.0 { c / qq } else { f64::INFINITY };
+    [qq / a, r2]
+        .into_iter()
+        .filter(|r| *r > 0.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
+impl Linearised {
+    /// alpha_max along direction `j` from contact forces `f0` at alpha = 0 (closed form,
+    /// the programme's constraints), capped at alpha_cap, with what limits it.
+    pub(super) fn alpha_closed_form(&self, f0: &DVector<f64>, j: usize) -> (f64, Binding) {
+        if self.uncontrollable[j] {
+            return (0.0, Binding::of(ConstraintKind::Uncontrollable));
+        }
+        let f1 = &self.df[j];
+        let f_scale = f0.norm().max(1e-9);
+        let tol_f = AT_BOUND * f_scale;
+        let mut found: Vec<(f64, Binding)> = Vec::new();
+        for c in 0..self.n {
+            let (x0, y0, z0) = (f0[3 * c], f0[3 * c + 1], f0[3 * c + 2]);
+            let (x1, y1, z1) = (f1[3 * c], f1[3 * c + 1], f1[3 * c + 2]);
+            let at = |kind| Binding {
+                contact: Some(c),
+                ..Binding::of(kind)
+            };
+            found.push((
+                quad_limit(0.0, -z1, -z0, tol_f),
+                at(ConstraintKind::Contact),
+            ));
+            let mu2 = self.mu[c] * self.mu[c];
+            let cone = quad_limit(
+                x1 * x1 + y1 * y1 - mu2 * z1 * z1,
+                2.0 * (x0 * x1 + y0 * y1 - mu2 * z0 * z1),
+                x0 * x0 + y0 * y0 - mu2 * z0 * z0,
+                AT_BOUND * f_scale * f_scale,
+            );
+            // The cone's quadratic also holds on the opposite nappe (f_z < 0).
+            let zero = if self.mu[c] > 0.0 {
+                quad_limit(0.0, -z1, -z0, tol_f)
+            } else {
+                f64::INFINITY
+            };
+            found.push((cone.min(zero), at(ConstraintKind::Friction)));
+        }
+        if let Some((c_obj, _)) = &self.energy {
+            let cf1 = c_obj * f1;
+            let e0 = 0.5 * f0.dot(&(c_obj * f0));
+            found.push((
+                quad_limit(
+                    0.5 * f1.dot(&cf1),
+                    f0.dot(&cf1),
+                    e0 - self.e_max,
+                    AT_BOUND * self.e_max,
+                ),
+                Binding::of(ConstraintKind::Energy),
+            ));
+        }
+        for &(k, lo, hi) in &self.limits {
+            let (q, d) = (self.q[k], self.dq[j][k]);
+            let b = Binding {
+                joint: Some(k),
+                ..Binding::of(ConstraintKind::JointLimit)
+            };
+            let up = if hi.is_finite() {
+                quad_limit(0.0, d, q - hi, 0.0)
+            } else {
+                f64::INFINITY
+            };
+            let down = if lo.is_finite() {
+                quad_limit(0.0, -d, lo - q, 0.0)
+            } else {
+                f64::INFINITY
+            };
+            found.push((up.min(down), b));
+        }
+        for &(k, e) in &self.efforts {
+            let col = self.j.column(k);
+            let (t0, t1) = (col.dot(f0), col.dot(f1));
+            let tol = AT_BOUND * e;
+            found.push((
+                quad_limit(0.0, t1, t0 - e, tol).min(quad_limit(0.0, -t1, -t0 - e, tol)),
+                Binding {
+                    joint: Some(k),
+                    ..Binding::of(ConstraintKind::Effort)
+                },
+            ));
+        }
+        let alpha = found.iter().map(|f| f.0).fold(f64::INFINITY, f64::min);
+        if alpha > self.alpha_cap {
+            return (self.alpha_cap, Binding::of(ConstraintKind::Cap));
+        }
+        let tie = 1e-9 * alpha.max(f64::MIN_POSITIVE);
+        let binding = found
+            .iter()
+            .filter(|f| f.0 <= alpha + tie)
+            .map(|f| f.1)
+            .min_by_key(|b| b.kind)
+            .unwrap_or(Binding::of(ConstraintKind::Cap));
+        (alpha, binding)
+    }
+
+    pub(super) fn margin_closed_form(&self, f0: &DVector<f64>) -> LinearMargin {
+        let (alpha, binding): (Vec<f64>, Vec<Binding>) = (0..self.df.len())
+            .map(|j| self.alpha_closed_form(f0, j))
+            .unzip();
+        let margin = alpha
+            .iter()
+            .zip(&self.required)
+            .map(|(a, s)| a / s)
+            .fold(f64::INFINITY, f64::min);
+        LinearMargin {
+            margin,
+            alpha,
+            binding,
+        }
+    }
+}
+
+/// The linear margin of a FIXED internal force `f_int` (3n, contact i in C_i at `pre`,
+/// N; used as given): per direction, the largest alpha in linear mode (geometry of
+/// `pre` frozen, MODEL.md section 2) with f(alpha) = f_int + alpha df_1,j satisfying
+/// the programme's constraints all the way from alpha = 0 (friction, f_z >= 0, energy,
+/// joint limits, effort; MODEL.md section 5), capped at alpha_cap, in closed form (a
+/// quadratic inequality per cone and for the energy); and min_j alpha_j / s_j.
+///
+/// With `f_int` the preload's own forces this is [`crate::analysis::alpha_max_linear`] along each
+/// direction. A constraint violated at alpha = 0 gives alpha = 0 with that binding.
+pub fn linear_margin(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    f_int: &[f64],
+    directions: &[TaskDirection],
+    settings: &Settings,
+    ws: &mut Workspace,
+) -> Result<LinearMargin> {
+    let lin = linearise(grasp, pre, directions, settings, ws)?;
+    let f0 = fixed_force(&lin, f_int)?;
+    Ok(lin.margin_closed_form(&f0))
+}
+
+pub(super) fn fixed_force(lin: &Linearised, f: &[f64]) -> Result<DVector<f64>> {
+    if f.len() != 3 * lin.n {
+        return Err(bad(
+            "fixed_internal",
+            format!(
+                "the internal force has {} components, the grasp's {} contacts need {}",
+                f.len(),
+                lin.n,
+                3 * lin.n
+            ),
+        ));
+    }
+    if f.iter().any(|v| !v.is_finite()) {
+        return Err(bad("fixed_internal", "the internal force is not finite"));
+    }
+    Ok(DVector::from_column_slice(f))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quad_limit;
+
+    #[test]
+    fn quadratic_limits() {
+        // (x - 2)(x + 1): negative at 0, limit 2.
+        assert!((quad_limit(1.0, -1.0, -2.0, 0.0) - 2.0).abs() < 1e-15);
+        // Violated at 0.
+        assert_eq!(quad_limit(1.0, 0.0, 1.0, 0.0), 0.0);
+        // On the bound at 0 and leaving it: 0; entering it: the other root.
+        assert_eq!(quad_limit(1.0, 1.0, 0.0, 0.0), 0.0);
+        assert!((quad_limit(1.0, -3.0, 0.0, 0.0) - 3.0).abs() < 1e-15);
+        // Never reached.
+        assert!(quad_limit(-1.0, 0.0, -1.0, 0.0).is_infinite());
+        // Linear 2x - 4.
+        assert!((quad_limit(0.0, 2.0, -4.0, 0.0) - 2.0).abs() < 1e-15);
+    }
+}
