@@ -146,6 +146,23 @@ impl HandModel {
             .map(|j| j.var)
     }
 
+    /// Mount the hand at the pose `x_wr` of its URDF root R in the world W: afterwards
+    /// every chain, and so every tip pose, pad centre and Jacobian, is expressed in a W
+    /// in which the palm sits at X_WR (X_WT becomes X_WR X_RT). The analysis works in W,
+    /// so this is how a scene puts the hand somewhere other than the world origin (a
+    /// hand on an arm, or a whole scene moved rigidly). Joint variables, limits and
+    /// gains do not change.
+    pub fn mount(&mut self, x_wr: &Isometry3<f64>) {
+        for f in &mut self.fingers {
+            // Each chain starts at the root: its first fixed transform is from R (or,
+            // for a chain without movable joints, the tip's).
+            match f.joints.first_mut() {
+                Some(j) => j.x_prev_j = x_wr * j.x_prev_j,
+                None => f.x_last_t = x_wr * f.x_last_t,
+            }
+        }
+    }
+
     /// The centre of every joint's range (0 for an unbounded side), a configuration
     /// safely inside the limits.
     pub fn mid_configuration(&self) -> Vec<f64> {
