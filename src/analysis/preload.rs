@@ -134,18 +134,38 @@ pub fn preload(
     let f_hat_v = DVector::from_column_slice(&f_hat);
     let zero = Vector3::zeros();
     let mut targets: Vec<IkTarget> = Vec::with_capacity(n);
+    let mut frames_prev = x0.clone();
+    // Size of the contact layout (m), for the frames' change in position.
+    let length = x0
+        .iter()
+        .map(|x| x.translation.vector.norm())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
     for k in 1..=steps {
         let lambda = squeeze.lambda * k as f64 / steps as f64;
-        // Frames depend on the forces they carry: a few fixed-point passes.
-        let passes = if grasp.object.is_rigid() { 1 } else { 4 };
-        for _ in 0..passes {
+        // Frames depend on the forces they carry: iterate the fixed point until the
+        // frames no longer change, so that the pattern is internal (G f = 0) for the
+        // frames that carry it. A fixed number of passes left a net wrench of order
+        // (C_obj f / lever arm)^passes, which grows without bound as the object softens.
+        let mut settled = grasp.object.is_rigid();
+        for _ in 0..if settled { 1 } else { MAX_FRAME_PASSES } {
             grasp_matrix(&frames, &mut g);
             let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v))?;
             f_c = DVector::from_vec(pattern) * lambda;
             for i in 0..n {
                 f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(3 * i);
             }
+            frames_prev.copy_from_slice(&frames);
             grasp.object.contact_frames(&f_o, &zero, &mut frames);
+            if frames_change(&frames_prev, &frames, length) <= FRAME_SETTLED {
+                settled = true;
+                break;
+            }
+        }
+        if !settled {
+            return Err(Error::Numerical(format!(
+                "the object deforms too much under the squeeze: its contact frames do not settle at lambda = {lambda:.3} N (the deformation changes the forces that cause it by as much as they are)"
+            )));
         }
         // The pads follow: material point P_i = C_i + R_WC C_tip f_i (pad compressed).
         targets.clear();
@@ -199,6 +219,34 @@ pub fn preload(
         g_rank,
         net_wrench: net.norm(),
     })
+}
+
+/// Fixed-point passes allowed for the preload's deformed frames; the iteration contracts
+/// by about the object's deformation over the lever arms per pass, so a grasp that needs
+/// more is one whose deformation is of the order of its own geometry.
+const MAX_FRAME_PASSES: usize = 100;
+
+/// Change between two sets of frames below which the fixed point has settled: round-off
+/// of positions and rotation entries (relative).
+const FRAME_SETTLED: f64 = 1e-14;
+
+/// Largest change between frames `a` and `b`: position over `length` (m), or any
+/// rotation-matrix entry (matrix entries, not an angle, which acos would give only to
+/// 1e-8 near zero). NaN if either is not finite, so that it never counts as settled.
+fn frames_change(a: &[Isometry3<f64>], b: &[Isometry3<f64>], length: f64) -> f64 {
+    let mut m: f64 = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        let dp = (x.translation.vector - y.translation.vector).norm() / length;
+        let dr = (x.rotation.to_rotation_matrix().into_inner()
+            - y.rotation.to_rotation_matrix().into_inner())
+        .abs()
+        .max();
+        if !(dp.is_finite() && dr.is_finite()) {
+            return f64::NAN;
+        }
+        m = m.max(dp).max(dr);
+    }
+    m
 }
 
 /// Orthogonal projection of `v` onto null(G): v - G^T (G G^T)^+ G v, the pseudo-inverse
