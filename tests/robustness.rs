@@ -35,6 +35,7 @@ fn reference(object: ObjectSpec) -> Scene {
         pads: [[1.0e-5, 1.5e-5]; 3],
         mu: [0.5; 3],
         lambda: 20.0,
+        effort: 1.0,
         dirs: vec![
             [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [-s, 0.0, -s, 0.0, 0.0, 0.0],

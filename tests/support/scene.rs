@@ -70,6 +70,9 @@ pub struct Scene {
     pub mu: [f64; 3],
     /// Squeeze lambda (N).
     pub lambda: f64,
+    /// Factor on the URDF's joint effort limits (5 N m on the paper hand), 1 for the
+    /// hand as bundled; smaller makes the motors, not friction, the limit of some grasps.
+    pub effort: f64,
     /// Disturbance wrench directions (N; N m about O's origin) in W.
     pub dirs: Vec<[f64; 6]>,
 }
@@ -80,6 +83,9 @@ pub fn scene_hand(sc: &Scene) -> HandModel {
     for (k, p) in sc.pads.iter().enumerate() {
         h.fingers[k].pad.c_normal = p[0];
         h.fingers[k].pad.c_tangential = p[1];
+    }
+    for j in &mut h.joints {
+        j.effort *= sc.effort;
     }
     h
 }
