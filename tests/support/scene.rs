@@ -178,8 +178,17 @@ pub fn is_named_refusal(e: &Error) -> bool {
 
 /// Preload a grasp; a named refusal is [`Invalid`], any other error panics (a bug).
 pub fn try_preload(g: &Grasp, lambda: f64, settings: &Settings) -> Result<Preloaded, Invalid> {
+    try_preload_with(g, &squeeze(lambda), settings)
+}
+
+/// [`try_preload`] with a given squeeze (intensity and pattern).
+pub fn try_preload_with(
+    g: &Grasp,
+    squeeze: &Squeeze,
+    settings: &Settings,
+) -> Result<Preloaded, Invalid> {
     let q0 = g.hand.mid_configuration();
-    match preload(g, &squeeze(lambda), &q0, settings) {
+    match preload(g, squeeze, &q0, settings) {
         Ok(p) => Ok(p),
         Err(e) if is_named_refusal(&e) => Err(Invalid(e.to_string())),
         Err(e) => panic!("preload failed with an error that names no physical cause: {e}"),
