@@ -726,3 +726,116 @@ fn with_tiny_forces_the_continuation_tends_to_linear_mode() {
     }
     assert!(diffs.last().unwrap().iter().all(|d| d.abs() <= 1e-6));
 }
+
+// ---------------------------------------------------------------------------------
+// Contacts at the physical ends of the beam (scenario files).
+// ---------------------------------------------------------------------------------
+
+/// A scenario of the paper's grasp on a beam of length `length` (m) with the supports at
+/// x = -x_s and +x_s (m) and the load at 0, written to a temporary file.
+fn beam_end_scenario(name: &str, length: f64, x_s: f64) -> std::path::PathBuf {
+    let hand = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/paper_hand.toml");
+    let text = format!(
+        r#"hand = "{}"
+
+[object]
+kind = "beam"
+position = [0.0, 0.0, 0.09]
+rpy = [0.0, 0.0, 0.0]
+length = {length:e}
+diameter = 0.01
+young_modulus = [15.0e9]
+
+[[contact]]
+finger = "f1"
+x = 0.0
+side = "+y"
+
+[[contact]]
+finger = "f2"
+x = {:e}
+side = "-y"
+
+[[contact]]
+finger = "f3"
+x = {x_s:e}
+side = "-y"
+
+[squeeze]
+lambda = 20.0
+
+[analysis]
+alpha_cap = 1000.0
+alpha_tolerance = 1e-9
+
+[[direction]]
+name = "axial"
+force = [1.0, 0.0, 0.0]
+
+[[direction]]
+name = "diagonal"
+force = [0.7071067811865476, 0.0, -0.7071067811865476]
+"#,
+        hand.display(),
+        -x_s
+    );
+    let dir = std::env::temp_dir().join(format!("graspwell-robustness-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Supports at the very ends of a 0.2 m beam (x = +-0.1 m = +-length / 2, the reference
+/// grasp's supports), 1e-9 m inside them, and 1e-9 m beyond them. The beam model of
+/// MODEL.md section 3 is the span between the supports (it has no overhang beyond them,
+/// so its length only says where contacts may go): contacts exactly at the ends are
+/// accepted, their results finite and continuous with those 1e-9 m inside (alpha_max
+/// changes at most by its slope in x, ~alpha / 0.1 m, times 1e-9 m, plus the two brackets:
+/// 1e-7 relative), and a contact off the beam is an input error naming the contact's x.
+#[test]
+fn supports_at_the_ends_of_the_beam() {
+    let mut out = Vec::new();
+    for (name, x_s) in [("at the ends", 0.1), ("1e-9 m inside", 0.1 - 1e-9)] {
+        let path = beam_end_scenario(&name.replace(' ', "_"), 0.2, x_s);
+        let sc = graspwell::io::load_scenario(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let g = sc.grasp(None).unwrap();
+        let pre = graspwell::analysis::preload(&g, &sc.squeeze, &sc.q_start, &sc.settings)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        check_preload_finite(name, &pre);
+        let mut ws = Workspace::new(&g);
+        let r: Vec<AlphaMax> = sc
+            .directions
+            .iter()
+            .map(|d| {
+                let r = alpha_max(&g, &pre, &d.direction, &sc.settings, &mut ws).unwrap();
+                check_finite(name, &r);
+                r
+            })
+            .collect();
+        println!(
+            "supports {name}: alpha_max {:?}",
+            r.iter().map(|r| r.alpha_max).collect::<Vec<_>>()
+        );
+        out.push(r);
+    }
+    for (a, b) in out[0].iter().zip(&out[1]) {
+        assert!(
+            rel(a.alpha_max, b.alpha_max) <= 1e-7,
+            "{} vs {}",
+            a.alpha_max,
+            b.alpha_max
+        );
+        assert_eq!(a.binding, b.binding);
+    }
+    let path = beam_end_scenario("beyond", 0.2, 0.1 + 1e-9);
+    match graspwell::io::load_scenario(&path) {
+        Err(e @ graspwell::Error::Input { .. }) => {
+            let m = e.to_string();
+            println!("beyond the end: {m}");
+            assert!(m.contains(".x") && m.contains("off the beam"), "{m}");
+        }
+        other => panic!("a support 1e-9 m beyond the end: {other:?}"),
+    }
+    std::fs::remove_dir_all(path.parent().unwrap()).ok();
+}
