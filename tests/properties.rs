@@ -949,8 +949,12 @@ fn the_forces_at_the_limit_satisfy_every_constraint_and_the_binding_one_is_activ
                     if r.binding.kind == ConstraintKind::Cap {
                         continue;
                     }
+                    // Stability is not among the margins computed here: with three
+                    // contacts not on one line G has rank 6 and K_O is positive definite
+                    // whenever C is, so stability cannot bind on these grasps.
                     let bm = m.iter().find(|(b, _)| *b == r.binding).map(|(_, v)| *v);
-                    let bm = bm.expect("the binding constraint is one of the constraints");
+                    prop_assert!(bm.is_some(), "unexpected binding {:?}", r.binding);
+                    let bm = bm.unwrap_or_default();
                     let scale = margin_scale(&g, &r.binding, f_scale);
                     if linear {
                         prop_assert!(
@@ -966,7 +970,10 @@ fn the_forces_at_the_limit_satisfy_every_constraint_and_the_binding_one_is_activ
                                 .map_err(|e| TestCaseError::fail(e.to_string()))?;
                         let (f_c, tau) = state_forces(&g, &pre, d, &st);
                         let mb = margins(&g, &f_c, &st.q, &tau);
-                        let v = mb.iter().find(|(b, _)| *b == r.binding).unwrap().1;
+                        let v = mb
+                            .iter()
+                            .find(|(b, _)| *b == r.binding)
+                            .map_or(f64::NAN, |(_, v)| *v);
                         prop_assert!(
                             v < 0.0,
                             "binding {:?} still holds at alpha_max (1 + 1e-6): margin {v:.3e} (at the limit {bm:.3e})",
