@@ -347,8 +347,9 @@ fn rotate_direction(x: &Isometry3<f64>, d: &Direction) -> Direction {
 /// differ by round-off and by the IK tolerance (1e-12 m on pad positions, i.e. ~1e-10
 /// relative on J and the forces with centimetre lever arms) in linear mode: 1e-9
 /// relative. The continuation takes the same steps (step control sees the same errors
-/// to round-off) and brackets the same crossing, so its results differ by at most the
-/// bracket width, alpha_tolerance, on top: 1e-9 + 2 alpha_tolerance.
+/// to round-off) and brackets the same crossing; each result is the feasible end of a
+/// final bracket, within alpha_tolerance below that crossing, so they differ by at most
+/// alpha_tolerance on top: 1e-9 + alpha_tolerance (seen: up to 9.8e-10 in 400 cases).
 #[test]
 fn a_rigid_motion_of_the_whole_scene_leaves_alpha_max_unchanged() {
     let worst = [Worst::default(), Worst::default()];
@@ -380,7 +381,7 @@ fn a_rigid_motion_of_the_whole_scene_leaves_alpha_max_unchanged() {
                 let tol = if linear {
                     1e-9
                 } else {
-                    1e-9 + 2.0 * s.alpha_tolerance
+                    1e-9 + s.alpha_tolerance
                 };
                 for (r1, r2) in a1.iter().zip(&a2) {
                     let d = rel(r1.alpha_max, r2.alpha_max);
@@ -523,8 +524,9 @@ fn similar_scene(sc: &Scene, c: f64) -> Scene {
 ///
 /// Tolerance: linear mode, round-off and IK (1e-9, module docs). The continuation's
 /// step control is scale-free (errors relative to the largest preload force, first step
-/// proportional to it), so both paths take the same steps and the results differ by the
-/// two brackets: 1e-9 + 2 alpha_tolerance.
+/// proportional to it), so both paths take the same steps and cross at the same point,
+/// each result within alpha_tolerance below it: 1e-9 + alpha_tolerance (seen: up to
+/// 9.9e-10 in 400 cases).
 #[test]
 fn similarity_squeeze_times_c_compliances_over_c_scales_alpha_max_by_c() {
     let worst = [Worst::default(), Worst::default()];
@@ -564,7 +566,7 @@ fn similarity_squeeze_times_c_compliances_over_c_scales_alpha_max_by_c() {
                 let tol = if linear {
                     1e-9
                 } else {
-                    1e-9 + 2.0 * s.alpha_tolerance
+                    1e-9 + s.alpha_tolerance
                 };
                 for (r1, r2) in a1.iter().zip(&a2) {
                     let d = rel(r1.alpha_max * cf, r2.alpha_max);
@@ -679,9 +681,11 @@ fn squeeze_and_compliance_scaling_in_linear_mode() {
     );
     let skipped = skipped.into_inner();
     eprintln!("linear scaling: {skipped} comparisons limited by effort or joint limits");
+    // Four comparisons per case (two directions, two laws): at most a quarter skipped.
     assert!(
-        skipped <= 48,
-        "too few comparisons apply: {skipped} skipped"
+        skipped <= CASES as usize,
+        "too few comparisons apply: {skipped} of {} skipped",
+        4 * CASES
     );
 }
 

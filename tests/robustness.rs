@@ -122,7 +122,7 @@ fn evaluate_with(
             let f_min = (0..pre.f_c.len() / 3)
                 .map(|i| pre.f_c[3 * i + 2])
                 .fold(f64::INFINITY, f64::min);
-            let tol = 2.0 * settings.alpha_tolerance + 1e-12 + 1e-14 * f_max / f_min;
+            let tol = settings.alpha_tolerance + 1e-12 + 1e-14 * f_max / f_min;
             assert!(
                 (a_l - a_f).abs() <= tol * a_l,
                 "{case}: linear mode {a_l} vs frozen continuation {a_f} ({:?} / {:?})",
@@ -450,8 +450,8 @@ fn servo_gains_of_1e12_agree_with_the_rigid_servo_limit() {
 /// and forces x s leave the geometry unchanged and scale every force by s) this grasp
 /// under the squeeze lambda is the reference grasp under s lambda, with alpha_max / s:
 /// the reference grasp at 2 uN of squeeze, which is numerically unremarkable. They must
-/// agree as the similarity property does: 1e-9 in linear mode, and 1e-9 plus the two
-/// brackets for the continuation.
+/// agree as the similarity property does: 1e-9 in linear mode, and 1e-9 plus the bracket
+/// (alpha_tolerance) for the continuation.
 #[test]
 fn an_almost_rigid_grasp_is_the_reference_grasp_at_a_tiny_squeeze() {
     let s = tight();
@@ -487,7 +487,7 @@ fn an_almost_rigid_grasp_is_the_reference_grasp_at_a_tiny_squeeze() {
         let tol = if m < lin_s.len() {
             1e-9
         } else {
-            1e-9 + 2.0 * s.alpha_tolerance
+            1e-9 + s.alpha_tolerance
         };
         println!(
             "almost rigid: {} vs {} / {k:e} = {}",
@@ -791,7 +791,7 @@ force = [0.7071067811865476, 0.0, -0.7071067811865476]
 /// MODEL.md section 3 is the span between the supports (it has no overhang beyond them,
 /// so its length only says where contacts may go): contacts exactly at the ends are
 /// accepted, their results finite and continuous with those 1e-9 m inside (alpha_max
-/// changes at most by its slope in x, ~alpha / 0.1 m, times 1e-9 m, plus the two brackets:
+/// changes at most by its slope in x, ~alpha / 0.1 m, times 1e-9 m, plus the bracket:
 /// 1e-7 relative), and a contact off the beam is an input error naming the contact's x.
 #[test]
 fn supports_at_the_ends_of_the_beam() {
