@@ -54,7 +54,8 @@ const RANK_TOL: f64 = 1e-9;
 /// re-projected onto the new null(G).
 ///
 /// Errors: unreachable contacts, a singular finger configuration, a pattern with no
-/// push or outside a friction cone.
+/// push or outside a friction cone, an object that deforms so much that its contact
+/// frames do not settle.
 pub fn preload(
     grasp: &Grasp,
     squeeze: &Squeeze,
