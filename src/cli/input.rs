@@ -31,35 +31,6 @@ fn looks_like_urdf(path: &Path) -> bool {
 
 /// Load the hand named by `file` (and `tips`, for a bare URDF).
 pub(crate) fn load(file: &Path, tips: Option<&str>) -> Result<Hand> {
-    load_inner(file, tips).map_err(locate_urdf_error)
-}
-
-/// Add the line to blame to a malformed-URDF error (see [`super::urdf_hint`]).
-fn locate_urdf_error(e: Error) -> Error {
-    match e {
-        Error::Input {
-            origin: Source::File(path),
-            field,
-            message,
-        } if field == "URDF" => {
-            let hint = std::fs::read_to_string(&path)
-                .ok()
-                .and_then(|t| super::urdf_hint::diagnose(&t));
-            let message = match hint {
-                Some(h) => format!("{message}; at {h}"),
-                None => message,
-            };
-            Error::Input {
-                origin: Source::File(path),
-                field,
-                message,
-            }
-        }
-        e => e,
-    }
-}
-
-fn load_inner(file: &Path, tips: Option<&str>) -> Result<Hand> {
     match tips {
         None if looks_like_urdf(file) => Err(Error::input(
             Source::CommandLine,

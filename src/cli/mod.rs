@@ -13,7 +13,6 @@ mod input;
 mod kinematics;
 mod plan;
 mod summary;
-mod urdf_hint;
 
 use std::io::Write;
 use std::path::PathBuf;

@@ -69,14 +69,24 @@ pub struct LoadedHand {
 
 /// Read a TOML file into `T`, with errors naming the file, the line and the field.
 pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+    parse_toml(&read_text(path)?, path)
+}
+
+/// A file's text; an error names the file.
+pub(crate) fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io {
         file: path.to_path_buf(),
         message: e.to_string(),
-    })?;
-    toml::from_str(&text).map_err(|e| {
+    })
+}
+
+/// Parse the TOML `text` of the file `path` into `T`, with errors naming the file, the
+/// line and the field.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
         let at = e
             .span()
-            .map(|s| toml_location(&text, s.start))
+            .map(|s| toml_location(text, s.start))
             .unwrap_or_else(|| "TOML".to_string());
         Error::input(path, at, e.message().trim().to_string())
     })
@@ -116,9 +126,19 @@ fn toml_location(text: &str, start: usize) -> String {
 
 /// Load a hand description file and the URDF it names, validating every value.
 pub fn load_hand(path: &Path) -> Result<LoadedHand> {
-    let file: HandFile = read_toml(path)?;
+    parse_hand(&read_text(path)?, path)
+}
+
+/// Parse the hand description `text` of the file `path` (named in errors; its folder
+/// is where the URDF path is resolved) and load the URDF it names, validating every
+/// value.
+pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
+    let file: HandFile = parse_toml(text, path)?;
     let src = Source::from(path);
     let bad = |field: String, msg: String| Error::input(src.clone(), field, msg);
+    if file.name.trim().is_empty() {
+        return Err(bad("name".into(), "is empty: give the hand a name".into()));
+    }
     if file.fingers.is_empty() {
         return Err(bad(
             "finger".into(),
@@ -128,6 +148,23 @@ pub fn load_hand(path: &Path) -> Result<LoadedHand> {
     let mut specs = Vec::with_capacity(file.fingers.len());
     for (i, f) in file.fingers.iter().enumerate() {
         let ff = format!("finger[{i}]");
+        // Scenarios and the planner name fingers: an empty or repeated name could not
+        // be told apart there. Checked here, so the error names this file, not the URDF.
+        if f.name.trim().is_empty() {
+            return Err(bad(
+                format!("{ff}.name"),
+                "is empty: give the finger a name".into(),
+            ));
+        }
+        if let Some(prev) = file.fingers[..i].iter().position(|p| p.name == f.name) {
+            return Err(bad(
+                format!("{ff}.name"),
+                format!(
+                    "finger name '{}' is used twice (also by finger[{prev}])",
+                    f.name
+                ),
+            ));
+        }
         for (name, v) in [
             ("tip_offset[0]", f.tip_offset[0]),
             ("tip_offset[1]", f.tip_offset[1]),
@@ -185,14 +222,19 @@ pub fn load_hand(path: &Path) -> Result<LoadedHand> {
         &robot,
         &Source::from(urdf_path.as_path()),
         &specs,
-        &|i| {
-            format!(
-                "finger[{i}] ({} in {})",
-                file.fingers[i].name,
-                path.display()
-            )
-        },
-    )?;
+        &|i| format!("finger[{i}]"),
+    )
+    .map_err(|e| match e {
+        // A finger's base or tip that the URDF does not have is this file's field
+        // (the URDF is named in the message); errors of the URDF's own joints and
+        // links stay the URDF's.
+        Error::Input { field, message, .. } if field.starts_with("finger[") => Error::input(
+            src.clone(),
+            field,
+            format!("{message} (URDF {})", urdf_path.display()),
+        ),
+        e => e,
+    })?;
     // Gains: one per owned variable, in chain order.
     let mut owner: Vec<Option<usize>> = vec![None; model.nq()];
     for (i, (f, entry)) in model.fingers.iter().zip(&file.fingers).enumerate() {

@@ -5,11 +5,12 @@ pub mod description;
 pub mod kinematics;
 pub mod model;
 pub mod urdf;
+mod urdf_hint;
 
-pub use description::{LoadedHand, load_hand, read_toml};
+pub use description::{LoadedHand, load_hand, parse_hand, parse_toml, read_toml};
 pub use kinematics::{
     HandData, IkSettings, IkTarget, angular_jacobian, check_configuration, forward_kinematics,
     inverse_kinematics, inverse_kinematics_points, point_jacobian,
 };
 pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
-pub use urdf::{FingerSpec, build_hand, read_urdf};
+pub use urdf::{FingerSpec, build_hand, parse_urdf, read_urdf};

@@ -30,8 +30,20 @@ pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot> {
         file: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    urdf_rs::read_from_string(&text)
-        .map_err(|e| Error::input(path, "URDF", format!("malformed URDF: {e}")))
+    parse_urdf(&text, path)
+}
+
+/// Parse the URDF `text` of the file `path` (named in errors). A malformed document's
+/// error adds the line to blame where [`super::urdf_hint`] finds one, since urdf-rs
+/// reports most XML and number errors without a position.
+pub fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot> {
+    urdf_rs::read_from_string(text).map_err(|e| {
+        let message = match super::urdf_hint::diagnose(text) {
+            Some(h) => format!("malformed URDF: {e}; at {h}"),
+            None => format!("malformed URDF: {e}"),
+        };
+        Error::input(path, "URDF", message)
+    })
 }
 
 /// Pose of a URDF `<origin>` as an isometry (URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll)).
@@ -347,17 +359,50 @@ fn validate_joint(j: &urdf_rs::Joint) -> std::result::Result<(), String> {
             a[0], a[1], a[2]
         ));
     }
+    let l = &j.limit;
     if !matches!(j.joint_type, urdf_rs::JointType::Continuous) {
-        let (lo, hi) = (j.limit.lower, j.limit.upper);
+        let (lo, hi) = (l.lower, l.upper);
+        // urdf-rs reads a missing <limit> as all zeros: a joint that cannot move, which
+        // is never what a revolute or prismatic joint of a finger means (the URDF
+        // specification requires the element for both).
+        if lo == 0.0 && hi == 0.0 && l.effort == 0.0 && l.velocity == 0.0 {
+            return Err(format!(
+                "{:?} joint has no <limit> (or an all-zero one): give <limit lower upper effort velocity>, rad or m",
+                j.joint_type
+            ));
+        }
         if lo.is_nan() || hi.is_nan() || lo > hi {
             return Err(format!("limit lower {lo} > upper {hi}, or not a number"));
         }
+        // An unbounded revolute joint is `continuous`; an infinite bound would put the
+        // mid-range start of inverse kinematics at infinity.
+        if !lo.is_finite() || !hi.is_finite() {
+            return Err(format!(
+                "limit [{lo}, {hi}] must be finite (an unbounded revolute joint is type=\"continuous\")"
+            ));
+        }
     }
-    if j.limit.effort.is_nan() || j.limit.effort < 0.0 {
+    if l.effort.is_nan() || l.effort < 0.0 {
         return Err(format!(
             "limit effort {} is negative or not a number",
-            j.limit.effort
+            l.effort
         ));
+    }
+    if l.velocity.is_nan() || l.velocity < 0.0 {
+        return Err(format!(
+            "limit velocity {} is negative or not a number (rad/s or m/s)",
+            l.velocity
+        ));
+    }
+    if let Some(m) = &j.mimic {
+        // value = multiplier * source + offset: a zero multiplier would freeze the joint
+        // and turn the mimic's limits into 0/0 bounds on its source.
+        if m.multiplier == Some(0.0) {
+            return Err(format!(
+                "mimic of '{}' has multiplier 0: the joint would not move; make it fixed instead",
+                m.joint
+            ));
+        }
     }
     Ok(())
 }
