@@ -14,6 +14,7 @@ mod evaluate;
 mod linear;
 mod optimal;
 mod preload;
+pub mod validate;
 
 pub use constraints::{Binding, ConstraintKind, label};
 pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};

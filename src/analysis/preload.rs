@@ -53,8 +53,9 @@ const RANK_TOL: f64 = 1e-9;
 /// follow them (compressed by C_tip f), G is recomputed and the initial pattern is
 /// re-projected onto the new null(G).
 ///
-/// Errors: unreachable contacts, a singular finger configuration, a pattern with no
-/// push or outside a friction cone.
+/// Errors: bad input (see [`super::validate`]), unreachable contacts, a singular
+/// finger configuration, a pattern with no push or outside a friction cone, a squeeze
+/// that deforms the object beyond finite numbers.
 pub fn preload(
     grasp: &Grasp,
     squeeze: &Squeeze,
@@ -63,6 +64,10 @@ pub fn preload(
 ) -> Result<Preloaded> {
     let hand = grasp.hand;
     let n = grasp.n_contacts();
+    super::validate::check_grasp(grasp)?;
+    super::validate::check_settings(settings)?;
+    super::validate::check_squeeze(squeeze, n)?;
+    crate::hand::check_configuration(hand, q_start, false, crate::error::Source::Api, "q_start")?;
     let mut data = HandData::new(hand);
     let mut q = q_start.to_vec();
     let x0 = &grasp.object.x0_oc;
@@ -140,12 +145,30 @@ pub fn preload(
         let passes = if grasp.object.is_rigid() { 1 } else { 4 };
         for _ in 0..passes {
             grasp_matrix(&frames, &mut g);
-            let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v))?;
+            // The pattern was checked on the undeformed contacts above: if it fails
+            // here, the squeeze has bent the object so far (or past the range of f64)
+            // that its deformed contacts admit none.
+            let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v)).map_err(|_| {
+                Error::Numerical(format!(
+                    "the squeeze deforms the object without bound: at lambda = {lambda:e} N (preload increment {k} of {steps}) the deformed contacts admit no squeezing pattern (lower the squeeze, or stiffen the object)"
+                ))
+            })?;
             f_c = DVector::from_vec(pattern) * lambda;
             for i in 0..n {
                 f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(3 * i);
             }
             grasp.object.contact_frames(&f_o, &zero, &mut frames);
+            // A squeeze far beyond what the object bears bends it past the range of
+            // f64 (the beam's deflection grows with lambda): say so, rather than fail
+            // on the next pass's NaN frames with a message about the pattern.
+            if frames.iter().any(|x| {
+                x.translation.vector.iter().any(|v| !v.is_finite())
+                    || x.rotation.coords.iter().any(|v| !v.is_finite())
+            }) {
+                return Err(Error::Numerical(format!(
+                    "the squeeze deforms the object without bound: at lambda = {lambda:e} N (preload increment {k} of {steps}) the contact frames are no longer finite (lower the squeeze, or stiffen the object)"
+                )));
+            }
         }
         // The pads follow: material point P_i = C_i + R_WC C_tip f_i (pad compressed).
         targets.clear();

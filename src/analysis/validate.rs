@@ -1,0 +1,224 @@
+//! Checks of what a library user hands the analysis directly (a [`Grasp`] built in
+//! code, [`Settings`], a [`Squeeze`], a [`Direction`]), so that the API, like the file
+//! loaders, answers bad input with a typed [`Error::Input`] naming the argument and
+//! field, instead of a panic, a hang or a NaN. The files are checked by their loaders
+//! with the same bounds (the constants below), and name their own fields.
+//!
+//! The checks allocate nothing unless they fail: they run at the start of every
+//! alpha_max evaluation (tests/no_alloc.rs counts allocations of the path).
+
+use super::{Direction, Grasp, Settings, Squeeze};
+use crate::error::{Error, Result, Source};
+
+/// Smallest allowed `step_tolerance`: the continuation's error estimate (a difference
+/// of two force increments relative to the preload) has a round-off floor near 1e-13;
+/// below about 1e-10 step control cannot meet the tolerance and the path takes
+/// millions of steps at the smallest step.
+pub const STEP_TOLERANCE_MIN: f64 = 1e-10;
+/// Largest allowed `step_tolerance`: a local error of 10 % of the preload per step is
+/// no control at all.
+pub const STEP_TOLERANCE_MAX: f64 = 0.1;
+/// Largest allowed `alpha_tolerance` (relative width of the final bracket).
+pub const ALPHA_TOLERANCE_MAX: f64 = 0.1;
+/// Largest number of preload increments: each one is an inverse-kinematics solve, and
+/// 10 (the default) already follows the paper's deformations to round-off.
+pub const PRELOAD_STEPS_MAX: usize = 10_000;
+/// Largest norm of a disturbance direction, relative to the search ceiling: the
+/// product |d| alpha_cap bounds the load (N, N m) the continuation may apply, and
+/// beyond 1e12 N it leaves the range where f64 forces, deflections and their squares
+/// (energies) stay finite.
+pub const LOAD_MAX: f64 = 1e12;
+
+/// The Euclidean norm of `v` without overflow or underflow of the squares (a vector
+/// of components 1e200 has norm 1.7e200, not infinity; one of 1e-200 is not zero).
+pub fn scaled_norm(v: &[f64]) -> f64 {
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
+}
+
+fn bad(field: &str, message: String) -> Error {
+    Error::input(Source::Api, field, message)
+}
+
+fn positive(field: &str, v: f64, unit: &str) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, format!("{v}{unit} must be finite and > 0")))
+    }
+}
+
+fn non_negative(field: &str, v: f64, unit: &str) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, format!("{v}{unit} must be finite and >= 0")))
+    }
+}
+
+/// Check analysis settings: a finite positive ceiling, tolerances within the ranges
+/// above, at least one and at most [`PRELOAD_STEPS_MAX`] preload increments.
+pub fn check_settings(s: &Settings) -> Result<()> {
+    positive("settings.alpha_cap", s.alpha_cap, "")?;
+    if !(s.alpha_tolerance > 0.0 && s.alpha_tolerance <= ALPHA_TOLERANCE_MAX) {
+        return Err(bad(
+            "settings.alpha_tolerance",
+            format!(
+                "{} must lie in (0, {ALPHA_TOLERANCE_MAX}] (relative width of the bracket on alpha_max)",
+                s.alpha_tolerance
+            ),
+        ));
+    }
+    if !(STEP_TOLERANCE_MIN..=STEP_TOLERANCE_MAX).contains(&s.step_tolerance) {
+        return Err(bad(
+            "settings.step_tolerance",
+            format!(
+                "{} must lie in [{STEP_TOLERANCE_MIN:e}, {STEP_TOLERANCE_MAX}] (local error per step relative to the preload)",
+                s.step_tolerance
+            ),
+        ));
+    }
+    if !(1..=PRELOAD_STEPS_MAX).contains(&s.preload_steps) {
+        return Err(bad(
+            "settings.preload_steps",
+            format!("{} must lie in [1, {PRELOAD_STEPS_MAX}]", s.preload_steps),
+        ));
+    }
+    Ok(())
+}
+
+/// Check a grasp built in code: one gain per joint variable (finite, > 0), one
+/// friction coefficient per contact (finite, >= 0), distinct fingers of the hand, pads
+/// with finite non-negative radius and compliances, a finite object pose and contact
+/// frames, a finite compliance C_obj and an energy limit E_max > 0 (may be infinite).
+pub fn check_grasp(g: &Grasp) -> Result<()> {
+    let hand = g.hand;
+    let n = g.fingers.len();
+    if n == 0 {
+        return Err(bad("grasp.fingers", "the grasp has no contact".into()));
+    }
+    if g.object.x0_oc.len() != n || g.mu.len() != n {
+        return Err(bad(
+            "grasp",
+            format!(
+                "{n} contacts (fingers), but {} contact frames and {} friction coefficients",
+                g.object.x0_oc.len(),
+                g.mu.len()
+            ),
+        ));
+    }
+    if g.kp.len() != hand.nq() {
+        return Err(bad(
+            "grasp.kp",
+            format!(
+                "expected {} gains (one per joint variable), got {}",
+                hand.nq(),
+                g.kp.len()
+            ),
+        ));
+    }
+    for (i, &k) in g.fingers.iter().enumerate() {
+        if k >= hand.fingers.len() || g.fingers[..i].contains(&k) {
+            return Err(bad(
+                "grasp.fingers",
+                format!(
+                    "contact {i}: finger index {k} is not a finger of the hand, or is used twice"
+                ),
+            ));
+        }
+        let pad = &hand.fingers[k].pad;
+        non_negative("hand.pad.radius", pad.radius, " m")?;
+        non_negative("hand.pad.c_normal", pad.c_normal, " m/N")?;
+        non_negative("hand.pad.c_tangential", pad.c_tangential, " m/N")?;
+        if pad.p_tpad.iter().any(|v| !v.is_finite()) {
+            return Err(bad("hand.pad.p_tpad", "must be finite (m)".into()));
+        }
+        non_negative("grasp.mu", g.mu[i], "")?;
+        let x = &g.object.x0_oc[i];
+        if x.translation.vector.iter().any(|v| !v.is_finite())
+            || x.rotation.coords.iter().any(|v| !v.is_finite())
+        {
+            return Err(bad(
+                "grasp.object.x0_oc",
+                format!("contact frame {i} is not finite"),
+            ));
+        }
+    }
+    for &k in &g.kp {
+        positive("grasp.kp", k, " N m/rad")?;
+    }
+    if g.x_wo.translation.vector.iter().any(|v| !v.is_finite())
+        || g.x_wo.rotation.coords.iter().any(|v| !v.is_finite())
+    {
+        return Err(bad("grasp.x_wo", "the object pose is not finite".into()));
+    }
+    if let Some(c) = &g.object.c_obj
+        && c.iter().any(|v| !v.is_finite())
+    {
+        return Err(bad(
+            "grasp.object.c_obj",
+            "has a non-finite entry (m/N)".into(),
+        ));
+    }
+    if g.object.e_max.is_nan() || g.object.e_max <= 0.0 {
+        return Err(bad(
+            "grasp.object.e_max",
+            format!("{} J must be > 0 (infinite for no limit)", g.object.e_max),
+        ));
+    }
+    Ok(())
+}
+
+/// Check a squeeze: lambda finite and > 0, a pattern (if any) of 3 finite values per
+/// contact.
+pub fn check_squeeze(s: &Squeeze, n_contacts: usize) -> Result<()> {
+    positive("squeeze.lambda", s.lambda, " N")?;
+    if let Some(p) = &s.pattern {
+        if p.len() != 3 * n_contacts {
+            return Err(bad(
+                "squeeze.pattern",
+                format!(
+                    "expected {} values (3 per contact), got {}",
+                    3 * n_contacts,
+                    p.len()
+                ),
+            ));
+        }
+        if p.iter().any(|v| !v.is_finite()) {
+            return Err(bad("squeeze.pattern", "must be finite".into()));
+        }
+    }
+    Ok(())
+}
+
+/// Check a disturbance direction against the settings it is evaluated with: finite,
+/// nonzero, and with |d| alpha_cap <= [`LOAD_MAX`].
+pub fn check_direction(d: &Direction, settings: &Settings) -> Result<()> {
+    match direction_problem(d, settings.alpha_cap) {
+        None => Ok(()),
+        Some(m) => Err(bad("direction", m)),
+    }
+}
+
+/// What is wrong with direction `d` under the ceiling `alpha_cap`, if anything (for
+/// loaders that name their own field).
+pub fn direction_problem(d: &Direction, alpha_cap: f64) -> Option<String> {
+    let w = &d.wrench_w;
+    if w.iter().any(|v| !v.is_finite()) {
+        return Some("has a non-finite component".into());
+    }
+    let norm = scaled_norm(w.as_slice());
+    if norm == 0.0 {
+        return Some("is the zero vector: a direction needs a nonzero component".into());
+    }
+    // Written so that a NaN product fails too.
+    if !(norm * alpha_cap <= LOAD_MAX) {
+        return Some(format!(
+            "|d| alpha_cap = {norm:e} x {alpha_cap:e} exceeds {LOAD_MAX:e} (N, N m): scale the direction or lower alpha_cap"
+        ));
+    }
+    None
+}
