@@ -51,6 +51,15 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     if a.threads == Some(0) {
         return Err(cl("--threads", "must be at least 1".into()));
     }
+    if let Some(t) = a.threads.filter(|&t| t > crate::planner::MAX_THREADS) {
+        return Err(cl(
+            "--threads",
+            format!(
+                "{t} is more than {} (the result does not depend on the thread count)",
+                crate::planner::MAX_THREADS
+            ),
+        ));
+    }
     if a.top == Some(0) {
         return Err(cl("--top", "must be at least 1".into()));
     }
@@ -68,6 +77,7 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     let mut write_error: Option<Error> = None;
     let sc = crate::io::load_scenario(a.scenario)?;
     let task = crate::io::load_task(a.task)?;
+    check_task(&sc, &task)?;
     let mut planner = Planner::from_scenario(&sc, &task.directions)?;
     if let Some(b) = a.budget {
         planner = planner.budget(b);
@@ -146,6 +156,23 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     Ok(summary(&sc, &result))
 }
 
+/// The task's directions against the scenario's ceiling alpha_cap (the task file alone
+/// cannot know it): errors name the task file and the direction.
+fn check_task(sc: &crate::io::Scenario, task: &crate::io::Task) -> Result<()> {
+    for (j, d) in task.directions.iter().enumerate() {
+        if let Some(m) =
+            crate::analysis::validate::direction_problem(&d.direction, sc.settings.alpha_cap)
+        {
+            return Err(Error::input(
+                Source::File(task.path.clone()),
+                format!("direction[{j}] ('{}')", d.name),
+                format!("{m} (analysis.alpha_cap of {})", sc.path.display()),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The summary table of a plan, for people.
 fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
     let mut s = String::new();
@@ -209,6 +236,7 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
 pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<String> {
     let sc = crate::io::load_scenario(scenario)?;
     let task = crate::io::load_task(task)?;
+    check_task(&sc, &task)?;
     let grasp = sc.grasp(None)?;
     let pre =
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;

@@ -4,8 +4,8 @@
 pub mod scenario;
 pub mod task;
 
-pub use scenario::{NamedDirection, ObjectSpec, Scenario, Variant, load_scenario};
+pub use scenario::{NamedDirection, ObjectSpec, Scenario, Variant, load_scenario, parse_scenario};
 pub use task::{
-    Task, Waypoint, load_task, move_directions, straight_accelerations, straight_move,
+    Task, Waypoint, load_task, move_directions, parse_task, straight_accelerations, straight_move,
     waypoint_accelerations, waypoint_move,
 };

@@ -32,10 +32,15 @@ use std::path::{Path, PathBuf};
 use nalgebra::{DMatrix, Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
+use crate::analysis::validate::{
+    ALPHA_TOLERANCE_MAX, PRELOAD_STEPS_MAX, STEP_TOLERANCE_MAX, STEP_TOLERANCE_MIN,
+    direction_problem,
+};
 use crate::analysis::{Direction, Grasp, Settings, Squeeze};
 use crate::error::{Error, Result, Source};
 use crate::grasp::contact_frame;
-use crate::hand::{LoadedHand, load_hand, read_toml};
+use crate::hand::description::read_text;
+use crate::hand::{LoadedHand, load_hand, parse_toml};
 use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
 
 #[derive(Debug, Deserialize)]
@@ -191,7 +196,13 @@ fn finite(v: &[f64]) -> bool {
 
 /// Load and validate a scenario file (and the hand file it names).
 pub fn load_scenario(path: &Path) -> Result<Scenario> {
-    let file: ScenarioFile = read_toml(path)?;
+    parse_scenario(&read_text(path)?, path)
+}
+
+/// Parse and validate the scenario `text` of the file `path` (named in errors; its
+/// folder is where the hand path is resolved), loading the hand file it names.
+pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
+    let file: ScenarioFile = parse_toml(text, path)?;
     let src = Source::from(path);
     let bad = |field: &str, msg: String| Error::input(src.clone(), field.to_string(), msg);
     let hand_path = path.parent().unwrap_or(Path::new(".")).join(&file.hand);
@@ -234,6 +245,38 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
         return Err(bad(
             "object.kind",
             format!("unknown kind '{kind}': expected \"rigid\", \"matrix\" or \"beam\""),
+        ));
+    }
+    // A field of another kind of object would be silently ignored: refuse it, as an
+    // unknown field is refused (a rigid object given a Young modulus is a mistake).
+    let given = [
+        ("length", o.length.is_some()),
+        ("diameter", o.diameter.is_some()),
+        ("j_z", o.j_z.is_some()),
+        ("young_modulus", o.young_modulus.is_some()),
+        ("material", o.material.is_some()),
+        ("compliance", o.compliance.is_some()),
+        ("contact_stiffness", o.contact_stiffness.is_some()),
+    ];
+    let allowed: &[&str] = match kind {
+        "beam" => &["length", "diameter", "j_z", "young_modulus", "material"],
+        "matrix" => &["compliance", "contact_stiffness"],
+        _ => &[],
+    };
+    if let Some((name, _)) = given
+        .iter()
+        .find(|(name, set)| *set && !allowed.contains(name))
+    {
+        return Err(bad(
+            &format!("object.{name}"),
+            format!(
+                "does not apply to a {kind} object (it takes {})",
+                if allowed.is_empty() {
+                    "no shape or stiffness fields".to_string()
+                } else {
+                    allowed.join(", ")
+                }
+            ),
         ));
     }
     let mut fingers = Vec::new();
@@ -324,7 +367,10 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
             if !finite(&p) {
                 return Err(bad(&field("point"), "must be finite (m)".into()));
             }
+            // Scaled by its largest component first, so that a normal of 1e200s does
+            // not overflow to an infinite norm (and a zero frame).
             let nv = Vector3::from(n);
+            let nv = nv / nv.amax().max(f64::MIN_POSITIVE);
             if !finite(&n) || nv.norm() < 1e-12 {
                 return Err(bad(
                     &field("normal"),
@@ -513,8 +559,11 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
     }
     let mut settings = Settings::default();
     if let Some(n) = s.steps {
-        if n == 0 {
-            return Err(bad("squeeze.steps", "must be at least 1".into()));
+        if !(1..=PRELOAD_STEPS_MAX).contains(&n) {
+            return Err(bad(
+                "squeeze.steps",
+                format!("{n} must lie in [1, {PRELOAD_STEPS_MAX}] (preload increments)"),
+            ));
         }
         settings.preload_steps = n;
     }
@@ -529,22 +578,37 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
             ));
         }
     };
-    for (name, v, slot) in [
-        ("analysis.alpha_cap", a.alpha_cap, &mut settings.alpha_cap),
+    // Ranges: crate::analysis::validate says why (a tolerance below round-off makes
+    // the path endless, one near 1 is no control).
+    for (name, v, slot, lo, hi) in [
+        (
+            "analysis.alpha_cap",
+            a.alpha_cap,
+            &mut settings.alpha_cap,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+        ),
         (
             "analysis.alpha_tolerance",
             a.alpha_tolerance,
             &mut settings.alpha_tolerance,
+            f64::MIN_POSITIVE,
+            ALPHA_TOLERANCE_MAX,
         ),
         (
             "analysis.step_tolerance",
             a.step_tolerance,
             &mut settings.step_tolerance,
+            STEP_TOLERANCE_MIN,
+            STEP_TOLERANCE_MAX,
         ),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(name, format!("{v} must be finite and > 0")));
+            }
+            if !(lo..=hi).contains(&v) {
+                return Err(bad(name, format!("{v} must lie in [{lo:e}, {hi:e}]")));
             }
             *slot = v;
         }
@@ -573,14 +637,8 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
             }
         };
         let w = direction.wrench_w;
-        if w.iter().any(|v| !v.is_finite()) {
-            return Err(bad(&field, "has a non-finite component".into()));
-        }
-        if w.norm() == 0.0 {
-            return Err(bad(
-                &field,
-                "is the zero vector: a direction needs a nonzero component".into(),
-            ));
+        if let Some(m) = direction_problem(&direction, settings.alpha_cap) {
+            return Err(bad(&field, m));
         }
         let name = d.name.clone().unwrap_or_else(|| {
             let v: Vec<String> = w
@@ -635,6 +693,9 @@ impl Scenario {
                 format!("{} (or object.position)", contact_of(finger)),
                 format!("{e}: move the object or the contact"),
             ),
+            Error::Numerical(msg) if msg.starts_with("the squeeze deforms") => {
+                Error::input(src, "squeeze.lambda", msg)
+            }
             Error::Numerical(msg) => {
                 let field = self
                     .fingers

@@ -57,7 +57,8 @@ use serde::Deserialize;
 
 use crate::analysis::{Direction, TaskDirection};
 use crate::error::{Error, Result, Source};
-use crate::hand::read_toml;
+use crate::hand::description::read_text;
+use crate::hand::parse_toml;
 
 /// Standard gravity in W when a move does not give `g` (W's z axis up), m/s^2.
 pub const STANDARD_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
@@ -130,7 +131,12 @@ fn fmt3(v: &[f64; 3]) -> String {
 
 /// Load and validate a task file.
 pub fn load_task(path: &Path) -> Result<Task> {
-    let file: TaskFile = read_toml(path)?;
+    parse_task(&read_text(path)?, path)
+}
+
+/// Parse and validate the task `text` of the file `path` (named in errors).
+pub fn parse_task(text: &str, path: &Path) -> Result<Task> {
+    let file: TaskFile = parse_toml(text, path)?;
     let src = Source::from(path);
     let bad = |field: &str, msg: String| Error::input(src.clone(), field.to_string(), msg);
 
@@ -162,10 +168,13 @@ pub fn load_task(path: &Path) -> Result<Task> {
             match (&m.straight, &m.waypoints) {
                 (Some(s), None) => {
                     check_straight(m.mass, g, s.direction, s.peak_acceleration, "move.", &bad)?;
+                    let acc = straight_accelerations(s.direction, s.peak_acceleration);
+                    check_loads(m.mass, g, &acc, &bad)?;
                     straight_directions(m.mass, g, s.direction, s.peak_acceleration)
                 }
                 (None, Some(w)) => {
                     check_waypoints(m.mass, g, w, "move.", &bad)?;
+                    check_loads(m.mass, g, &waypoint_accelerations(w), &bad)?;
                     waypoint_directions(m.mass, g, w)
                 }
                 (None, None) => {
@@ -219,7 +228,7 @@ fn explicit_directions(
         if w.iter().any(|v| !v.is_finite()) {
             return Err(bad(&field(key), "has a non-finite component".into()));
         }
-        if w.norm() == 0.0 {
+        if w.amax() == 0.0 {
             return Err(bad(
                 &field(key),
                 "is the zero vector: a direction needs a nonzero component".into(),
@@ -286,7 +295,7 @@ fn check_straight(
             "has a non-finite component".into(),
         ));
     }
-    if Vector3::from(direction).norm() == 0.0 {
+    if Vector3::from(direction).amax() == 0.0 {
         return Err(bad(
             &field("direction"),
             "is the zero vector: the move needs a direction".into(),
@@ -343,6 +352,39 @@ fn check_waypoints(
     Ok(())
 }
 
+/// The loads m (g - a) of a move must be numbers a grasp can be scored on: finite and
+/// at most [`crate::analysis::validate::LOAD_MAX`] (a huge mass, acceleration or a
+/// waypoint time step of nanoseconds overflow), and not so small that their magnitude
+/// underflows to zero (which would read as "no load").
+fn check_loads(
+    mass: f64,
+    g: [f64; 3],
+    accelerations: &[[f64; 3]],
+    bad: &impl Fn(&str, String) -> Error,
+) -> Result<()> {
+    let max = crate::analysis::validate::LOAD_MAX;
+    for a in accelerations {
+        let w = mass * (Vector3::from(g) - Vector3::from(*a));
+        let s = crate::analysis::validate::scaled_norm(w.as_slice());
+        if !(s <= max) {
+            return Err(bad(
+                "move",
+                format!(
+                    "the load m (g - a) at a = {} m/s^2 is {s:e} N, beyond {max:e} N: check mass, g and the accelerations",
+                    fmt3(a)
+                ),
+            ));
+        }
+        if s != 0.0 && w.norm() == 0.0 {
+            return Err(bad(
+                "move.mass",
+                format!("{mass:e} kg: the load m (g - a) is too small to be represented"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The loads m (g - a) of named accelerations, as unit force directions with required
 /// magnitudes; zero loads skipped, near-equal directions merged (larger magnitude kept).
 fn named_loads(mass: f64, g: [f64; 3], accelerations: &[(String, [f64; 3])]) -> Vec<TaskDirection> {
@@ -393,7 +435,11 @@ pub fn move_directions(mass: f64, g: [f64; 3], accelerations: &[[f64; 3]]) -> Ve
 /// `direction` (normalised here): +peak u (speeding up), -peak u (braking), 0 (cruise).
 /// Pure: `direction` is expected finite and nonzero.
 pub fn straight_accelerations(direction: [f64; 3], peak: f64) -> [[f64; 3]; 3] {
-    let u = Vector3::from(direction).normalize() * peak;
+    // Normalised without squaring the raw components (which overflow for 1e200s and
+    // underflow for 1e-200s).
+    let d = Vector3::from(direction);
+    let d = d / d.amax();
+    let u = d.normalize() * peak;
     [[u.x, u.y, u.z], [-u.x, -u.y, -u.z], [0.0; 3]]
 }
 

@@ -379,7 +379,7 @@ impl<'s> PreparedGrasp<'s> {
     /// alpha_max along every direction from the preloaded state, on `ws` (a workspace
     /// of the scenario: [`workspace`]).
     pub fn check(&self, directions: &[TaskDirection], ws: &mut Workspace) -> Result<Check> {
-        validate_directions(directions, &Source::Api)?;
+        validate_directions(directions, self.scenario.settings.alpha_cap, &Source::Api)?;
         let mut results = Vec::with_capacity(directions.len());
         let mut score = f64::INFINITY;
         for d in directions {
@@ -581,7 +581,7 @@ pub fn evaluate_candidate(
     ws: &mut Workspace,
 ) -> Result<Outcome> {
     design.check(scenario)?;
-    validate_directions(directions, &Source::Api)?;
+    validate_directions(directions, scenario.settings.alpha_cap, &Source::Api)?;
     Ok(evaluate_design(scenario, design, directions, ws, f64::NEG_INFINITY).0)
 }
 
@@ -599,9 +599,14 @@ pub fn check_grasp(
 }
 
 /// Task directions must be a non-empty list of finite, nonzero directions with finite
-/// required magnitudes > 0. Errors name `origin` and the field
+/// required magnitudes > 0, each within the load range of the ceiling `alpha_cap`
+/// ([`crate::analysis::validate::LOAD_MAX`]). Errors name `origin` and the field
 /// (`directions[2].required`).
-pub fn validate_directions(directions: &[TaskDirection], origin: &Source) -> Result<()> {
+pub fn validate_directions(
+    directions: &[TaskDirection],
+    alpha_cap: f64,
+    origin: &Source,
+) -> Result<()> {
     if directions.is_empty() {
         return Err(Error::input(
             origin.clone(),
@@ -618,11 +623,18 @@ pub fn validate_directions(directions: &[TaskDirection], origin: &Source) -> Res
                 format!("'{}' has a non-finite component", d.name),
             ));
         }
-        if w.norm() == 0.0 {
+        if w.amax() == 0.0 {
             return Err(Error::input(
                 origin.clone(),
                 format!("directions[{j}]"),
                 format!("'{}' is the zero vector", d.name),
+            ));
+        }
+        if let Some(m) = crate::analysis::validate::direction_problem(&d.direction, alpha_cap) {
+            return Err(Error::input(
+                origin.clone(),
+                format!("directions[{j}]"),
+                format!("'{}' {m}", d.name),
             ));
         }
         if !(d.required.is_finite() && d.required > 0.0) {

@@ -118,6 +118,10 @@ const START_POOL: usize = 16;
 /// A start is abandoned once its step (in unit-cube coordinates) is below this.
 const H_MIN: f64 = 1e-3;
 
+/// Most worker threads [`Planner::threads`] accepts: each is an operating-system
+/// thread with its own stack, and a hundred thousand of them take minutes to start.
+pub const MAX_THREADS: usize = 1024;
+
 /// Progress callback: (candidates evaluated, budget, best so far).
 type Progress<'a> = Box<dyn FnMut(usize, usize, Option<&Candidate>) + 'a>;
 /// Snapshot callback: the result so far.
@@ -241,7 +245,7 @@ impl<'a> Planner<'a> {
     /// the builder methods).
     pub fn run(mut self) -> Result<PlanResult> {
         let sc = self.scenario;
-        validate_directions(&self.directions, &Source::Api)?;
+        validate_directions(&self.directions, sc.settings.alpha_cap, &Source::Api)?;
         for (name, v) in [
             ("budget", self.budget),
             ("top", self.top),
@@ -253,6 +257,13 @@ impl<'a> Planner<'a> {
         }
         if self.threads == Some(0) {
             return Err(Error::input(Source::Api, "threads", "must be at least 1"));
+        }
+        if let Some(t) = self.threads.filter(|&t| t > MAX_THREADS) {
+            return Err(Error::input(
+                Source::Api,
+                "threads",
+                format!("{t} is more than {MAX_THREADS} (each is an operating-system thread)"),
+            ));
         }
         let mut space = self.space.clone();
         space.budget = self.budget;
@@ -546,7 +557,9 @@ impl State {
         State {
             k,
             prune,
-            ranked: Vec::with_capacity(k + 1),
+            // The list never holds more than the budget: do not reserve a `top` of
+            // 10^11 (an allocation failure is an abort, not an error).
+            ranked: Vec::with_capacity(k.min(1024) + 1),
             points: Vec::new(),
             feasible: 0,
             pruned: 0,

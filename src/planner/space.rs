@@ -163,6 +163,10 @@ pub struct SearchSpace {
     pub contacts: Vec<ContactRange>,
 }
 
+/// The range a gain scale may take: a million times softer or stiffer than the
+/// scenario's servos is already far outside any hand.
+pub const GAIN_SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
+
 /// Default budget when `[search]` does not give one.
 pub const DEFAULT_BUDGET: usize = 1000;
 /// Default refinement fraction.
@@ -228,6 +232,18 @@ impl SearchSpace {
                     format!("the range must be positive: min = {}{unit} <= 0", iv.min),
                 ));
             }
+        }
+        // Scales are sampled log-uniformly, min (max / min)^t: a ratio beyond f64 (or a
+        // gain of 10^300 N m/rad) would give infinite gains.
+        let (lo, hi) = GAIN_SCALE_RANGE;
+        if self.gain_scale.min < lo || self.gain_scale.max > hi {
+            return Err(bad(
+                "search.gain_scale".into(),
+                format!(
+                    "[{}, {}] must lie within [{lo:e}, {hi:e}] (a factor on the scenario's gains)",
+                    self.gain_scale.min, self.gain_scale.max
+                ),
+            ));
         }
         let model = &scenario.hand.model;
         let n = scenario.fingers.len();
