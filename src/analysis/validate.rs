@@ -194,6 +194,14 @@ pub fn check_squeeze(s: &Squeeze, n_contacts: usize) -> Result<()> {
     Ok(())
 }
 
+/// Check the inputs of one disturbance path (alpha_max, its linear mode, or
+/// integrate_to): the grasp, the settings and the direction.
+pub fn check_path(grasp: &Grasp, dir: &Direction, settings: &Settings) -> Result<()> {
+    check_grasp(grasp)?;
+    check_settings(settings)?;
+    check_direction(dir, settings)
+}
+
 /// Check a disturbance direction against the settings it is evaluated with: finite,
 /// nonzero, and with |d| alpha_cap <= [`LOAD_MAX`].
 pub fn check_direction(d: &Direction, settings: &Settings) -> Result<()> {
