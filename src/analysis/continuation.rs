@@ -224,6 +224,28 @@ fn settle(
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
 
+/// Steps in a row at the smallest step, and steps in all, after which a path is
+/// abandoned: step control that cannot meet its tolerance (a grasp without squeeze or
+/// stiffness, forces past the range of f64) would otherwise creep on at 1e-14 alpha_cap
+/// a step for ever. A healthy path takes tens to a few thousand steps.
+const MAX_STEPS_AT_FLOOR: usize = 1000;
+const MAX_STEPS: usize = 1_000_000;
+
+/// Count a step of size `h` against the limits above; an error once they are passed.
+fn stall_guard(at_floor: &mut usize, h: f64, floor: f64, steps: usize, alpha: f64) -> Result<()> {
+    *at_floor = if h <= floor || !h.is_finite() {
+        *at_floor + 1
+    } else {
+        0
+    };
+    if *at_floor > MAX_STEPS_AT_FLOOR || steps >= MAX_STEPS {
+        return Err(Error::Numerical(format!(
+            "the continuation stalls at alpha = {alpha:e} after {steps} steps: step control cannot meet step_tolerance (a grasp without squeeze or stiffness, or forces beyond the range of f64)"
+        )));
+    }
+    Ok(())
+}
+
 /// First step: a tenth of the alpha over which the contact forces change by the
 /// preload's size at the initial rate.
 fn first_step(v1: &Increment, f_scale: f64, cap: f64) -> f64 {
@@ -258,6 +280,7 @@ pub fn alpha_max(
     settings: &Settings,
     ws: &mut Workspace,
 ) -> Result<AlphaMax> {
+    super::validate::check_path(grasp, dir, settings)?;
     let Workspace { eval, path } = ws;
     let frozen = !settings.update_geometry;
     eval.start_path(*dir, frozen);
@@ -285,6 +308,7 @@ pub fn alpha_max(
     let mut margin_lo = cons.margin.clone();
     let mut margin_hi = cons.margin.clone();
     let mut w_n = eval.w_o;
+    let mut at_floor = 0usize;
     loop {
         if h.is_nan() {
             h = first_step(&path.v1, f_scale, cap);
@@ -304,6 +328,7 @@ pub fn alpha_max(
                 f_scale,
                 &mut evaluations,
             )?;
+            stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
             let min = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
             if min >= 0.0 {
                 work += 0.5 * (w_n + eval.w_o).dot(&path.step.dx);
@@ -500,6 +525,7 @@ pub fn integrate_to(
             "integrate_to: alpha_target {alpha_target}"
         )));
     }
+    super::validate::check_path(grasp, dir, settings)?;
     let Workspace { eval, path } = ws;
     eval.start_path(*dir, !settings.update_geometry);
     let f_scale = force_scale(pre);
@@ -522,12 +548,14 @@ pub fn integrate_to(
         Stepping::Adaptive => Some(tol),
         Stepping::Fixed(_) => None,
     };
+    let (mut at_floor, mut steps) = (0usize, 0usize);
     while path.y_n.alpha < alpha_target {
         if h.is_nan() {
             h = first_step(&path.v1, f_scale, alpha_target);
         }
         let remaining = alpha_target - path.y_n.alpha;
         let floor = H_MIN_REL * alpha_target;
+        steps += 1;
         let mut evaluations = 0;
         let (h_eff, err) = controlled_step(
             grasp,
@@ -541,6 +569,9 @@ pub fn integrate_to(
             f_scale,
             &mut evaluations,
         )?;
+        if tol.is_some() {
+            stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
+        }
         if let Some(tol) = tol {
             h = h_eff * step_factor(err, tol);
         }

@@ -43,6 +43,7 @@ pub fn alpha_max_linear(
     settings: &Settings,
     ws: &mut Workspace,
 ) -> Result<AlphaMax> {
+    super::validate::check_path(grasp, dir, settings)?;
     let ws = &mut ws.eval;
     ws.start_path(*dir, true);
     evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, ws)?;
