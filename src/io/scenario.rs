@@ -696,6 +696,9 @@ impl Scenario {
             Error::Numerical(msg) if msg.starts_with("the squeeze deforms") => {
                 Error::input(src, "squeeze.lambda", msg)
             }
+            Error::Numerical(msg) if msg.starts_with("the continuation stalls") => {
+                Error::input(src, "analysis.step_tolerance (or squeeze.lambda)", msg)
+            }
             Error::Numerical(msg) => {
                 let field = self
                     .fingers
