@@ -254,6 +254,14 @@ fn execute(cmd: &Command) -> Result<String> {
                     format!("{steps}: a sweep needs at least 2 values"),
                 ));
             }
+            // Each value is a preload and an alpha_max per direction; 10^12 of them
+            // would first be a failed allocation (an abort, not an error).
+            if *steps > MAX_SWEEP_STEPS {
+                return Err(bad(
+                    "--steps",
+                    format!("{steps} is more than {MAX_SWEEP_STEPS} values"),
+                ));
+            }
             if from > to {
                 return Err(bad(
                     "--from/--to",
@@ -318,6 +326,9 @@ fn execute(cmd: &Command) -> Result<String> {
         } => plan::optimize_squeeze(scenario, task, *json),
     }
 }
+
+/// Most values a sweep takes (`--steps`).
+const MAX_SWEEP_STEPS: usize = 1_000_000;
 
 /// A scenario run by `evaluate` or `sweep` needs at least one direction.
 fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
