@@ -222,8 +222,9 @@ pub fn direction_problem(d: &Direction, alpha_cap: f64) -> Option<String> {
     if norm == 0.0 {
         return Some("is the zero vector: a direction needs a nonzero component".into());
     }
-    // Written so that a NaN product fails too.
-    if !(norm * alpha_cap <= LOAD_MAX) {
+    // A NaN product (a NaN ceiling) fails too.
+    let load = norm * alpha_cap;
+    if load.is_nan() || load > LOAD_MAX {
         return Some(format!(
             "|d| alpha_cap = {norm:e} x {alpha_cap:e} exceeds {LOAD_MAX:e} (N, N m): scale the direction or lower alpha_cap"
         ));

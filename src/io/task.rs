@@ -366,7 +366,7 @@ fn check_loads(
     for a in accelerations {
         let w = mass * (Vector3::from(g) - Vector3::from(*a));
         let s = crate::analysis::validate::scaled_norm(w.as_slice());
-        if !(s <= max) {
+        if s.is_nan() || s > max {
             return Err(bad(
                 "move",
                 format!(
