@@ -227,9 +227,10 @@ const H_MIN_REL: f64 = 1e-14;
 /// Steps in a row at the smallest step, and steps in all, after which a path is
 /// abandoned: step control that cannot meet its tolerance (a grasp without squeeze or
 /// stiffness, forces past the range of f64) would otherwise creep on at 1e-14 alpha_cap
-/// a step for ever. A healthy path takes tens to a few thousand steps.
+/// a step for ever. A healthy path takes tens to a few thousand steps: the paper's
+/// Table 1 at the tightest step_tolerance allowed (1e-10) takes at most 7,388.
 const MAX_STEPS_AT_FLOOR: usize = 1000;
-const MAX_STEPS: usize = 1_000_000;
+const MAX_STEPS: usize = 100_000;
 
 /// Count a step of size `h` against the limits above; an error once they are passed.
 fn stall_guard(at_floor: &mut usize, h: f64, floor: f64, steps: usize, alpha: f64) -> Result<()> {
