@@ -34,11 +34,14 @@ fn column(
     let mut ws = Workspace::new(&grasp);
     let mut out = Vec::with_capacity(sc.directions.len());
     for d in &sc.directions {
+        // A path that fails (it stalls on a degenerate grasp) is the scenario's fault,
+        // like a preload that fails: name its file and field.
         let r = if sc.linear {
-            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, &mut ws)?
+            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, &mut ws)
         } else {
-            alpha_max(&grasp, &pre, &d.direction, &sc.settings, &mut ws)?
-        };
+            alpha_max(&grasp, &pre, &d.direction, &sc.settings, &mut ws)
+        }
+        .map_err(|e| sc.locate_error(e))?;
         out.push(r);
     }
     Ok((out, pre))
