@@ -3,7 +3,8 @@
 //!
 //! - `alpha_max_throughput/{1,2}_threads`: alpha_max along the six directions from 32
 //!   preloaded candidates of the search space (the first feasible global designs of
-//!   seed 1), spread over a rayon pool of 1 or 2 threads with one workspace per thread;
+//!   seed 1), spread over a rayon pool of 1 or 2 threads with one workspace per thread
+//!   made once (as the planner does);
 //!   throughput in alpha_max evaluations per second. The 2-thread speed-up is printed
 //!   at the end.
 //! - `plan/5000_candidates_{2,1}_threads`: a full plan, 5000 candidates (the
@@ -11,15 +12,17 @@
 //!
 //! Targets (issue 4): >= 20,000 alpha_max/s on 2 cores, speed-up >= 1.8, full plan
 //! <= 5 s on 2 cores. Run on an otherwise idle machine: `cargo bench --bench planner`.
-//! The summary after the criterion groups takes the best of 15 repetitions of each
-//! throughput sweep, which filters out some of the noise of a shared machine.
+//! The summary after the criterion groups gives the best and the median of 41
+//! interleaved repetitions of each throughput sweep: on a shared machine the best
+//! filters out the host's noise, the median shows how much there was.
 
 use std::hint::black_box;
 use std::path::Path;
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use graspwell::analysis::{Direction, TaskDirection};
+use graspwell::analysis::{Direction, TaskDirection, Workspace};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::planner::{Planner, PreparedGrasp, SearchSpace, workspace};
 use rayon::prelude::*;
@@ -60,23 +63,30 @@ fn prepared(sc: &Scenario) -> Vec<PreparedGrasp<'_>> {
         .collect()
 }
 
-/// alpha_max along every direction of every prepared grasp, on `pool`; returns the
-/// number of evaluations.
+/// alpha_max along every direction of every prepared grasp, on `pool`, each thread on
+/// its own workspace of `wss` (made once, as a long-running pipeline would); returns
+/// the number of evaluations.
 fn sweep(
-    sc: &Scenario,
     grasps: &[PreparedGrasp],
     dirs: &[TaskDirection],
     pool: &rayon::ThreadPool,
+    wss: &[Mutex<Workspace>],
 ) -> usize {
     pool.install(|| {
         grasps
             .par_iter()
-            .map_init(
-                || workspace(sc).unwrap(),
-                |ws, g| black_box(g.check(dirs, ws).unwrap()).directions.len(),
-            )
+            .map(|g| {
+                let i = rayon::current_thread_index().unwrap_or(0);
+                let mut ws = wss[i].try_lock().expect("one job at a time per thread");
+                black_box(g.check(dirs, &mut ws).unwrap()).directions.len()
+            })
             .sum()
     })
+}
+
+/// One workspace per thread of a `t`-thread pool.
+fn workspaces(sc: &Scenario, t: usize) -> Vec<Mutex<Workspace>> {
+    (0..t).map(|_| Mutex::new(workspace(sc).unwrap())).collect()
 }
 
 fn pool(t: usize) -> rayon::ThreadPool {
@@ -99,9 +109,9 @@ fn planner(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .throughput(Throughput::Elements(n_alpha));
     for t in [1usize, 2] {
-        let p = pool(t);
+        let (p, wss) = (pool(t), workspaces(&sc, t));
         g.bench_function(format!("{t}_threads"), |b| {
-            b.iter(|| sweep(&sc, &grasps, &dirs, &p))
+            b.iter(|| sweep(&grasps, &dirs, &p, &wss))
         });
     }
     g.finish();
@@ -126,24 +136,33 @@ fn planner(c: &mut Criterion) {
     }
     g.finish();
 
-    // The 2-thread speed-up of the throughput sweep: best of 15 repetitions each.
-    let best = |t: usize| {
-        let p = pool(t);
-        (0..15)
-            .map(|_| {
-                let t0 = Instant::now();
-                sweep(&sc, &grasps, &dirs, &p);
-                t0.elapsed().as_secs_f64()
-            })
-            .fold(f64::INFINITY, f64::min)
+    // The 2-thread speed-up of the throughput sweep, from 41 repetitions each, 1 and 2
+    // threads interleaved so that both see the same spells of host noise: the best
+    // (what the code does on quiet cores) and the median (what this machine gave).
+    const REPS: usize = 41;
+    let (p1, w1) = (pool(1), workspaces(&sc, 1));
+    let (p2, w2) = (pool(2), workspaces(&sc, 2));
+    let time = |p: &rayon::ThreadPool, w: &[Mutex<Workspace>]| {
+        let t0 = Instant::now();
+        sweep(&grasps, &dirs, p, w);
+        t0.elapsed().as_secs_f64()
     };
-    let (t1, t2) = (best(1), best(2));
-    eprintln!(
-        "alpha_max throughput: {:.0}/s on 1 thread, {:.0}/s on 2 threads, speed-up {:.2}",
-        n_alpha as f64 / t1,
-        n_alpha as f64 / t2,
-        t1 / t2
-    );
+    let (mut s1, mut s2) = (Vec::with_capacity(REPS), Vec::with_capacity(REPS));
+    for _ in 0..REPS {
+        s1.push(time(&p1, &w1));
+        s2.push(time(&p2, &w2));
+    }
+    s1.sort_by(f64::total_cmp);
+    s2.sort_by(f64::total_cmp);
+    let rate = |t: f64| n_alpha as f64 / t;
+    for (what, k) in [("best", 0), ("median", REPS / 2)] {
+        eprintln!(
+            "alpha_max throughput ({what} of {REPS}): {:.0}/s on 1 thread, {:.0}/s on 2 threads, speed-up {:.2}",
+            rate(s1[k]),
+            rate(s2[k]),
+            s1[k] / s2[k]
+        );
+    }
     let r = Planner::from_scenario(&sc, &dirs)
         .unwrap()
         .budget(5000)

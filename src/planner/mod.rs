@@ -93,8 +93,8 @@ pub use space::{
 };
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -295,14 +295,35 @@ impl<'a> Planner<'a> {
         };
         let base = sc.grasp(None)?;
         let dirs = &self.directions;
+        // One workspace per worker thread for the whole run: made per rayon split
+        // instead, they cost a tenth of the 2-thread throughput. A workspace carries no
+        // state from one evaluation to the next, so which thread takes which job does
+        // not change any result.
+        let n_workers = pool
+            .as_ref()
+            .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+        let workspaces: Vec<Mutex<Workspace>> = (0..n_workers.max(1))
+            .map(|_| Mutex::new(Workspace::new(&base)))
+            .collect();
         // Evaluate a batch in parallel; results in job order.
         let evaluate_batch = |jobs: &[Job]| -> Vec<(Outcome, usize)> {
             let work = || {
                 jobs.par_iter()
-                    .map_init(
-                        || Workspace::new(&base),
-                        |ws, job| evaluate_design(sc, &job.design, dirs, ws, job.prune_at),
-                    )
+                    .map(|job| {
+                        let i = rayon::current_thread_index().unwrap_or(0) % workspaces.len();
+                        match workspaces[i].try_lock() {
+                            Ok(mut ws) => {
+                                evaluate_design(sc, &job.design, dirs, &mut ws, job.prune_at)
+                            }
+                            // Taken by this very thread (a nested parallel call inside
+                            // the evaluation stole this job) or poisoned: never wait,
+                            // use a fresh workspace.
+                            Err(_) => {
+                                let mut ws = Workspace::new(&base);
+                                evaluate_design(sc, &job.design, dirs, &mut ws, job.prune_at)
+                            }
+                        }
+                    })
                     .collect()
             };
             match &pool {
