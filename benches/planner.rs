@@ -12,9 +12,10 @@
 //!
 //! Targets (issue 4): >= 20,000 alpha_max/s on 2 cores, speed-up >= 1.8, full plan
 //! <= 5 s on 2 cores. Run on an otherwise idle machine: `cargo bench --bench planner`.
-//! The summary after the criterion groups gives the best and the median of 41
-//! interleaved repetitions of each throughput sweep: on a shared machine the best
-//! filters out the host's noise, the median shows how much there was.
+//! The summary after the criterion groups gives, in three rounds of alternating blocks
+//! of 41 sweeps on 1 and on 2 threads, the best and the median of each block: on a
+//! shared machine the best filters out the host's noise, the median shows how much
+//! there was.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -136,31 +137,38 @@ fn planner(c: &mut Criterion) {
     }
     g.finish();
 
-    // The 2-thread speed-up of the throughput sweep, from 41 repetitions each, 1 and 2
-    // threads interleaved so that both see the same spells of host noise: the best
-    // (what the code does on quiet cores) and the median (what this machine gave).
+    // The 2-thread speed-up of the throughput sweep: blocks of 41 back-to-back sweeps
+    // (after one unmeasured sweep, so that the pool's threads are awake, as they are
+    // through a plan's batches), 1 and 2 threads alternating three times so that both
+    // see the same spells of host noise. Per block the best (what the code does on
+    // quiet cores) and the median (what this machine gave).
     const REPS: usize = 41;
     let (p1, w1) = (pool(1), workspaces(&sc, 1));
     let (p2, w2) = (pool(2), workspaces(&sc, 2));
-    let time = |p: &rayon::ThreadPool, w: &[Mutex<Workspace>]| {
-        let t0 = Instant::now();
+    let block = |p: &rayon::ThreadPool, w: &[Mutex<Workspace>]| {
         sweep(&grasps, &dirs, p, w);
-        t0.elapsed().as_secs_f64()
+        let mut ts: Vec<f64> = (0..REPS)
+            .map(|_| {
+                let t0 = Instant::now();
+                sweep(&grasps, &dirs, p, w);
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        ts.sort_by(f64::total_cmp);
+        (ts[0], ts[REPS / 2])
     };
-    let (mut s1, mut s2) = (Vec::with_capacity(REPS), Vec::with_capacity(REPS));
-    for _ in 0..REPS {
-        s1.push(time(&p1, &w1));
-        s2.push(time(&p2, &w2));
-    }
-    s1.sort_by(f64::total_cmp);
-    s2.sort_by(f64::total_cmp);
     let rate = |t: f64| n_alpha as f64 / t;
-    for (what, k) in [("best", 0), ("median", REPS / 2)] {
+    for round in 1..=3 {
+        let (b1, m1) = block(&p1, &w1);
+        let (b2, m2) = block(&p2, &w2);
         eprintln!(
-            "alpha_max throughput ({what} of {REPS}): {:.0}/s on 1 thread, {:.0}/s on 2 threads, speed-up {:.2}",
-            rate(s1[k]),
-            rate(s2[k]),
-            s1[k] / s2[k]
+            "alpha_max throughput, round {round} (best / median of {REPS}): 1 thread {:.0} / {:.0} per s, 2 threads {:.0} / {:.0} per s, speed-up {:.2} / {:.2}",
+            rate(b1),
+            rate(m1),
+            rate(b2),
+            rate(m2),
+            b1 / b2,
+            m1 / m2
         );
     }
     let r = Planner::from_scenario(&sc, &dirs)
