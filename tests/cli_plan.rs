@@ -113,13 +113,15 @@ fn a_finished_run_file_parses_and_matches_the_summary() {
         )),
         "{text}"
     );
+    // A table row: the direction's name, then its alpha_max (these are of order 10 N,
+    // printed with four decimals).
     for d in best["directions"].as_array().unwrap() {
-        let line = format!(
-            "{:24} {:12.4}",
-            d["name"].as_str().unwrap(),
-            d["alpha_max"].as_f64().unwrap()
-        );
-        assert!(text.contains(&line), "missing `{line}` in\n{text}");
+        let name = d["name"].as_str().unwrap();
+        let want = format!("{:.4}", d["alpha_max"].as_f64().unwrap());
+        let row = text.lines().any(|l| {
+            l.starts_with(name) && l[name.len()..].split_whitespace().next() == Some(&want)
+        });
+        assert!(row, "no row `{name} {want} ...` in\n{text}");
     }
     let evaluated = j["result"]["counts"]["evaluated"].as_u64().unwrap();
     assert!(

@@ -237,19 +237,43 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
     for g in &best.gains {
         let _ = writeln!(s, "  {:12} {:10.3}  (x{:.3})", g.joint, g.kp, g.scale);
     }
+    let w = name_width(best.directions.iter().map(|d| d.name.as_str()));
     let _ = writeln!(
         s,
-        "{:24} {:>12} {:>10} {:>8}  binding",
+        "{:w$} {:>12} {:>12} {:>12}  binding",
         "direction", "alpha_max", "required", "margin"
     );
     for d in &best.directions {
         let _ = writeln!(
             s,
-            "{:24} {:12.4} {:10.4} {:8.4}  {}",
-            d.name, d.alpha_max, d.required, d.margin, d.limit
+            "{:w$} {:>12} {:>12} {:>12}  {}",
+            d.name,
+            num(d.alpha_max),
+            num(d.required),
+            num(d.margin),
+            d.limit
         );
     }
     s
+}
+
+/// Width of a table's name column: its longest name, at least the header's.
+fn name_width<'a>(names: impl Iterator<Item = &'a str>) -> usize {
+    names
+        .map(|n| n.chars().count())
+        .fold("direction".len(), usize::max)
+}
+
+/// A table entry: four decimals, or four significant digits in exponent form where
+/// decimals would hide the value or overflow the column (a task derived from a heavy
+/// object's move requires 1e3 N and more).
+fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.4}")
+    }
 }
 
 /// `optimize-squeeze`: the cone programme for the scenario's own grasp and a task.
@@ -290,14 +314,21 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
     }
     // alpha_linear: the closed-form alpha_max with this squeeze (the programme's own
     // alpha_j only has to exceed t s_j where it does not bind).
+    let w = name_width(task.directions.iter().map(|d| d.name.as_str()));
     let _ = writeln!(
         s,
-        "{:24} {:>12} {:>10}  binding",
+        "{:w$} {:>12} {:>12}  binding",
         "direction", "alpha_max", "required"
     );
     for ((d, a), b) in task.directions.iter().zip(&r.alpha_linear).zip(&r.binding) {
         let what = crate::analysis::label(b, &sc.hand.model, &sc.fingers);
-        let _ = writeln!(s, "{:24} {a:12.4} {:10.4}  {what}", d.name, d.required);
+        let _ = writeln!(
+            s,
+            "{:w$} {:>12} {:>12}  {what}",
+            d.name,
+            num(*a),
+            num(d.required)
+        );
     }
     Ok(s)
 }

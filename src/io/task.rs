@@ -126,7 +126,16 @@ fn finite(v: &[f64]) -> bool {
 }
 
 fn fmt3(v: &[f64; 3]) -> String {
-    format!("({:.3}, {:.3}, {:.3})", v[0], v[1], v[2])
+    // No "-0.000" in a name: a braked zero component is still zero.
+    let c = |x: f64| {
+        let t = format!("{x:.3}");
+        if t == "-0.000" {
+            "0.000".to_string()
+        } else {
+            t
+        }
+    };
+    format!("({}, {}, {})", c(v[0]), c(v[1]), c(v[2]))
 }
 
 /// Load and validate a task file.
