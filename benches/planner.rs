@@ -23,28 +23,17 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use graspwell::analysis::{Direction, TaskDirection, Workspace};
-use graspwell::io::{Scenario, load_scenario};
+use graspwell::analysis::{TaskDirection, Workspace};
+use graspwell::io::{Scenario, load_scenario, load_task};
 use graspwell::planner::{Planner, PreparedGrasp, SearchSpace, workspace};
 use rayon::prelude::*;
 
+/// The six directions of eq. 26: the bundled task `examples/paper_task.toml`.
 fn eq26() -> Vec<TaskDirection> {
-    let s = std::f64::consts::FRAC_1_SQRT_2;
-    [
-        ("(-s, 0, -s)", [-s, 0.0, -s]),
-        ("(s, 0, s)", [s, 0.0, s]),
-        ("(-1, 0, 0)", [-1.0, 0.0, 0.0]),
-        ("(1, 0, 0)", [1.0, 0.0, 0.0]),
-        ("(-s, 0, s)", [-s, 0.0, s]),
-        ("(s, 0, -s)", [s, 0.0, -s]),
-    ]
-    .iter()
-    .map(|(n, f)| TaskDirection {
-        name: n.to_string(),
-        direction: Direction::force(*f),
-        required: 1.0,
-    })
-    .collect()
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    load_task(&root.join("examples/paper_task.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .directions
 }
 
 fn scenario() -> Scenario {
