@@ -247,70 +247,109 @@ pub fn contact_compliance(
 /// one). Prerequisites: [`grasp_matrix`] into `gd.g`, [`contact_compliance`].
 pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     let m = gd.c.nrows();
-    // Fixed sizes for the usual contact counts: the loops unroll and lose their bounds
-    // checks, which on these tiny matrices cost more than the arithmetic.
-    let fixed = match m {
-        6 => Some(stiffness_fixed::<6>(gd)),
-        9 => Some(stiffness_fixed::<9>(gd)),
-        12 => Some(stiffness_fixed::<12>(gd)),
-        15 => Some(stiffness_fixed::<15>(gd)),
-        _ => None,
+    let GraspData {
+        c,
+        g,
+        chol,
+        y,
+        kgt,
+        k_o,
+        ..
+    } = gd;
+    let (c, g) = (c.as_slice(), g.as_slice());
+    let (l, y, kgt) = (chol.as_mut_slice(), y.as_mut_slice(), kgt.as_mut_slice());
+    // The usual contact counts get a copy of the kernel with m a constant: its loops
+    // unroll, which on these tiny matrices matters more than the arithmetic.
+    let ok = match m {
+        6 => stiffness_kernel(6, c, g, l, y, kgt, k_o),
+        9 => stiffness_kernel(9, c, g, l, y, kgt, k_o),
+        12 => stiffness_kernel(12, c, g, l, y, kgt, k_o),
+        15 => stiffness_kernel(15, c, g, l, y, kgt, k_o),
+        _ => stiffness_kernel(m, c, g, l, y, kgt, k_o),
     };
-    if let Some(ok) = fixed {
-        if !ok {
-            return Err(not_positive_definite());
-        }
-        if gd.want_k {
-            compliance_inverse(gd);
-        }
-        return Ok(());
-    }
-    gd.chol.copy_from(&gd.c);
-    if !crate::linalg::cholesky_in_place(&mut gd.chol, 1e-13) {
+    if !ok {
         return Err(not_positive_definite());
-    }
-    // K_O = G C^-1 G^T = Y^T Y with Y = L^-1 G^T: six triangular solves, no inverse.
-    // Column-major slices: this runs at every state of the path.
-    let l = gd.chol.as_slice();
-    {
-        let y = gd.y.as_mut_slice();
-        for c in 0..6 {
-            let yc = &mut y[c * m..(c + 1) * m];
-            for r in 0..m {
-                let mut v = gd.g[(c, r)];
-                for k in 0..r {
-                    v -= l[k * m + r] * yc[k];
-                }
-                yc[r] = v / l[r * m + r];
-            }
-        }
-    }
-    let y = gd.y.as_slice();
-    for r in 0..6 {
-        for c in r..6 {
-            let (yr, yc) = (&y[r * m..(r + 1) * m], &y[c * m..(c + 1) * m]);
-            let v: f64 = yr.iter().zip(yc).map(|(a, b)| a * b).sum();
-            gd.k_o[(r, c)] = v;
-            gd.k_o[(c, r)] = v;
-        }
-    }
-    // K G^T = L^-T Y: back substitution per column.
-    let kgt = gd.kgt.as_mut_slice();
-    for c in 0..6 {
-        let (yc, zc) = (&y[c * m..(c + 1) * m], &mut kgt[c * m..(c + 1) * m]);
-        for r in (0..m).rev() {
-            let mut v = yc[r];
-            let lr = &l[r * m..(r + 1) * m];
-            for k in r + 1..m {
-                v -= lr[k] * zc[k];
-            }
-            zc[r] = v / lr[r];
-        }
     }
     if gd.want_k {
         compliance_inverse(gd);
     }
     Ok(())
+}
+
+/// The work of [`stiffness`] on column-major slices, m = 3n contact force components:
+/// the Cholesky factor L of C into `l` (lower triangle; the strict upper triangle keeps
+/// C's entries), Y = L^-1 G^T into `y` (m x 6), K_O = Y^T Y and K G^T = L^-T Y into
+/// `kgt` (m x 6); six triangular solves, no inverse. Returns false if C is not
+/// numerically positive definite (a pivot <= 1e-13 times its largest diagonal entry,
+/// or NaN).
+#[inline(always)]
+fn stiffness_kernel(
+    m: usize,
+    c: &[f64],
+    g: &[f64],
+    l: &mut [f64],
+    y: &mut [f64],
+    kgt: &mut [f64],
+    k_o: &mut Matrix6<f64>,
+) -> bool {
+    let (c, g) = (&c[..m * m], &g[..6 * m]);
+    let (l, y, kgt) = (&mut l[..m * m], &mut y[..6 * m], &mut kgt[..6 * m]);
+    l.copy_from_slice(c);
+    let scale = (0..m).map(|i| l[i * m + i].abs()).fold(0.0, f64::max);
+    if !(scale.is_finite() && scale > 0.0) {
+        return false;
+    }
+    let tol = 1e-13 * scale;
+    // L(i, j) is l[j * m + i].
+    for j in 0..m {
+        let mut d = l[j * m + j];
+        for k in 0..j {
+            d -= l[k * m + j] * l[k * m + j];
+        }
+        if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        let d = d.sqrt();
+        l[j * m + j] = d;
+        for i in j + 1..m {
+            let mut s = l[j * m + i];
+            for k in 0..j {
+                s -= l[k * m + i] * l[k * m + j];
+            }
+            l[j * m + i] = s / d;
+        }
+    }
+    // Y = L^-1 G^T: column c of Y from row c of G (G is 6 x m).
+    for col in 0..6 {
+        for r in 0..m {
+            let mut v = g[6 * r + col];
+            for k in 0..r {
+                v -= l[k * m + r] * y[col * m + k];
+            }
+            y[col * m + r] = v / l[r * m + r];
+        }
+    }
+    for r in 0..6 {
+        for col in r..6 {
+            let mut v = 0.0;
+            for k in 0..m {
+                v += y[r * m + k] * y[col * m + k];
+            }
+            k_o[(r, col)] = v;
+            k_o[(col, r)] = v;
+        }
+    }
+    // K G^T = L^-T Y: back substitution, L^T's row r is L's column r.
+    for col in 0..6 {
+        for r in (0..m).rev() {
+            let mut v = y[col * m + r];
+            for k in r + 1..m {
+                v -= l[r * m + k] * kgt[col * m + k];
+            }
+            kgt[col * m + r] = v / l[r * m + r];
+        }
+    }
+    true
 }
 
 fn not_positive_definite() -> Error {
@@ -338,85 +377,6 @@ fn compliance_inverse(gd: &mut GraspData) {
             }
         }
     }
-}
-
-/// [`stiffness`] for m = M contact force components, on stack arrays: the Cholesky
-/// factor L of C (same test as [`crate::linalg::cholesky_in_place`]), Y = L^-1 G^T,
-/// K_O = Y^T Y and K G^T = L^-T Y, written back to `gd` (chol, y, k_o, kgt). Returns
-/// false if C is not positive definite.
-fn stiffness_fixed<const M: usize>(gd: &mut GraspData) -> bool {
-    // l[j][i] = L(i, j): columns, as in the column-major DMatrix.
-    let mut l = [[0.0f64; M]; M];
-    for (j, col) in l.iter_mut().enumerate() {
-        col.copy_from_slice(&gd.c.as_slice()[j * M..(j + 1) * M]);
-    }
-    let scale = (0..M).map(|i| l[i][i].abs()).fold(0.0, f64::max);
-    if !(scale.is_finite() && scale > 0.0) {
-        return false;
-    }
-    let tol = 1e-13 * scale;
-    for j in 0..M {
-        let mut d = l[j][j];
-        for k in 0..j {
-            d -= l[k][j] * l[k][j];
-        }
-        // A NaN pivot counts as not positive definite.
-        if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
-            return false;
-        }
-        let d = d.sqrt();
-        l[j][j] = d;
-        for i in j + 1..M {
-            let mut s = l[j][i];
-            for k in 0..j {
-                s -= l[k][i] * l[k][j];
-            }
-            l[j][i] = s / d;
-        }
-    }
-    // Y = L^-1 G^T, column c of Y from row c of G.
-    let mut y = [[0.0f64; M]; 6];
-    for (c, yc) in y.iter_mut().enumerate() {
-        for r in 0..M {
-            let mut v = gd.g[(c, r)];
-            for k in 0..r {
-                v -= l[k][r] * yc[k];
-            }
-            yc[r] = v / l[r][r];
-        }
-    }
-    for r in 0..6 {
-        for c in r..6 {
-            let mut v = 0.0;
-            for k in 0..M {
-                v += y[r][k] * y[c][k];
-            }
-            gd.k_o[(r, c)] = v;
-            gd.k_o[(c, r)] = v;
-        }
-    }
-    // K G^T = L^-T Y.
-    let kgt = gd.kgt.as_mut_slice();
-    for (c, yc) in y.iter().enumerate() {
-        let mut z = [0.0f64; M];
-        for r in (0..M).rev() {
-            let mut v = yc[r];
-            for k in r + 1..M {
-                v -= l[r][k] * z[k];
-            }
-            z[r] = v / l[r][r];
-        }
-        kgt[c * M..(c + 1) * M].copy_from_slice(&z);
-    }
-    let ys = gd.y.as_mut_slice();
-    for (c, yc) in y.iter().enumerate() {
-        ys[c * M..(c + 1) * M].copy_from_slice(yc);
-    }
-    let ls = gd.chol.as_mut_slice();
-    for (j, col) in l.iter().enumerate() {
-        ls[j * M..(j + 1) * M].copy_from_slice(col);
-    }
-    true
 }
 
 /// Solve C x = b in place with the factor of the last [`stiffness`] (b receives x):
