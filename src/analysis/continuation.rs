@@ -75,6 +75,24 @@ pub(crate) fn force_scale(pre: &Preloaded) -> f64 {
 
 /// alpha_max = 0 results for a direction G cannot resist or a state already violating
 /// a constraint at alpha = 0. Prerequisite: `ws` evaluated at the preloaded state.
+/// Open a path along `dir` from the preloaded state (alpha_max, its linear mode and
+/// integrate_to): check the inputs, start `eval` on the path (`frozen`: geometry fixed
+/// at the first evaluation) and evaluate the preloaded state. Returns the force scale
+/// of step control and margins ([`force_scale`]).
+pub(crate) fn open_path(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    dir: &Direction,
+    settings: &Settings,
+    frozen: bool,
+    eval: &mut Evaluation,
+) -> Result<f64> {
+    super::validate::check_path(grasp, dir, settings)?;
+    eval.start_path(*dir, frozen);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
+    Ok(force_scale(pre))
+}
+
 pub(crate) fn uncontrollable(
     grasp: &Grasp,
     pre: &Preloaded,
@@ -283,13 +301,9 @@ pub fn alpha_max(
     settings: &Settings,
     ws: &mut Workspace,
 ) -> Result<AlphaMax> {
-    super::validate::check_path(grasp, dir, settings)?;
     let Workspace { eval, path } = ws;
-    let frozen = !settings.update_geometry;
-    eval.start_path(*dir, frozen);
-    let f_scale = force_scale(pre);
+    let f_scale = open_path(grasp, pre, dir, settings, !settings.update_geometry, eval)?;
     let mut cons = Constraints::new(grasp);
-    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
     if let Some(r) = uncontrollable(grasp, pre, eval, &mut cons, f_scale) {
         return Ok(r);
     }
@@ -528,11 +542,8 @@ pub fn integrate_to(
             "integrate_to: alpha_target {alpha_target}"
         )));
     }
-    super::validate::check_path(grasp, dir, settings)?;
     let Workspace { eval, path } = ws;
-    eval.start_path(*dir, !settings.update_geometry);
-    let f_scale = force_scale(pre);
-    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, eval)?;
+    let f_scale = open_path(grasp, pre, dir, settings, !settings.update_geometry, eval)?;
     settle(
         grasp,
         eval,

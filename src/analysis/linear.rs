@@ -43,11 +43,8 @@ pub fn alpha_max_linear(
     settings: &Settings,
     ws: &mut Workspace,
 ) -> Result<AlphaMax> {
-    super::validate::check_path(grasp, dir, settings)?;
     let ws = &mut ws.eval;
-    ws.start_path(*dir, true);
-    evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, ws)?;
-    let f_scale = super::continuation::force_scale(pre);
+    let f_scale = super::continuation::open_path(grasp, pre, dir, settings, true, ws)?;
     let mut cons = Constraints::new(grasp);
     if let Some(r) = uncontrollable(grasp, pre, ws, &mut cons, f_scale) {
         return Ok(r);
