@@ -248,9 +248,9 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
             s,
             "{:w$} {:>12} {:>12} {:>12}  {}",
             d.name,
-            num(d.alpha_max),
-            num(d.required),
-            num(d.margin),
+            cell4(d.alpha_max),
+            cell4(d.required),
+            cell4(d.margin),
             d.limit
         );
     }
@@ -267,7 +267,7 @@ fn name_width<'a>(names: impl Iterator<Item = &'a str>) -> usize {
 /// A table entry: four decimals, or four significant digits in exponent form where
 /// decimals would hide the value or overflow the column (a task derived from a heavy
 /// object's move requires 1e3 N and more).
-fn num(v: f64) -> String {
+fn cell4(v: f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-3..1e6).contains(&a) {
         format!("{v:.4e}")
@@ -326,8 +326,8 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
             s,
             "{:w$} {:>12} {:>12}  {what}",
             d.name,
-            num(*a),
-            num(d.required)
+            cell4(*a),
+            cell4(d.required)
         );
     }
     Ok(s)
