@@ -568,21 +568,12 @@ fn every_bad_input_is_refused_naming_the_file_and_the_field() {
 #[test]
 fn a_huge_top_is_not_an_allocation() {
     let s = Scratch::new("top");
-    let o = run(
-        &s.0,
-        &[
-            "plan",
-            PLAN,
-            "--task",
-            TASK,
-            "--budget",
-            "4",
-            "--threads",
-            "1",
-            "--top",
-            "99999999999",
-        ],
-    );
+    let args: Vec<&str> = PLAN_CMD
+        .iter()
+        .copied()
+        .chain(["--top", "99999999999"])
+        .collect();
+    let o = run(&s.0, &args);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(!err.contains("memory allocation"), "{err}");
