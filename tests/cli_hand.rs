@@ -9,6 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+#[path = "support/exact_json.rs"]
+mod exact_json;
+use exact_json::{exact_json, num};
 use graspwell::hand::{HandData, forward_kinematics, load_hand, point_jacobian};
 use nalgebra::{Matrix3xX, Vector3};
 use serde_json::Value;
@@ -66,39 +69,7 @@ fn run_ok(args: &[&str]) -> String {
 /// test checks that the output carries every bit. Read numbers with [`num`].
 fn run_json(args: &[&str]) -> Value {
     let out = run_ok(args);
-    serde_json::from_str(&quote_numbers(&out)).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
-}
-
-/// JSON text with every number token wrapped in quotes.
-fn quote_numbers(json: &str) -> String {
-    let mut out = String::with_capacity(json.len() + json.len() / 4);
-    let (mut in_str, mut escaped, mut in_num) = (false, false, false);
-    for c in json.chars() {
-        if in_str {
-            in_str = escaped || c != '"';
-            escaped = !escaped && c == '\\';
-        } else if in_num && !matches!(c, '0'..='9' | '-' | '+' | '.' | 'e' | 'E') {
-            out.push('"');
-            in_num = false;
-        } else if !in_num && matches!(c, '0'..='9' | '-') {
-            out.push('"');
-            in_num = true;
-        } else if c == '"' {
-            in_str = true;
-        }
-        out.push(c);
-    }
-    if in_num {
-        out.push('"');
-    }
-    out
-}
-
-/// A number of a [`run_json`] document, parsed exactly.
-fn num(v: &Value) -> f64 {
-    v.as_str()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("not a number: {v}"))
+    exact_json(&out)
 }
 
 /// Run, expect a bad-input failure: exit code 2, one `error:` line on stderr that
@@ -410,7 +381,7 @@ fn kinematics_warns_outside_the_limits() {
         err.contains("warning: --q: joint 'a_j1' value 0.9 is outside its limits [-0.5, 0.5] rad"),
         "{err}"
     );
-    let v: Value = serde_json::from_str(&quote_numbers(&stdout(&o))).unwrap();
+    let v = exact_json(&stdout(&o));
     assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
 }
 
@@ -566,10 +537,7 @@ fn readme_first_steps_and_every_bundled_hand() {
 
 #[test]
 fn exact_number_parsing_helper() {
-    let v: Value = serde_json::from_str(&quote_numbers(
-        r#"{"a\"1": [-1.5e-3, 0.44999999999999996], "b": "x2", "n": 12}"#,
-    ))
-    .unwrap();
+    let v = exact_json(r#"{"a\"1": [-1.5e-3, 0.44999999999999996], "b": "x2", "n": 12}"#);
     assert_eq!(floats(&v["a\"1"]), vec![-1.5e-3, 0.44999999999999996]);
     assert_eq!(v["b"], "x2");
     assert_eq!(num(&v["n"]), 12.0);
