@@ -11,6 +11,7 @@
 //!   [`object`] (rigid, matrix and beam objects), [`linalg`] (small in-place kernels);
 //! - [`analysis`]: preload and alpha_max (continuation and linear mode);
 //! - [`io`] (scenario files) and [`study`] (tables and sweeps over a scenario);
+//! - [`view`]: the scene of a grasp as data, drawn as an HTML page and an SVG;
 //! - [`cli`]: the command line, rendering for people and pipelines.
 
 // Numerical kernels index several arrays with one index (contact i's rows of J, its
@@ -27,5 +28,6 @@ pub mod linalg;
 pub mod object;
 pub mod planner;
 pub mod study;
+pub mod view;
 
 pub use error::{Error, Result};

@@ -12,6 +12,7 @@ mod evaluate;
 mod input;
 mod kinematics;
 mod plan;
+mod show;
 mod summary;
 
 use std::io::Write;
@@ -148,6 +149,37 @@ enum Command {
         /// Print JSON instead of a summary.
         #[arg(long)]
         json: bool,
+    },
+    /// Draw the grasp: a self-contained interactive HTML page (hand links, object,
+    /// contact frames, friction cones, forces at the preload and at the limit, the
+    /// binding contact, the disturbance), and optionally an SVG or PNG with three
+    /// orthographic views.
+    #[command(
+        after_help = "Examples:\n  graspwell show examples/paper_table1.toml --out grasp.html --svg grasp.svg\n  graspwell show examples/paper_plan.toml --plan best.json --direction 1"
+    )]
+    Show {
+        /// Scenario file (.toml).
+        scenario: PathBuf,
+        /// A plan's JSON (`graspwell plan --out`): show its best grasp and the task's
+        /// directions instead of the scenario's own.
+        #[arg(long, value_name = "FILE.json")]
+        plan: Option<PathBuf>,
+        /// Index of the direction whose limit state is shown (default: the smallest
+        /// margin alpha_max / required).
+        #[arg(long, value_name = "K")]
+        direction: Option<usize>,
+        /// Factor on a flexible object's deflection (default: so that it shows as about 20 mm).
+        #[arg(long, value_name = "F")]
+        exaggerate: Option<f64>,
+        /// The HTML page to write (default grasp.html).
+        #[arg(long, value_name = "FILE.html")]
+        out: Option<PathBuf>,
+        /// Also write the three orthographic views as SVG.
+        #[arg(long, value_name = "FILE.svg")]
+        svg: Option<PathBuf>,
+        /// Also write them as PNG (needs rsvg-convert or ImageMagick).
+        #[arg(long, value_name = "FILE.png")]
+        png: Option<PathBuf>,
     },
 }
 
@@ -324,6 +356,23 @@ fn execute(cmd: &Command) -> Result<String> {
             task,
             json,
         } => plan::optimize_squeeze(scenario, task, *json),
+        Command::Show {
+            scenario,
+            plan,
+            direction,
+            exaggerate,
+            out,
+            svg,
+            png,
+        } => show::show(&show::ShowArgs {
+            scenario,
+            plan: plan.as_ref(),
+            direction: *direction,
+            exaggerate: *exaggerate,
+            out: out.as_ref(),
+            svg: svg.as_ref(),
+            png: png.as_ref(),
+        }),
     }
 }
 

@@ -1,0 +1,827 @@
+//! Seeing a grasp: the data behind `graspwell show`, apart from its drawing.
+//!
+//! [`build_scene`] turns a scenario (and optionally a plan's chosen grasp, see
+//! [`plan_file`]) into a plain, serialisable [`Scene`]: every URDF link with visual
+//! geometry at its world pose, the object, the contact frames X_WC with their friction
+//! cones, the contact forces at the preload and at the limit state of one disturbance
+//! direction, the binding constraint, and the direction. Nothing physical is computed
+//! here: the forces, frames and limit state are the library's own ([`preload`],
+//! [`alpha_max`] and its [`LimitState`]), only re-expressed in W; so the HTML page
+//! ([`html`]) and the static SVG ([`svg`]) draw exactly what `graspwell evaluate`
+//! reports. Units SI (m, N, rad), every position and vector in W unless named otherwise.
+
+pub mod html;
+pub mod plan_file;
+pub mod svg;
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+use crate::analysis::{
+    AlphaMax, ConstraintKind, Direction, Grasp, LimitState, Preloaded, Workspace, alpha_max,
+    alpha_max_linear, label, preload,
+};
+use crate::error::{Error, Result, Source};
+use crate::hand::{HandData, HandModel, forward_kinematics};
+use crate::io::{ObjectSpec, Scenario};
+use crate::object::ObjectKind;
+
+/// A pose X_WA: p_WA (m) and R_WA, row-major (`rotation[i][j]` = row i, column j).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Pose {
+    pub translation: [f64; 3],
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl Pose {
+    /// The pose of an isometry.
+    pub fn of(x: &Isometry3<f64>) -> Self {
+        let r = x.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        let t = x.translation.vector;
+        Pose {
+            translation: [t.x, t.y, t.z],
+            rotation: [
+                [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+                [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+                [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+            ],
+        }
+    }
+}
+
+/// Visual geometry of a URDF `<visual>`, in its own visual frame V (URDF conventions:
+/// a box centred on V, a cylinder and a capsule along V's z, centred on V). m.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "shape", rename_all = "snake_case")]
+pub enum Geometry {
+    Box {
+        size: [f64; 3],
+    },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    /// A mesh file, named as in the URDF. Mesh files are not read yet: `drawn` is false
+    /// and the legend says so.
+    Mesh {
+        filename: String,
+        scale: [f64; 3],
+        drawn: bool,
+    },
+}
+
+/// One visual element of a link: its pose X_WV and its geometry.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Visual {
+    pub x_wv: Pose,
+    pub geometry: Geometry,
+}
+
+/// A URDF link that has visual geometry, at the preloaded posture.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinkView {
+    pub name: String,
+    /// The finger whose chain the link lies on (None for the palm and other links).
+    pub finger: Option<String>,
+    /// X_WL, the link frame in W.
+    pub x_wl: Pose,
+    pub visuals: Vec<Visual>,
+}
+
+/// A finger's pad in contact: a sphere fixed in its tip link.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PadView {
+    pub finger: String,
+    /// Pad centre p_W at the preloaded posture (m).
+    pub centre: [f64; 3],
+    /// m.
+    pub radius: f64,
+}
+
+/// A triangle mesh in O: vertices (m) and triangles (vertex indices, counter-clockwise
+/// seen from outside). For objects whose shape is given as a triangulation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TriMesh {
+    pub vertices: Vec<[f64; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// The object as drawn.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObjectView {
+    /// "beam", "rigid" or "matrix".
+    pub kind: &'static str,
+    /// X_WO at the preload (the scenario's pose: the object is held where it is put).
+    pub x_wo: Pose,
+    /// X_WO at the limit state (the preload pose moved by the limit's displacement and
+    /// rotation), None without a direction.
+    pub x_wo_limit: Option<Pose>,
+    /// A beam: a solid cylinder along O's x, centred on O (m).
+    pub cylinder: Option<BeamShape>,
+    /// A triangulated shape in O, where one is known (none of today's object kinds).
+    pub mesh: Option<TriMesh>,
+    /// A flexible beam's deflected axis at the limit state, in W (m), with the
+    /// deflection multiplied by `exaggeration`; empty when there is nothing to show.
+    pub deformed_axis: Vec<[f64; 3]>,
+    /// Factor on the deflection in `deformed_axis`.
+    pub exaggeration: f64,
+    /// Largest true deflection of the axis from the supports' chord at the limit (m).
+    pub max_deflection: f64,
+    /// What of the object is and is not drawn, for the legend.
+    pub note: String,
+}
+
+/// A beam's cylinder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BeamShape {
+    pub length: f64,
+    pub radius: f64,
+}
+
+/// A contact, its friction cone and forces.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactView {
+    pub index: usize,
+    pub finger: String,
+    pub mu: f64,
+    /// X_WC at the preload: origin on the object's surface, z the inward normal.
+    pub x_wc: Pose,
+    /// Friction cone half-angle atan(mu) (rad), about z of X_WC, apex at its origin,
+    /// opening into the object (the side a finger's force points to).
+    pub cone_half_angle: f64,
+    /// Force of the finger on the object at the end of the preload: components in C
+    /// (N, exactly `preload_forces` of `graspwell evaluate --json`) and in W.
+    pub f_c_preload: [f64; 3],
+    pub f_w_preload: [f64; 3],
+    /// The same at the limit state (exactly the limit's `f_c`), None without a direction.
+    pub f_c_limit: Option<[f64; 3]>,
+    pub f_w_limit: Option<[f64; 3]>,
+    /// Contact point p_WC at the limit state (m).
+    pub p_w_limit: Option<[f64; 3]>,
+    /// This contact is the binding constraint's (friction or contact loss).
+    pub binding: bool,
+}
+
+/// The binding constraint of the shown direction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BindingView {
+    pub kind: ConstraintKind,
+    pub label: String,
+    pub contact: Option<usize>,
+    /// The joint variable's name, for a joint limit or effort limit.
+    pub joint: Option<String>,
+}
+
+/// The disturbance direction shown, and its result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirectionView {
+    pub index: usize,
+    pub name: String,
+    /// d_W: force (N) and moment about O's origin (N m) per unit alpha, in W.
+    pub wrench: [f64; 6],
+    /// Required magnitude s_j (units of alpha; 1 for a scenario's own directions).
+    pub required: f64,
+    /// alpha_max along it (N for a unit force direction).
+    pub alpha_max: f64,
+    pub binding: BindingView,
+    /// The library's limit state, as `graspwell evaluate --json` reports it.
+    pub limit: LimitState,
+}
+
+/// One line of the table of every direction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DirectionSummary {
+    pub index: usize,
+    pub name: String,
+    pub alpha_max: f64,
+    pub required: f64,
+    pub binding_label: String,
+}
+
+/// Drawing scales shared by the HTML page and the SVG, so both show the same picture.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Scales {
+    /// Length of a force arrow per newton (m/N).
+    pub force: f64,
+    /// Height of a friction cone along its axis (m).
+    pub cone_height: f64,
+    /// Length of the disturbance direction's arrow (m).
+    pub direction: f64,
+}
+
+/// How many of each element the scene holds (what the browser test checks).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    /// Links with at least one visual.
+    pub links: usize,
+    /// Visual elements drawn (meshes not read are not counted).
+    pub visuals: usize,
+    pub contacts: usize,
+    pub cones: usize,
+}
+
+/// Everything `graspwell show` draws, in W. Serialised as JSON into the HTML page.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Scene {
+    pub title: String,
+    pub scenario: String,
+    /// The plan file whose best grasp is shown, if any.
+    pub plan: Option<String>,
+    pub hand: String,
+    /// The object variant (a beam's Young modulus): the scenario's first column.
+    pub variant: String,
+    pub mode: &'static str,
+    /// Squeeze lambda (N).
+    pub lambda: f64,
+    pub units: &'static str,
+    pub links: Vec<LinkView>,
+    pub pads: Vec<PadView>,
+    pub object: ObjectView,
+    pub contacts: Vec<ContactView>,
+    pub direction: Option<DirectionView>,
+    pub directions: Vec<DirectionSummary>,
+    pub scales: Scales,
+    pub counts: Counts,
+    /// Things the legend must say (what is not drawn, and why).
+    pub notes: Vec<String>,
+}
+
+/// What to show.
+#[derive(Debug, Clone, Default)]
+pub struct ShowOptions {
+    /// Index of the direction (None: the one with the smallest margin
+    /// alpha_max / required).
+    pub direction: Option<usize>,
+    /// Factor on a flexible object's deflection (None: chosen so the largest
+    /// deflection shows as 20 mm, at least 1).
+    pub exaggeration: Option<f64>,
+}
+
+/// A direction to evaluate: from the scenario, or from the plan's task.
+#[derive(Debug, Clone)]
+pub struct ShowDirection {
+    pub name: String,
+    pub direction: Direction,
+    pub required: f64,
+}
+
+/// Build the scene of the scenario's grasp, or of `plan`'s chosen grasp, with the
+/// limit state of one direction.
+///
+/// Errors: the scenario's (an unreachable contact, ...), a direction index out of range
+/// (naming the range), a plan that does not fit the scenario.
+pub fn build_scene(
+    sc: &Scenario,
+    plan: Option<&plan_file::PlanChoice>,
+    opts: &ShowOptions,
+) -> Result<Scene> {
+    // The grasp and its preload, exactly as `evaluate` (first column) or the planner
+    // computes them.
+    let (grasp, pre, lambda): (Grasp, Preloaded, f64) = match plan {
+        Some(p) => {
+            let g = crate::planner::PreparedGrasp::new(sc, &p.design).map_err(|e| {
+                Error::input(
+                    Source::File(p.path.clone()),
+                    "result.best",
+                    format!(
+                        "the plan's grasp cannot be placed on {}: {e}",
+                        sc.path.display()
+                    ),
+                )
+            })?;
+            (g.grasp, g.preloaded, p.design.lambda)
+        }
+        None => {
+            let g = sc.grasp(sc.variants[0].young_modulus)?;
+            let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings)
+                .map_err(|e| sc.locate_error(e))?;
+            (g, pre, sc.squeeze.lambda)
+        }
+    };
+    let directions: Vec<ShowDirection> = match plan {
+        Some(p) if !p.directions.is_empty() => p.directions.clone(),
+        _ => sc
+            .directions
+            .iter()
+            .map(|d| ShowDirection {
+                name: d.name.clone(),
+                direction: d.direction,
+                required: 1.0,
+            })
+            .collect(),
+    };
+    if let Some(k) = opts.direction {
+        if k >= directions.len() {
+            let range = if directions.is_empty() {
+                "there are none: the scenario has no [[direction]]".to_string()
+            } else {
+                format!(
+                    "it must lie in 0 to {} ({} directions: {})",
+                    directions.len() - 1,
+                    directions.len(),
+                    directions
+                        .iter()
+                        .enumerate()
+                        .map(|(i, d)| format!("{i} '{}'", d.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            };
+            return Err(Error::input(
+                Source::CommandLine,
+                "--direction",
+                format!("{k} is out of range: {range}"),
+            ));
+        }
+    }
+    let mut ws = Workspace::new(&grasp);
+    let run = |d: &ShowDirection, ws: &mut Workspace| -> Result<AlphaMax> {
+        if sc.linear {
+            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, ws)
+        } else {
+            alpha_max(&grasp, &pre, &d.direction, &sc.settings, ws)
+        }
+        .map_err(|e| sc.locate_error(e))
+    };
+    let mut results = Vec::with_capacity(directions.len());
+    for d in &directions {
+        results.push(run(d, &mut ws)?);
+    }
+    let chosen = opts.direction.or_else(|| {
+        (0..results.len()).min_by(|&a, &b| {
+            let m = |k: usize| results[k].alpha_max / directions[k].required;
+            m(a).total_cmp(&m(b))
+        })
+    });
+    // Re-run the chosen direction last: the workspace then holds its limit state, whose
+    // deformed contact frames turn the limit's forces into W.
+    let limit = match chosen {
+        Some(k) => {
+            let r = run(&directions[k], &mut ws)?;
+            let exact = r == results[k]
+                && r.limit
+                    .f_c
+                    .iter()
+                    .flatten()
+                    .zip(ws.eval.f_c.iter())
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            if !exact {
+                return Err(Error::Internal(
+                    "show: the workspace does not hold the limit state of the direction shown"
+                        .into(),
+                ));
+            }
+            Some((k, r, ws.eval.frames.clone()))
+        }
+        None => None,
+    };
+
+    let hand = grasp.hand;
+    let n = grasp.n_contacts();
+    let x_wo = pre.state.x_wo;
+    let x_wo_limit = limit.as_ref().map(|(_, r, _)| {
+        let d = r.limit.displacement;
+        let rv = r.limit.rotation;
+        x_wo * Isometry3::from_parts(
+            Translation3::new(d[0], d[1], d[2]),
+            UnitQuaternion::from_scaled_axis(Vector3::new(rv[0], rv[1], rv[2])),
+        )
+    });
+    let binding = limit.as_ref().map(|(_, r, _)| r.binding);
+    let mut contacts = Vec::with_capacity(n);
+    for i in 0..n {
+        let x_wc = x_wo * pre.frames[i];
+        let f_c = [pre.f_c[3 * i], pre.f_c[3 * i + 1], pre.f_c[3 * i + 2]];
+        let f_w = x_wc.rotation * Vector3::from(f_c);
+        let (f_c_limit, f_w_limit, p_w_limit) = match (&limit, &x_wo_limit) {
+            (Some((_, r, frames)), Some(xl)) => {
+                let x = xl * frames[i];
+                let fc = r.limit.f_c[i];
+                let fw = x.rotation * Vector3::from(fc);
+                let p = x.translation.vector;
+                (Some(fc), Some([fw.x, fw.y, fw.z]), Some([p.x, p.y, p.z]))
+            }
+            _ => (None, None, None),
+        };
+        contacts.push(ContactView {
+            index: i,
+            finger: hand.fingers[grasp.fingers[i]].name.clone(),
+            mu: grasp.mu[i],
+            x_wc: Pose::of(&x_wc),
+            cone_half_angle: grasp.mu[i].atan(),
+            f_c_preload: f_c,
+            f_w_preload: [f_w.x, f_w.y, f_w.z],
+            f_c_limit,
+            f_w_limit,
+            p_w_limit,
+            binding: binding.is_some_and(|b| {
+                b.contact == Some(i)
+                    && matches!(b.kind, ConstraintKind::Friction | ConstraintKind::Contact)
+            }),
+        });
+    }
+
+    let mut data = HandData::new(hand);
+    forward_kinematics(hand, &mut data, &pre.state.q);
+    let mut notes = Vec::new();
+    let links = link_views(sc, hand, &pre.state.q, &mut notes)?;
+    let pads = grasp
+        .fingers
+        .iter()
+        .map(|&f| {
+            let p = data.p_wpad[f];
+            PadView {
+                finger: hand.fingers[f].name.clone(),
+                centre: [p.x, p.y, p.z],
+                radius: hand.fingers[f].pad.radius,
+            }
+        })
+        .collect();
+    let object = object_view(
+        sc,
+        &grasp,
+        &x_wo,
+        x_wo_limit.as_ref(),
+        limit.as_ref().map(|(k, r, _)| (&directions[*k], r)),
+        opts.exaggeration,
+    );
+    if object.cylinder.is_none() && object.mesh.is_none() {
+        notes.push(object.note.clone());
+    }
+
+    let fmax = contacts
+        .iter()
+        .flat_map(|c| {
+            let mut v = vec![c.f_w_preload];
+            v.extend(c.f_w_limit);
+            v
+        })
+        .map(|f| Vector3::from(f).norm())
+        .fold(0.0, f64::max);
+    // Forces drawn so that the largest arrow is about 40 mm, at a 1-2-5 scale.
+    let force_scale = if fmax > 0.0 {
+        nice_floor(0.04 / fmax)
+    } else {
+        1e-3
+    };
+    let direction = limit.as_ref().map(|(k, r, _)| {
+        let d = &directions[*k];
+        let w = d.direction.wrench_w;
+        DirectionView {
+            index: *k,
+            name: d.name.clone(),
+            wrench: [w[0], w[1], w[2], w[3], w[4], w[5]],
+            required: d.required,
+            alpha_max: r.alpha_max,
+            binding: BindingView {
+                kind: r.binding.kind,
+                label: label(&r.binding, hand, &grasp.fingers),
+                contact: r.binding.contact,
+                joint: r.binding.joint.map(|j| hand.joints[j].name.clone()),
+            },
+            limit: r.limit.clone(),
+        }
+    });
+    let summaries = directions
+        .iter()
+        .zip(&results)
+        .enumerate()
+        .map(|(i, (d, r))| DirectionSummary {
+            index: i,
+            name: d.name.clone(),
+            alpha_max: r.alpha_max,
+            required: d.required,
+            binding_label: label(&r.binding, hand, &grasp.fingers),
+        })
+        .collect();
+    if directions.is_empty() {
+        notes.push("no disturbance direction: the preload only".into());
+    }
+    let counts = Counts {
+        links: links.len(),
+        visuals: links
+            .iter()
+            .flat_map(|l| &l.visuals)
+            .filter(|v| !matches!(v.geometry, Geometry::Mesh { drawn: false, .. }))
+            .count(),
+        contacts: n,
+        cones: n,
+    };
+    Ok(Scene {
+        title: match plan {
+            Some(p) => format!(
+                "{}: best grasp of {}",
+                sc.path.display(),
+                p.path.display()
+            ),
+            None => format!("{}", sc.path.display()),
+        },
+        scenario: sc.path.display().to_string(),
+        plan: plan.map(|p| p.path.display().to_string()),
+        hand: hand.name.clone(),
+        variant: sc.variants[0].label.clone(),
+        mode: if sc.linear { "linear" } else { "continuation" },
+        lambda,
+        units: "SI: m, N (forces), N m (moments), rad; positions and vectors in W (the palm), poses X_WA with row-major R_WA",
+        links,
+        pads,
+        object,
+        contacts,
+        direction,
+        directions: summaries,
+        scales: Scales {
+            force: force_scale,
+            cone_height: 0.02,
+            direction: 0.06,
+        },
+        counts,
+        notes,
+    })
+}
+
+/// The largest 1, 2 or 5 times a power of ten not above `v` (> 0): a readable scale.
+pub fn nice_floor(v: f64) -> f64 {
+    let e = v.log10().floor();
+    let base = 10f64.powf(e);
+    let m = v / base;
+    let k = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    k * base
+}
+
+/// URDF `<origin>` as an isometry (rpy: R = Rz(yaw) Ry(pitch) Rx(roll)).
+fn origin(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = pose.xyz.0;
+    let [r, p, yaw] = pose.rpy.0;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, yaw),
+    )
+}
+
+/// World pose X_WL of every URDF link at the joint vector `q`, by walking the tree from
+/// the root (W). Joints on a finger's chain take their value from q (mimic joints
+/// through their multiplier and offset); movable joints on no chain stay at 0, where
+/// the hand model keeps them too.
+pub fn link_poses(
+    robot: &urdf_rs::Robot,
+    hand: &HandModel,
+    q: &[f64],
+) -> HashMap<String, Isometry3<f64>> {
+    let mut value: HashMap<&str, f64> = HashMap::new();
+    for f in &hand.fingers {
+        for j in &f.joints {
+            value.insert(j.name.as_str(), j.multiplier * q[j.var] + j.offset);
+        }
+    }
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    let mut is_child: HashMap<&str, ()> = HashMap::new();
+    for j in &robot.joints {
+        children.entry(j.parent.link.as_str()).or_default().push(j);
+        is_child.insert(j.child.link.as_str(), ());
+    }
+    let mut out = HashMap::new();
+    let mut stack: Vec<(&str, Isometry3<f64>)> = robot
+        .links
+        .iter()
+        .filter(|l| !is_child.contains_key(l.name.as_str()))
+        .map(|l| (l.name.as_str(), Isometry3::identity()))
+        .collect();
+    while let Some((name, x)) = stack.pop() {
+        if out.contains_key(name) {
+            continue; // a malformed tree with a cycle: each link once
+        }
+        out.insert(name.to_string(), x);
+        for j in children.get(name).into_iter().flatten() {
+            let v = value.get(j.name.as_str()).copied().unwrap_or(0.0);
+            let a = Vector3::from(j.axis.xyz.0);
+            let a = if a.norm() > 0.0 {
+                a.normalize()
+            } else {
+                Vector3::x()
+            };
+            let motion = match j.joint_type {
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_scaled_axis(a * v),
+                    )
+                }
+                urdf_rs::JointType::Prismatic => Isometry3::from_parts(
+                    Translation3::from(a * v),
+                    UnitQuaternion::identity(),
+                ),
+                _ => Isometry3::identity(),
+            };
+            stack.push((j.child.link.as_str(), x * origin(&j.origin) * motion));
+        }
+    }
+    out
+}
+
+/// The links with visual geometry at `q`, in URDF order.
+fn link_views(
+    sc: &Scenario,
+    hand: &HandModel,
+    q: &[f64],
+    notes: &mut Vec<String>,
+) -> Result<Vec<LinkView>> {
+    let robot = crate::hand::read_urdf(&sc.hand.urdf_path)?;
+    let poses = link_poses(&robot, hand, q);
+    let finger_of = |link: &str| -> Option<String> {
+        hand.fingers
+            .iter()
+            .find(|f| f.tip_link == link || chain_has(&robot, &f.base_link, &f.tip_link, link))
+            .map(|f| f.name.clone())
+    };
+    let mut meshes = 0;
+    let mut out = Vec::new();
+    for l in &robot.links {
+        if l.visual.is_empty() {
+            continue;
+        }
+        let Some(x_wl) = poses.get(&l.name) else {
+            continue;
+        };
+        let visuals = l
+            .visual
+            .iter()
+            .map(|v| {
+                let geometry = match &v.geometry {
+                    urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
+                    urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+                    urdf_rs::Geometry::Mesh { filename, scale } => {
+                        meshes += 1;
+                        Geometry::Mesh {
+                            filename: filename.clone(),
+                            scale: scale.map_or([1.0; 3], |s| s.0),
+                            drawn: false,
+                        }
+                    }
+                };
+                Visual {
+                    x_wv: Pose::of(&(x_wl * origin(&v.origin))),
+                    geometry,
+                }
+            })
+            .collect();
+        out.push(LinkView {
+            name: l.name.clone(),
+            finger: finger_of(&l.name),
+            x_wl: Pose::of(x_wl),
+            visuals,
+        });
+    }
+    if meshes > 0 {
+        notes.push(format!(
+            "{meshes} mesh visual(s) of the URDF are not drawn (mesh files are not read yet); primitives are"
+        ));
+    }
+    Ok(out)
+}
+
+/// Whether `link` lies on the chain from `base` (exclusive) to `tip` (inclusive).
+fn chain_has(robot: &urdf_rs::Robot, base: &str, tip: &str, link: &str) -> bool {
+    let parent: HashMap<&str, &str> = robot
+        .joints
+        .iter()
+        .map(|j| (j.child.link.as_str(), j.parent.link.as_str()))
+        .collect();
+    let mut cur = tip;
+    for _ in 0..robot.links.len() {
+        if cur == base {
+            return false;
+        }
+        if cur == link {
+            return true;
+        }
+        match parent.get(cur) {
+            Some(p) => cur = p,
+            None => return false,
+        }
+    }
+    false
+}
+
+/// The object: a beam's cylinder and its deflected axis at the limit, or a note that
+/// only the contacts are known.
+fn object_view(
+    sc: &Scenario,
+    grasp: &Grasp,
+    x_wo: &Isometry3<f64>,
+    x_wo_limit: Option<&Isometry3<f64>>,
+    limit: Option<(&ShowDirection, &AlphaMax)>,
+    exaggeration: Option<f64>,
+) -> ObjectView {
+    let mut v = ObjectView {
+        kind: match grasp.object.kind {
+            ObjectKind::Rigid => "rigid",
+            ObjectKind::Matrix => "matrix",
+            ObjectKind::Beam(_) => "beam",
+        },
+        x_wo: Pose::of(x_wo),
+        x_wo_limit: x_wo_limit.map(Pose::of),
+        cylinder: None,
+        mesh: None,
+        deformed_axis: Vec::new(),
+        exaggeration: 1.0,
+        max_deflection: 0.0,
+        note: "the object is given by its contact points only: its shape is not drawn".into(),
+    };
+    let (ObjectSpec::Beam { length, .. }, ObjectKind::Beam(beam)) = (&sc.object, &grasp.object.kind)
+    else {
+        return v;
+    };
+    let p = grasp.object.x0_oc[0].translation.vector;
+    let radius = p.y.hypot(p.z);
+    v.cylinder = Some(BeamShape {
+        length: *length,
+        radius,
+    });
+    v.note = format!(
+        "beam, length {} m, diameter {} m",
+        length,
+        2.0 * radius
+    );
+    let (Some((d, r)), Some(xl)) = (limit, x_wo_limit) else {
+        return v;
+    };
+    // The beam model's own deflection line at the limit: the load contact's push and
+    // the external force along e_d at O's origin; the supports' reactions follow from
+    // statics inside `deflection`.
+    let lay = &beam.layout;
+    let f1z = r.limit.f_c[lay.load][2];
+    let wf = d.direction.wrench_w;
+    let w_o = xl.rotation.inverse() * Vector3::new(wf[0], wf[1], wf[2]) * r.alpha_max;
+    let w_d = w_o.dot(&lay.e_d);
+    let ej = beam.young_modulus * beam.j_z;
+    const SAMPLES: usize = 61;
+    let xs: Vec<f64> = (0..SAMPLES)
+        .map(|k| -0.5 * length + length * k as f64 / (SAMPLES - 1) as f64)
+        .collect();
+    let defl: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            crate::object::beam::deflection(ej, lay.x[1], lay.x[2], &[(lay.x[0], -f1z), (0.0, w_d)], x)
+                .0
+        })
+        .collect();
+    let vmax = defl.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    if !vmax.is_finite() {
+        return v;
+    }
+    let factor = exaggeration.unwrap_or_else(|| {
+        if vmax > 0.0 {
+            nice_floor(0.02 / vmax).max(1.0)
+        } else {
+            1.0
+        }
+    });
+    v.exaggeration = factor;
+    v.max_deflection = vmax;
+    v.deformed_axis = xs
+        .iter()
+        .zip(&defl)
+        .map(|(&x, &dv)| {
+            let p = xl * nalgebra::Point3::from(Vector3::x() * x + lay.e_d.into_inner() * (dv * factor));
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nice_floor;
+
+    #[test]
+    fn nice_floor_is_a_one_two_five_value_not_above() {
+        for (v, want) in [(0.0042, 0.002), (7.0, 5.0), (1.0, 1.0), (350.0, 200.0)] {
+            let got = nice_floor(v);
+            assert!((got - want).abs() <= 1e-12 * want, "{v}: {got} != {want}");
+        }
+    }
+}
