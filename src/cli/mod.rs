@@ -169,7 +169,7 @@ enum Command {
         #[arg(long, value_name = "K")]
         direction: Option<usize>,
         /// Factor on a flexible object's deflection (default: so that it shows as about 20 mm).
-        #[arg(long, value_name = "F")]
+        #[arg(long, value_name = "F", allow_hyphen_values = true)]
         exaggerate: Option<f64>,
         /// The HTML page to write (default grasp.html).
         #[arg(long, value_name = "FILE.html")]

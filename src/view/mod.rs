@@ -244,6 +244,10 @@ pub struct Scene {
     /// Squeeze lambda (N).
     pub lambda: f64,
     pub units: &'static str,
+    /// Names of the joint variables, the order of `q`.
+    pub joint_order: Vec<String>,
+    /// The preloaded posture the links are drawn at (rad or m).
+    pub q: Vec<f64>,
     pub links: Vec<LinkView>,
     pub pads: Vec<PadView>,
     pub object: ObjectView,
@@ -533,6 +537,8 @@ pub fn build_scene(
         mode: if sc.linear { "linear" } else { "continuation" },
         lambda,
         units: "SI: m, N (forces), N m (moments), rad; positions and vectors in W (the palm), poses X_WA with row-major R_WA",
+        joint_order: hand.joints.iter().map(|j| j.name.clone()).collect(),
+        q: pre.state.q.clone(),
         links,
         pads,
         object,

@@ -1,0 +1,499 @@
+//! `graspwell show` (issue 14): the data the pictures are drawn from, and bad input.
+//!
+//! The forces and the limit state in the page must be the evaluation's own, to the
+//! last bit: the Scene embedded in the HTML written by the real binary is compared with
+//! `graspwell evaluate --json` (numbers kept as printed text). The rest is checked
+//! against what does not come from the view: the links against an independent URDF
+//! walk (tests/common), the cones against atan(mu) of the hand file, the forces in W
+//! against the equilibrium of the object, the contact points against the scenario's
+//! placement, a plan's grasp against the plan file.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+mod common;
+#[path = "support/exact_json.rs"]
+mod exact_json;
+
+use exact_json::{exact_json, num};
+use graspwell::io::load_scenario;
+use graspwell::view::{Geometry, ShowOptions, build_scene, plan_file};
+use nalgebra::{Matrix3, Vector3};
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn table1() -> PathBuf {
+    root().join("examples/paper_table1.toml")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("UTF-8 path")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_graspwell"))
+        .args(args)
+        .output()
+        .expect("cannot start the graspwell binary")
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let o = run(args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "graspwell {args:?} failed:\n{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Expect exit code 2, an `error:` naming every string of `expect`, nothing on stdout.
+fn run_bad(args: &[&str], expect: &[&str]) -> String {
+    let o = run(args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "graspwell {args:?}:\n{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.starts_with("error: "), "{err}");
+    for e in expect {
+        assert!(err.contains(e), "graspwell {args:?}: stderr should contain {e:?}:\n{err}");
+    }
+    assert!(o.stdout.is_empty());
+    err
+}
+
+/// A scratch folder, unique to this process and call, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let dir = std::env::temp_dir().join(format!(
+            "graspwell-show-{}-{}-{name}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn path(&self, file: &str) -> PathBuf {
+        self.0.join(file)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The Scene JSON embedded in a page written by `graspwell show`, numbers exact.
+fn embedded_scene(html: &str) -> Value {
+    let start = r#"<script id="scene-data" type="application/json">"#;
+    let i = html.find(start).expect("the page embeds the scene") + start.len();
+    let j = i + html[i..].find("</script>").expect("closed");
+    exact_json(&html[i..j])
+}
+
+fn bits(v: &Value) -> u64 {
+    num(v).to_bits()
+}
+
+#[test]
+fn page_forces_and_limit_are_evaluate_json_bit_for_bit() {
+    let dir = Scratch::new("bits");
+    let eval = exact_json(&run_ok(&["evaluate", s(&table1()), "--json"]));
+    let cells = eval["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 6);
+    for k in 0..cells.len() {
+        let out = dir.path(&format!("k{k}.html"));
+        let ks = k.to_string();
+        run_ok(&["show", s(&table1()), "--direction", &ks, "--out", s(&out)]);
+        let html = std::fs::read_to_string(&out).unwrap();
+        let sc = embedded_scene(&html);
+        // The first column (E = 15 GPa) is the one shown.
+        let cell = &cells[k][0];
+        let d = &sc["direction"];
+        assert_eq!(num(&d["index"]) as usize, k);
+        assert_eq!(bits(&d["alpha_max"]), bits(&cell["alpha_max"]), "direction {k}");
+        assert_eq!(d["binding"]["kind"], cell["binding"]["kind"]);
+        assert_eq!(d["binding"]["contact"], cell["binding"]["contact"]);
+        assert_eq!(d["binding"]["label"], cell["binding_label"]);
+        // The whole limit state, every number as printed.
+        assert_eq!(d["limit"], cell["limit"], "direction {k}");
+        let contacts = sc["contacts"].as_array().unwrap();
+        assert_eq!(contacts.len(), 3);
+        for (i, c) in contacts.iter().enumerate() {
+            for a in 0..3 {
+                assert_eq!(
+                    bits(&c["f_c_preload"][a]),
+                    bits(&eval["preload_forces"][0][i][a]),
+                    "preload force {i}[{a}]"
+                );
+                assert_eq!(
+                    bits(&c["f_c_limit"][a]),
+                    bits(&cell["limit"]["f_c"][i][a]),
+                    "limit force {i}[{a}], direction {k}"
+                );
+            }
+            let binding = cell["binding"]["contact"].as_str() == Some(&i.to_string())
+                && matches!(
+                    cell["binding"]["kind"].as_str(),
+                    Some("friction") | Some("contact")
+                );
+            assert_eq!(c["binding"], Value::Bool(binding), "contact {i}, direction {k}");
+        }
+        // Size budget of the issue: under 2 MB without meshes.
+        assert!(html.len() < 2_000_000, "{} bytes", html.len());
+    }
+}
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::from(a)
+}
+
+fn rot(r: &[[f64; 3]; 3]) -> Matrix3<f64> {
+    Matrix3::new(
+        r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+    )
+}
+
+#[test]
+fn forces_in_w_balance_the_object_at_the_preload_and_at_the_limit() {
+    // Re-expressed in W through the contact frames, the contact forces must balance:
+    // internal at the preload, the disturbance alpha_max d at the limit (force and
+    // moment about O, with the contact points of the limit state).
+    let sc = load_scenario(&table1()).unwrap();
+    for k in 0..sc.directions.len() {
+        let scene = build_scene(
+            &sc,
+            None,
+            &ShowOptions {
+                direction: Some(k),
+                exaggeration: None,
+            },
+        )
+        .unwrap();
+        let d = scene.direction.as_ref().unwrap();
+        let o = v3(scene.object.x_wo.translation);
+        let ol = v3(scene.object.x_wo_limit.unwrap().translation);
+        let (mut f0, mut m0, mut f1, mut m1) = (
+            Vector3::zeros(),
+            Vector3::zeros(),
+            Vector3::zeros(),
+            Vector3::zeros(),
+        );
+        let mut fmax: f64 = 0.0;
+        for c in &scene.contacts {
+            let (fp, fl) = (v3(c.f_w_preload), v3(c.f_w_limit.unwrap()));
+            // A rotation keeps the length of the force given in C.
+            assert!((fp.norm() - v3(c.f_c_preload).norm()).abs() <= 1e-13 * fp.norm());
+            assert!((fl.norm() - v3(c.f_c_limit.unwrap()).norm()).abs() <= 1e-13 * fl.norm());
+            f0 += fp;
+            m0 += (v3(c.x_wc.translation) - o).cross(&fp);
+            f1 += fl;
+            m1 += (v3(c.p_w_limit.unwrap()) - ol).cross(&fl);
+            fmax = fmax.max(fp.norm()).max(fl.norm());
+        }
+        let load = Vector3::new(d.wrench[0], d.wrench[1], d.wrench[2]) * d.alpha_max;
+        let moment = Vector3::new(d.wrench[3], d.wrench[4], d.wrench[5]) * d.alpha_max;
+        assert!(f0.norm() <= 1e-9 * fmax, "preload net force {f0}");
+        assert!(m0.norm() <= 1e-9 * fmax * 0.2, "preload net moment {m0}");
+        assert!((f1 + load).norm() <= 1e-9 * fmax, "limit: {f1} against {load}, direction {k}");
+        assert!(
+            (m1 + moment).norm() <= 1e-9 * fmax * 0.2,
+            "limit moment {m1}, direction {k}"
+        );
+    }
+}
+
+#[test]
+fn contacts_sit_where_the_scenario_puts_them_and_cones_open_by_atan_mu() {
+    let sc = load_scenario(&table1()).unwrap();
+    let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+    // examples/paper_table1.toml: p_WO = (0, 0, 0.09), R_WO = I, a 10 mm beam, contacts
+    // f1 at x = 0 on +y, f2 at -0.1 and f3 at +0.1 on -y. The preload deforms the beam
+    // and presses the contacts inwards by well under a millimetre.
+    let want = [(0.0, 0.005), (-0.1, -0.005), (0.1, -0.005)];
+    let fingers = ["f1", "f2", "f3"];
+    for (c, ((x, y), f)) in scene.contacts.iter().zip(want.iter().zip(fingers)) {
+        let p = v3(c.x_wc.translation);
+        assert!((p - Vector3::new(*x, *y, 0.09)).norm() < 5e-4, "contact {}: {p}", c.index);
+        assert_eq!(c.finger, f);
+        // Inward normal: towards the beam's axis.
+        let z = rot(&c.x_wc.rotation).column(2).into_owned();
+        assert!((z - Vector3::new(0.0, -y.signum(), 0.0)).norm() < 1e-2, "{z}");
+        // mu = 0.5 for every finger of robots/paper_hand.toml.
+        assert_eq!(c.mu, 0.5);
+        assert_eq!(c.cone_half_angle.to_bits(), 0.5f64.atan().to_bits());
+    }
+    assert_eq!(scene.counts.cones, 3);
+    assert_eq!(scene.counts.contacts, 3);
+    // The beam: length and diameter of the scenario file.
+    let b = scene.object.cylinder.unwrap();
+    assert_eq!((b.length, b.radius), (0.3, 0.005));
+    // The default direction is the one with the smallest alpha_max.
+    let d = scene.direction.unwrap();
+    let min = scene
+        .directions
+        .iter()
+        .map(|x| x.alpha_max)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(d.alpha_max, min);
+}
+
+#[test]
+fn links_are_the_urdf_links_with_visuals_at_an_independent_forward_kinematics() {
+    let sc = load_scenario(&table1()).unwrap();
+    let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+    let robot = graspwell::hand::read_urdf(&root().join("robots/paper_hand.urdf")).unwrap();
+    let with_visuals: Vec<&str> = robot
+        .links
+        .iter()
+        .filter(|l| !l.visual.is_empty())
+        .map(|l| l.name.as_str())
+        .collect();
+    assert!(with_visuals.len() >= 10, "{with_visuals:?}");
+    let names: Vec<&str> = scene.links.iter().map(|l| l.name.as_str()).collect();
+    assert_eq!(names, with_visuals);
+    assert_eq!(scene.counts.links, with_visuals.len());
+    let visuals: usize = robot.links.iter().map(|l| l.visual.len()).sum();
+    assert_eq!(scene.counts.visuals, visuals);
+    let model = &sc.hand.model;
+    assert_eq!(scene.joint_order.len(), model.nq());
+    for l in &scene.links {
+        let t = common::oracle_link_pose(&robot, model, &scene.q, &l.name);
+        let (r, p) = common::split_pose(&t);
+        assert!((v3(l.x_wl.translation) - p).norm() < 1e-12, "{}", l.name);
+        assert!((rot(&l.x_wl.rotation) - r).norm() < 1e-12, "{}", l.name);
+    }
+    // Primitives as the URDF gives them: the palm is a 0.24 x 0.17 x 0.02 m box.
+    let palm = scene.links.iter().find(|l| l.name == "palm").unwrap();
+    assert_eq!(
+        palm.visuals[0].geometry,
+        Geometry::Box {
+            size: [0.24, 0.17, 0.02]
+        }
+    );
+    assert_eq!(palm.finger, None);
+    let distal = scene.links.iter().find(|l| l.name == "f2_distal").unwrap();
+    assert_eq!(distal.finger.as_deref(), Some("f2"));
+}
+
+#[test]
+fn the_deflected_axis_is_the_beam_line_exaggerated_by_the_stated_factor() {
+    let sc = load_scenario(&table1()).unwrap();
+    let opts = |f| ShowOptions {
+        direction: Some(0),
+        exaggeration: f,
+    };
+    let one = build_scene(&sc, None, &opts(Some(1.0))).unwrap().object;
+    let ten = build_scene(&sc, None, &opts(Some(10.0))).unwrap().object;
+    assert_eq!(one.exaggeration, 1.0);
+    assert_eq!(ten.exaggeration, 10.0);
+    assert_eq!(one.deformed_axis.len(), ten.deformed_axis.len());
+    // Offsets from the straight axis (the x axis of O at the limit) scale by the factor.
+    let o = v3(one.x_wo_limit.unwrap().translation);
+    let ex = rot(&one.x_wo_limit.unwrap().rotation).column(0).into_owned();
+    let mut worst: f64 = 0.0;
+    for (a, b) in one.deformed_axis.iter().zip(&ten.deformed_axis) {
+        let off = |p: [f64; 3]| {
+            let r = v3(p) - o;
+            r - ex * r.dot(&ex)
+        };
+        let (oa, ob) = (off(*a), off(*b));
+        assert!((ob - oa * 10.0).norm() <= 1e-12, "{oa} {ob}");
+        worst = worst.max(oa.norm());
+    }
+    assert!((worst - one.max_deflection).abs() <= 1e-12, "{worst} vs {}", one.max_deflection);
+    // Sub-millimetre at these loads (a 10 mm wooden beam, tens of newtons).
+    assert!(one.max_deflection > 1e-6 && one.max_deflection < 1e-3);
+}
+
+/// A plan of examples/paper_plan.toml, written by the binary.
+fn plan_file(dir: &Scratch) -> PathBuf {
+    let out = dir.path("best.json");
+    run_ok(&[
+        "plan",
+        s(&root().join("examples/paper_plan.toml")),
+        "--task",
+        s(&root().join("examples/paper_task.toml")),
+        "--budget",
+        "40",
+        "--threads",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    out
+}
+
+#[test]
+fn a_plan_shows_its_best_grasp_and_its_results() {
+    let dir = Scratch::new("plan");
+    let plan = plan_file(&dir);
+    let out = dir.path("plan.html");
+    let scen = root().join("examples/paper_plan.toml");
+    run_ok(&["show", s(&scen), "--plan", s(&plan), "--out", s(&out)]);
+    let scene = embedded_scene(&std::fs::read_to_string(&out).unwrap());
+    let p = exact_json(&std::fs::read_to_string(&plan).unwrap());
+    let best = &p["result"]["best"];
+    assert_eq!(bits(&scene["lambda"]), bits(&best["lambda"]));
+    // The plan's contacts, in order, at the plan's axial positions (the beam's axis is
+    // O's x, R_WO = I in examples/paper_plan.toml).
+    let o_x = num(&scene["object"]["x_wo"]["translation"][0]);
+    for (i, c) in best["contacts"].as_array().unwrap().iter().enumerate() {
+        let sc_c = &scene["contacts"][i];
+        assert_eq!(sc_c["finger"], c["finger"]);
+        let x = num(&sc_c["x_wc"]["translation"][0]) - o_x;
+        assert!((x - num(&c["x"])).abs() < 1e-6, "contact {i}: {x}");
+        for a in 0..3 {
+            assert_eq!(bits(&sc_c["f_c_preload"][a]), bits(&best["preload_forces"][i][a]));
+        }
+    }
+    // Every task direction's alpha_max as the plan found it, and by default the worst.
+    let dirs = scene["directions"].as_array().unwrap();
+    let want = best["directions"].as_array().unwrap();
+    assert_eq!(dirs.len(), want.len());
+    for (a, b) in dirs.iter().zip(want) {
+        assert_eq!(a["name"], b["name"]);
+        assert_eq!(bits(&a["alpha_max"]), bits(&b["alpha_max"]), "{}", a["name"]);
+    }
+    assert_eq!(scene["direction"]["index"], best["worst"]);
+}
+
+#[test]
+fn svg_has_three_views_and_a_legend_with_units() {
+    let dir = Scratch::new("svg");
+    let svg = dir.path("g.svg");
+    let stdout = run_ok(&[
+        "show",
+        s(&table1()),
+        "--out",
+        s(&dir.path("g.html")),
+        "--svg",
+        s(&svg),
+    ]);
+    assert!(stdout.contains("alpha_max"), "{stdout}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"));
+    assert!(text.trim_end().ends_with("</svg>"));
+    for v in ["front (x-z)", "side (y-z)", "top (x-y)", "20 mm", "1 N =", "alpha_max"] {
+        assert!(text.contains(v), "{v}");
+    }
+    // Three cones and the beam in each view, at least: hulls are polygons.
+    assert!(text.matches("<polygon").count() >= 3 * 4);
+}
+
+#[test]
+fn direction_out_of_range_names_the_range() {
+    let dir = Scratch::new("range");
+    run_bad(
+        &[
+            "show",
+            s(&table1()),
+            "--direction",
+            "6",
+            "--out",
+            s(&dir.path("x.html")),
+        ],
+        &["command line", "--direction", "6 is out of range", "0 to 5", "6 directions"],
+    );
+    assert!(!dir.path("x.html").exists());
+}
+
+#[test]
+fn a_plan_of_another_contact_count_or_hand_is_refused_with_the_reason() {
+    let dir = Scratch::new("bad-plan");
+    let plan = plan_file(&dir);
+    let scen = root().join("examples/paper_plan.toml");
+    let text = std::fs::read_to_string(&plan).unwrap();
+    let edit = |name: &str, f: &dyn Fn(&mut Value)| {
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        f(&mut v["result"]["best"]);
+        let p = dir.path(name);
+        std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        p
+    };
+    let out = dir.path("x.html");
+    // Another contact count.
+    let two = edit("two.json", &|b| {
+        b["contacts"].as_array_mut().unwrap().pop();
+    });
+    run_bad(
+        &["show", s(&scen), "--plan", s(&two), "--out", s(&out)],
+        &["two.json", "result.best.contacts", "2 contacts", "has 3", "another scenario"],
+    );
+    // Another hand: its joints are not the paper hand's.
+    let other = edit("other.json", &|b| {
+        for g in b["gains"].as_array_mut().unwrap() {
+            let j = g["joint"].as_str().unwrap().replace('f', "index");
+            g["joint"] = Value::String(j);
+        }
+    });
+    run_bad(
+        &["show", s(&scen), "--plan", s(&other), "--out", s(&out)],
+        &["other.json", "result.best.gains[0].joint", "'index1_j1'", "'f1_j1'", "another hand"],
+    );
+    let fewer = edit("fewer.json", &|b| {
+        b["gains"].as_array_mut().unwrap().truncate(4);
+    });
+    run_bad(
+        &["show", s(&scen), "--plan", s(&fewer), "--out", s(&out)],
+        &["result.best.gains", "4 joint gains", "9 joint variables", "another hand"],
+    );
+    // Other fingers at the contacts.
+    let swapped = edit("swapped.json", &|b| {
+        b["contacts"][0]["finger"] = Value::String("f3".into());
+    });
+    run_bad(
+        &["show", s(&scen), "--plan", s(&swapped), "--out", s(&out)],
+        &["result.best.contacts[0].finger", "'f3' in the plan"],
+    );
+    // Not a plan at all, and a plan without a grasp.
+    let junk = dir.path("junk.json");
+    std::fs::write(&junk, "[1, 2").unwrap();
+    run_bad(
+        &["show", s(&scen), "--plan", s(&junk), "--out", s(&out)],
+        &["junk.json", "JSON", "line 1"],
+    );
+    let empty = dir.path("empty.json");
+    std::fs::write(&empty, r#"{"status": "finished", "result": {"best": null}}"#).unwrap();
+    run_bad(
+        &["show", s(&scen), "--plan", s(&empty), "--out", s(&out)],
+        &["empty.json", "result.best", "no feasible"],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn bad_exaggeration_is_refused() {
+    let dir = Scratch::new("exaggerate");
+    for bad in ["0.5", "nan", "inf", "-3"] {
+        run_bad(
+            &[
+                "show",
+                s(&table1()),
+                "--exaggerate",
+                bad,
+                "--out",
+                s(&dir.path("x.html")),
+            ],
+            &["command line", "--exaggerate", "[1, 1e9]"],
+        );
+    }
+}
+
+#[test]
+fn library_plan_check_matches_the_cli() {
+    // The library entry refuses the same file with the same reason as the binary.
+    let dir = Scratch::new("lib-plan");
+    let sc = load_scenario(&table1()).unwrap();
+    let p = dir.path("p.json");
+    std::fs::write(&p, r#"{"result": {"best": {"lambda": 20.0, "contacts": [], "gains": []}}}"#)
+        .unwrap();
+    let e = plan_file::load_plan(&p, &sc).unwrap_err().to_string();
+    assert!(e.contains("result.best.contacts") && e.contains("0 contacts"), "{e}");
+}
