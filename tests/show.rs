@@ -497,3 +497,102 @@ fn library_plan_check_matches_the_cli() {
     let e = plan_file::load_plan(&p, &sc).unwrap_err().to_string();
     assert!(e.contains("result.best.contacts") && e.contains("0 contacts"), "{e}");
 }
+
+// ------------------------------------------------------------ sweep plots (issue 14.3)
+
+/// Run a sweep with --csv and --plot; returns (CSV, SVG).
+fn sweep(scenario: &Path, args: &[&str], dir: &Scratch) -> (String, String) {
+    let (csv, svg) = (dir.path("s.csv"), dir.path("s.svg"));
+    let mut a = vec!["sweep", s(scenario)];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&["--csv", s(&csv), "--plot", s(&svg)]);
+    run_ok(&a);
+    (
+        std::fs::read_to_string(&csv).unwrap(),
+        std::fs::read_to_string(&svg).unwrap(),
+    )
+}
+
+/// Every `<text>` of an SVG: its x attribute and its trimmed content.
+fn svg_texts(svg: &str) -> Vec<(f64, String)> {
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let x = t
+                .split("x=\"")
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(f64::NAN);
+            let body = &t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()];
+            (x, body.trim().to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_plot_marks_every_change_of_binding_that_the_csv_records() {
+    let dir = Scratch::new("sweep-changes");
+    // Squeezing harder, the diagonal directions end at the effort limit of a joint:
+    // the binding changes along the sweep.
+    let (csv, svg) = sweep(
+        &table1(),
+        &["--param", "lambda", "--from", "2", "--to", "80", "--steps", "40"],
+        &dir,
+    );
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let n_dirs = (rows[0].len() - 1) / 2;
+    let mut changes = 0;
+    for k in 0..n_dirs {
+        for w in rows.windows(2) {
+            let (a, b) = (w[0][2 + 2 * k], w[1][2 + 2 * k]);
+            if a != b {
+                changes += 1;
+                // The CSV writes ';' for ',' in labels; none of these have one.
+                assert!(
+                    svg_texts(&svg).iter().any(|(_, t)| t == b),
+                    "change to {b:?} not marked"
+                );
+            }
+        }
+    }
+    assert!(changes > 0, "this sweep was chosen because its binding changes");
+    // One ring per change in the plot, one more in the legend.
+    assert_eq!(svg.matches("<circle").count(), changes + 1);
+    assert!(svg.contains("binding constraint"));
+    // A short title (the file name, not its path), the axis in its unit.
+    let texts: Vec<String> = svg_texts(&svg).into_iter().map(|t| t.1).collect();
+    assert!(texts.contains(&"alpha_max vs lambda (paper_table1.toml)".to_string()));
+    assert!(texts.contains(&"lambda (N)".to_string()));
+}
+
+#[test]
+fn sweep_plot_ticks_read_in_gpa_and_the_legend_stays_off_the_curves() {
+    let dir = Scratch::new("sweep-gpa");
+    let (_, svg) = sweep(
+        &root().join("examples/paper_fig4.toml"),
+        &[
+            "--param",
+            "young_modulus",
+            "--from",
+            "1.5e10",
+            "--to",
+            "5e10",
+            "--steps",
+            "8",
+        ],
+        &dir,
+    );
+    let texts = svg_texts(&svg);
+    let has = |t: &str| texts.iter().any(|(_, x)| x == t);
+    assert!(has("young_modulus (GPa)"), "axis unit: {texts:?}");
+    for t in ["15", "20", "50"] {
+        assert!(has(t), "tick {t}: {texts:?}");
+    }
+    assert!(!svg.contains("e10"), "no exponent in the ticks");
+    // No change of binding on this sweep: no rings.
+    assert_eq!(svg.matches("<circle").count(), 0);
+    // The legend (the direction's name) lies right of the plot area (x > 640 px).
+    let (x, _) = texts.iter().find(|(_, t)| t == "(1, 0, 0)").expect("legend entry");
+    assert!(*x > 640.0, "legend at x = {x}");
+}

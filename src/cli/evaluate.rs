@@ -157,7 +157,65 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
         })
 }
 
-/// Plot alpha_max against the parameter, one line per direction, as SVG.
+/// A unit prefix for an axis whose values reach `max_abs`: the factor to divide by and
+/// the unit to print (GPa rather than `1.500e10` Pa).
+pub fn engineering_unit(max_abs: f64, unit: &str) -> (f64, String) {
+    if unit == "-" || unit.is_empty() {
+        return (1.0, unit.to_string());
+    }
+    let (f, p) = if max_abs >= 1e9 {
+        (1e9, "G")
+    } else if max_abs >= 1e6 {
+        (1e6, "M")
+    } else if max_abs >= 1e3 {
+        (1e3, "k")
+    } else if max_abs > 0.0 && max_abs < 1e-3 {
+        (1e-6, "u")
+    } else if max_abs > 0.0 && max_abs < 1.0 {
+        (1e-3, "m")
+    } else {
+        (1.0, "")
+    };
+    (f, format!("{p}{unit}"))
+}
+
+/// A tick label: at most 4 significant digits, no exponent, no trailing zeros.
+pub fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    let decimals = if a == 0.0 || a >= 1000.0 {
+        0
+    } else {
+        (3 - a.log10().floor() as i32).clamp(0, 6) as usize
+    };
+    let t = format!("{v:.decimals$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" { "0".into() } else { t }
+}
+
+/// Where the binding constraint changes along a sweep, per direction: (index of the
+/// first point with the new binding, its label).
+pub fn binding_changes(sc: &Scenario, points: &[SweepPoint]) -> Vec<Vec<(usize, String)>> {
+    (0..sc.directions.len())
+        .map(|k| {
+            let labels: Vec<String> = points
+                .iter()
+                .map(|p| label(&p.results[k].binding, &sc.hand.model, &sc.fingers))
+                .collect();
+            (1..labels.len())
+                .filter(|&i| labels[i] != labels[i - 1])
+                .map(|i| (i, labels[i].clone()))
+                .collect()
+        })
+        .collect()
+}
+
+/// Plot alpha_max against the parameter, one line per direction, as SVG: engineering
+/// units on the axis, a ring (and the new label) where the binding constraint changes,
+/// and the legend beside the plot, where it cannot cover a curve.
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
@@ -190,44 +248,102 @@ pub fn sweep_svg(
     } else {
         (x0 - 0.5, x0 + 0.5)
     };
+    let (xf, xunit) = engineering_unit(x0.abs().max(x1.abs()), param.unit());
+    let changes = binding_changes(sc, points);
+    let n_changes: usize = changes.iter().map(|c| c.len()).sum();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 520)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (900, 520)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        let title = format!("alpha_max against {} ({})", param.name(), sc.path.display());
-        let mut chart = ChartBuilder::on(&root)
+        let (plot, side) = root.split_horizontally(640);
+        let file = sc
+            .path
+            .file_name()
+            .map_or_else(|| sc.path.display().to_string(), |f| f.to_string_lossy().into_owned());
+        let title = format!("alpha_max vs {} ({file})", param.name());
+        let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 18))
             .margin(15)
-            .margin_right(45)
+            .margin_right(25)
             .x_label_area_size(45)
             .y_label_area_size(60)
             .build_cartesian_2d(x0..x1, ylo..yhi)
             .map_err(|e| fail(e.to_string()))?;
         chart
             .configure_mesh()
-            .x_desc(format!("{} ({})", param.name(), param.unit()))
+            .x_desc(format!("{} ({xunit})", param.name()))
             .y_desc("alpha_max (N)")
-            .x_label_formatter(&|v| format!("{v:.3e}"))
+            .x_label_formatter(&|v| tick_label(v / xf))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()
             .map_err(|e| fail(e.to_string()))?;
-        for (k, d) in sc.directions.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
+        let color = |k: usize| Palette99::pick(k).to_rgba();
+        for k in 0..sc.directions.len() {
+            let c = color(k);
             let series = points.iter().map(|p| (p.value, p.results[k].alpha_max));
             chart
-                .draw_series(LineSeries::new(series, color.stroke_width(2)))
-                .map_err(|e| fail(e.to_string()))?
-                .label(d.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .draw_series(LineSeries::new(series, c.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            for (i, what) in &changes[k] {
+                let pt = (points[*i].value, points[*i].results[k].alpha_max);
+                chart
+                    .draw_series(std::iter::once(Circle::new(pt, 5, c.stroke_width(2))))
+                    .map_err(|e| fail(e.to_string()))?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        what.clone(),
+                        pt,
+                        ("sans-serif", 11).into_font().color(&c),
+                    )))
+                    .map_err(|e| fail(e.to_string()))?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
+        // The legend, beside the plot.
+        let font = ("sans-serif", 13).into_font();
+        let mut y = 60;
+        for (k, d) in sc.directions.iter().enumerate() {
+            let c = color(k);
+            side.draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            let binding = points
+                .last()
+                .map(|p| label(&p.results[k].binding, &sc.hand.model, &sc.fingers))
+                .unwrap_or_default();
+            side.draw(&Text::new(d.name.clone(), (36, y - 7), font.clone()))
+                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new(
+                format!("at the end: {binding}"),
+                (36, y + 8),
+                ("sans-serif", 10).into_font().color(&BLACK.mix(0.7)),
+            ))
             .map_err(|e| fail(e.to_string()))?;
+            y += 36;
+        }
+        if n_changes > 0 {
+            side.draw(&Circle::new((17, y), 5, BLACK.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new("binding constraint", (36, y - 7), font.clone()))
+                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new("changes (to the label)", (36, y + 8), font.clone()))
+                .map_err(|e| fail(e.to_string()))?;
+        }
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     write_atomic(path, &svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{engineering_unit, tick_label};
+
+    #[test]
+    fn engineering_units_and_ticks_read_like_a_person_writes_them() {
+        assert_eq!(engineering_unit(5e10, "Pa"), (1e9, "GPa".to_string()));
+        assert_eq!(engineering_unit(80.0, "N"), (1.0, "N".to_string()));
+        assert_eq!(engineering_unit(2.0, "-"), (1.0, "-".to_string()));
+        assert_eq!(tick_label(15.0), "15");
+        assert_eq!(tick_label(22.66), "22.66");
+        assert_eq!(tick_label(0.125), "0.125");
+        assert_eq!(tick_label(-0.0), "0");
+    }
 }
