@@ -19,7 +19,7 @@ pub const DEFORMED: &str = "#8e44ad";
 
 const PANEL: f64 = 400.0;
 const MARGIN: f64 = 24.0;
-const LEGEND_H: f64 = 230.0;
+const LINE_H: f64 = 19.0;
 
 /// A view: which axes of W go right and up, and which comes towards the viewer.
 struct View {
@@ -334,8 +334,12 @@ pub fn render(scene: &Scene) -> String {
         scale = scale.min(inner / (x1 - x0).max(1e-3)).min((inner - 20.0) / (y1 - y0).max(1e-3));
         boxes.push((x0, x1, y0, y1));
     }
+    let lines = legend(scene);
     let width = 3.0 * PANEL;
-    let height = PANEL + LEGEND_H;
+    // Panels as tall as the tallest view needs (a beam grasp is wide and flat).
+    let tallest = boxes.iter().map(|b| b.3 - b.2).fold(0.0, f64::max);
+    let panel_h = (tallest * scale + 2.0 * MARGIN + 40.0).min(PANEL);
+    let height = panel_h + 20.0 + LINE_H * lines.len() as f64;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -357,11 +361,11 @@ pub fn render(scene: &Scene) -> String {
     for (k, v) in vs.iter().enumerate() {
         let (x0, x1, y0, y1) = boxes[k];
         let ox = k as f64 * PANEL + 0.5 * PANEL - 0.5 * (x0 + x1) * scale;
-        let oy = 0.5 * PANEL + 10.0 + 0.5 * (y0 + y1) * scale;
+        let oy = 0.5 * panel_h + 5.0 + 0.5 * (y0 + y1) * scale;
         let px = |p: &Vector3<f64>| (ox + p.dot(&v.right) * scale, oy - p.dot(&v.up) * scale);
         let _ = writeln!(
             s,
-            r##"<g><rect x="{}" y="0" width="{PANEL}" height="{PANEL}" fill="none" stroke="#ccc"/><text x="{}" y="18" font-weight="bold">{}</text>"##,
+            r##"<g><rect x="{}" y="0" width="{PANEL}" height="{panel_h:.1}" fill="none" stroke="#ccc"/><text x="{}" y="18" font-weight="bold">{}</text>"##,
             k as f64 * PANEL,
             k as f64 * PANEL + 8.0,
             esc(v.name)
@@ -414,7 +418,7 @@ pub fn render(scene: &Scene) -> String {
         }
         // A 20 mm scale bar.
         let bx = k as f64 * PANEL + 12.0;
-        let by = PANEL - 14.0;
+        let by = panel_h - 14.0;
         let _ = writeln!(
             s,
             r##"<line x1="{bx}" y1="{by}" x2="{:.1}" y2="{by}" stroke="#000" stroke-width="2"/><text x="{:.1}" y="{:.1}">20 mm</text></g>"##,
@@ -423,8 +427,25 @@ pub fn render(scene: &Scene) -> String {
             by + 4.0
         );
     }
-    // Legend.
-    let mut lines: Vec<(Option<&str>, String)> = Vec::new();
+    for (i, (c, t)) in lines.iter().enumerate() {
+        let y = panel_h + 22.0 + LINE_H * i as f64;
+        if let Some(c) = c {
+            let _ = writeln!(
+                s,
+                r#"<line x1="12" y1="{:.1}" x2="36" y2="{:.1}" stroke="{c}" stroke-width="4"/>"#,
+                y - 4.0,
+                y - 4.0
+            );
+        }
+        let _ = writeln!(s, r#"<text x="44" y="{y:.1}">{}</text>"#, esc(t));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The legend's lines: a colour key (if any) and a text.
+fn legend(scene: &Scene) -> Vec<(Option<&'static str>, String)> {
+    let mut lines: Vec<(Option<&'static str>, String)> = Vec::new();
     lines.push((None, scene.title.clone()));
     lines.push((
         None,
@@ -481,20 +502,7 @@ pub fn render(scene: &Scene) -> String {
         }
     }
     lines.push((None, "units: m, N; all in W (the palm frame)".into()));
-    for (i, (c, t)) in lines.iter().enumerate() {
-        let y = PANEL + 22.0 + 19.0 * i as f64;
-        if let Some(c) = c {
-            let _ = writeln!(
-                s,
-                r#"<line x1="12" y1="{:.1}" x2="36" y2="{:.1}" stroke="{c}" stroke-width="4"/>"#,
-                y - 4.0,
-                y - 4.0
-            );
-        }
-        let _ = writeln!(s, r#"<text x="44" y="{y:.1}">{}</text>"#, esc(t));
-    }
-    s.push_str("</svg>\n");
-    s
+    lines
 }
 
 #[cfg(test)]
