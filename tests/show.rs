@@ -596,3 +596,120 @@ fn sweep_plot_ticks_read_in_gpa_and_the_legend_stays_off_the_curves() {
     let (x, _) = texts.iter().find(|(_, t)| t == "(1, 0, 0)").expect("legend entry");
     assert!(*x > 640.0, "legend at x = {x}");
 }
+
+// ------------------------------------------------------------------- mesh visuals
+
+/// A tetrahedron in millimetres, as an ASCII STL (values exact in f32).
+const TETRA_STL: &str = "solid tetra
+facet normal 0 0 -1
+ outer loop
+  vertex 0 0 0
+  vertex 0 100 0
+  vertex 100 0 0
+ endloop
+endfacet
+facet normal 0 -1 0
+ outer loop
+  vertex 0 0 0
+  vertex 100 0 0
+  vertex 0 0 20
+ endloop
+endfacet
+facet normal -1 0 0
+ outer loop
+  vertex 0 0 0
+  vertex 0 0 20
+  vertex 0 100 0
+ endloop
+endfacet
+facet normal 1 1 1
+ outer loop
+  vertex 100 0 0
+  vertex 0 100 0
+  vertex 0 0 20
+ endloop
+endfacet
+endsolid tetra
+";
+
+#[test]
+fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
+    let dir = Scratch::new("mesh");
+    let urdf = std::fs::read_to_string(root().join("robots/paper_hand.urdf")).unwrap();
+    let palm_box = r#"<geometry><box size="0.24 0.17 0.02"/></geometry>"#;
+    assert_eq!(urdf.matches(palm_box).count(), 1);
+    let knuckle = r#"<geometry><cylinder radius="0.009" length="0.015"/></geometry>"#;
+    let urdf = urdf
+        .replacen(
+            palm_box,
+            r#"<geometry><mesh filename="package://paper_hand/meshes/palm.stl" scale="0.001 0.001 0.001"/></geometry>"#,
+            1,
+        )
+        .replacen(
+            knuckle,
+            r#"<geometry><mesh filename="meshes/absent.stl"/></geometry>"#,
+            1,
+        );
+    std::fs::create_dir_all(dir.path("meshes")).unwrap();
+    std::fs::write(dir.path("meshes/palm.stl"), TETRA_STL).unwrap();
+    std::fs::write(dir.path("paper_hand.urdf"), urdf).unwrap();
+    std::fs::copy(root().join("robots/paper_hand.toml"), dir.path("paper_hand.toml")).unwrap();
+    let scen = std::fs::read_to_string(table1())
+        .unwrap()
+        .replace("../robots/paper_hand.toml", "paper_hand.toml");
+    std::fs::write(dir.path("grasp.toml"), scen).unwrap();
+    let sc = load_scenario(&dir.path("grasp.toml")).unwrap();
+    let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+
+    let palm = scene.links.iter().find(|l| l.name == "palm").unwrap();
+    match &palm.visuals[0].geometry {
+        Geometry::Mesh {
+            drawn: true,
+            mesh: Some(m),
+            scale,
+            ..
+        } => {
+            assert_eq!(*scale, [0.001; 3]);
+            assert_eq!(m.triangles.len(), 4);
+            let mut v = m.vertices.clone();
+            v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            assert_eq!(
+                v,
+                [
+                    [0.0, 0.0, 0.0],
+                    [0.0, 0.0, 20.0 * 0.001],
+                    [0.0, 100.0 * 0.001, 0.0],
+                    [100.0 * 0.001, 0.0, 0.0]
+                ]
+            );
+        }
+        other => panic!("palm: {other:?}"),
+    }
+    let k = scene.links.iter().find(|l| l.name == "f1_knuckle").unwrap();
+    match &k.visuals[0].geometry {
+        Geometry::Mesh {
+            drawn: false,
+            mesh: None,
+            reason: Some(r),
+            ..
+        } => assert_eq!(r, "file not found"),
+        other => panic!("f1_knuckle: {other:?}"),
+    }
+    assert!(
+        scene
+            .notes
+            .iter()
+            .any(|n| n.contains("1 mesh visual(s)") && n.contains("meshes/absent.stl")),
+        "{:?}",
+        scene.notes
+    );
+    // The drawn visuals: all of the URDF's but the missing mesh.
+    let robot = graspwell::hand::read_urdf(&dir.path("paper_hand.urdf")).unwrap();
+    let all: usize = robot.links.iter().map(|l| l.visual.len()).sum();
+    assert_eq!(scene.counts.visuals, all - 1);
+    // And the page holds the triangles.
+    let out = dir.path("mesh.html");
+    run_ok(&["show", s(&dir.path("grasp.toml")), "--out", s(&out)]);
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains(r#""triangles":[["#), "the mesh is embedded");
+}

@@ -71,12 +71,16 @@ pub enum Geometry {
     Sphere {
         radius: f64,
     },
-    /// A mesh file, named as in the URDF. Mesh files are not read yet: `drawn` is false
-    /// and the legend says so.
+    /// A mesh file, named as in the URDF (`package://` paths are looked for below the
+    /// URDF's folder and its parents). STL files are read: `mesh` holds the triangles
+    /// in V, scaled; a file that is absent, unreadable or of another format is not
+    /// drawn (`drawn` false, `reason` says why, and so does the legend).
     Mesh {
         filename: String,
         scale: [f64; 3],
         drawn: bool,
+        mesh: Option<TriMesh>,
+        reason: Option<String>,
     },
 }
 
@@ -655,7 +659,12 @@ fn link_views(
             .find(|f| f.tip_link == link || chain_has(&robot, &f.base_link, &f.tip_link, link))
             .map(|f| f.name.clone())
     };
-    let mut meshes = 0;
+    let urdf_dir = sc
+        .hand
+        .urdf_path
+        .parent()
+        .unwrap_or(std::path::Path::new("."));
+    let mut missing = 0;
     let mut out = Vec::new();
     for l in &robot.links {
         if l.visual.is_empty() {
@@ -680,11 +689,20 @@ fn link_views(
                     },
                     urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
                     urdf_rs::Geometry::Mesh { filename, scale } => {
-                        meshes += 1;
+                        let scale = scale.map_or([1.0; 3], |s| s.0);
+                        let (mesh, reason) = match read_mesh(urdf_dir, filename, scale) {
+                            Ok(m) => (Some(m), None),
+                            Err(why) => {
+                                missing += 1;
+                                (None, Some(why))
+                            }
+                        };
                         Geometry::Mesh {
                             filename: filename.clone(),
-                            scale: scale.map_or([1.0; 3], |s| s.0),
-                            drawn: false,
+                            scale,
+                            drawn: mesh.is_some(),
+                            mesh,
+                            reason,
                         }
                     }
                 };
@@ -701,12 +719,91 @@ fn link_views(
             visuals,
         });
     }
-    if meshes > 0 {
+    if missing > 0 {
+        let first = out
+            .iter()
+            .flat_map(|l: &LinkView| &l.visuals)
+            .find_map(|v| match &v.geometry {
+                Geometry::Mesh {
+                    filename,
+                    reason: Some(r),
+                    ..
+                } => Some(format!("{filename}: {r}")),
+                _ => None,
+            })
+            .unwrap_or_default();
         notes.push(format!(
-            "{meshes} mesh visual(s) of the URDF are not drawn (mesh files are not read yet); primitives are"
+            "{missing} mesh visual(s) of the URDF are not drawn (only STL files that can be found are read; first: {first})"
         ));
     }
     Ok(out)
+}
+
+/// Where a URDF mesh filename points: a `file://` or plain path (relative to the URDF's
+/// folder), or `package://PKG/REST`, looked for as REST and PKG/REST below the URDF's
+/// folder and its three nearest parents (a package folder is not known here).
+pub fn resolve_mesh(urdf_dir: &std::path::Path, filename: &str) -> Option<std::path::PathBuf> {
+    if let Some(rest) = filename.strip_prefix("package://") {
+        let sub = rest.split_once('/').map_or(rest, |(_, s)| s);
+        return urdf_dir
+            .ancestors()
+            .take(4)
+            .flat_map(|d| [d.join(sub), d.join(rest)])
+            .find(|p| p.is_file());
+    }
+    let path = std::path::Path::new(filename.strip_prefix("file://").unwrap_or(filename));
+    let p = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        urdf_dir.join(path)
+    };
+    p.is_file().then_some(p)
+}
+
+/// Read an STL mesh file of a URDF visual, scaled, in its visual frame (m).
+fn read_mesh(
+    urdf_dir: &std::path::Path,
+    filename: &str,
+    scale: [f64; 3],
+) -> std::result::Result<TriMesh, String> {
+    let path = resolve_mesh(urdf_dir, filename).ok_or_else(|| "file not found".to_string())?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.as_deref() != Some("stl") {
+        return Err(format!(
+            "{} files are not read (STL only)",
+            ext.unwrap_or_else(|| "extension-less".into())
+        ));
+    }
+    let mut f = std::fs::File::open(&path).map_err(|e| format!("cannot open: {e}"))?;
+    let m = stl_io::read_stl(&mut f).map_err(|e| format!("not a readable STL file: {e}"))?;
+    let n = m.vertices.len();
+    let mut triangles = Vec::with_capacity(m.faces.len());
+    for t in &m.faces {
+        if t.vertices.iter().any(|&v| v >= n) {
+            return Err("a triangle names a vertex the file does not have".into());
+        }
+        triangles.push(t.vertices.map(|v| v as u32));
+    }
+    let vertices: Vec<[f64; 3]> = m
+        .vertices
+        .iter()
+        .map(|v| {
+            [
+                f64::from(v[0]) * scale[0],
+                f64::from(v[1]) * scale[1],
+                f64::from(v[2]) * scale[2],
+            ]
+        })
+        .collect();
+    if vertices.iter().flatten().any(|x| !x.is_finite()) {
+        return Err("a vertex is not finite".into());
+    }
+    Ok(TriMesh {
+        vertices,
+        triangles,
+    })
 }
 
 /// Whether `link` lies on the chain from `base` (exclusive) to `tip` (inclusive).

@@ -156,6 +156,22 @@ fn items(scene: &Scene) -> Vec<Item> {
                     width: 1.0,
                     opacity: 0.9,
                 }),
+                Geometry::Mesh { mesh: Some(m), .. } => {
+                    // The convex hull of the mesh's vertices: an outline, enough for a
+                    // static picture (the page draws the triangles).
+                    let step = (m.vertices.len() / 2000).max(1);
+                    out.push(Item::Hull {
+                        pts: m
+                            .vertices
+                            .iter()
+                            .step_by(step)
+                            .map(|p| at(&v.x_wv, Vector3::from(*p)))
+                            .collect(),
+                        fill,
+                        stroke,
+                        opacity: 0.9,
+                    });
+                }
                 Geometry::Mesh { .. } => {}
             }
         }

@@ -58,7 +58,13 @@
       else if (g.shape === 'cylinder') { geo = new THREE.CylinderGeometry(g.radius, g.radius, g.length, 32); turn = Y_TO_Z; }
       else if (g.shape === 'capsule') { geo = new THREE.CapsuleGeometry(g.radius, g.length, 8, 24); turn = Y_TO_Z; }
       else if (g.shape === 'sphere') geo = new THREE.SphereGeometry(g.radius, 32, 16);
-      if (!geo) return; // meshes are not read yet (the legend says so)
+      else if (g.shape === 'mesh' && g.mesh) {
+        geo = new THREE.BufferGeometry();
+        geo.setAttribute('position', new THREE.Float32BufferAttribute([].concat.apply([], g.mesh.vertices), 3));
+        geo.setIndex([].concat.apply([], g.mesh.triangles));
+        geo.computeVertexNormals();
+      }
+      if (!geo) return; // a mesh file that could not be read (the legend says so)
       if (turn) geo.applyMatrix4(turn);
       var mesh = new THREE.Mesh(geo, material(link.finger ? COLORS.finger : COLORS.palm, 1));
       mesh.name = 'link:' + link.name;
