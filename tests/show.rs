@@ -57,7 +57,10 @@ fn run_bad(args: &[&str], expect: &[&str]) -> String {
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.starts_with("error: "), "{err}");
     for e in expect {
-        assert!(err.contains(e), "graspwell {args:?}: stderr should contain {e:?}:\n{err}");
+        assert!(
+            err.contains(e),
+            "graspwell {args:?}: stderr should contain {e:?}:\n{err}"
+        );
     }
     assert!(o.stdout.is_empty());
     err
@@ -117,7 +120,11 @@ fn page_forces_and_limit_are_evaluate_json_bit_for_bit() {
         let cell = &cells[k][0];
         let d = &sc["direction"];
         assert_eq!(num(&d["index"]) as usize, k);
-        assert_eq!(bits(&d["alpha_max"]), bits(&cell["alpha_max"]), "direction {k}");
+        assert_eq!(
+            bits(&d["alpha_max"]),
+            bits(&cell["alpha_max"]),
+            "direction {k}"
+        );
         assert_eq!(d["binding"]["kind"], cell["binding"]["kind"]);
         assert_eq!(d["binding"]["contact"], cell["binding"]["contact"]);
         assert_eq!(d["binding"]["label"], cell["binding_label"]);
@@ -143,7 +150,11 @@ fn page_forces_and_limit_are_evaluate_json_bit_for_bit() {
                     cell["binding"]["kind"].as_str(),
                     Some("friction") | Some("contact")
                 );
-            assert_eq!(c["binding"], Value::Bool(binding), "contact {i}, direction {k}");
+            assert_eq!(
+                c["binding"],
+                Value::Bool(binding),
+                "contact {i}, direction {k}"
+            );
         }
         // Size budget of the issue: under 2 MB without meshes.
         assert!(html.len() < 2_000_000, "{} bytes", html.len());
@@ -201,7 +212,10 @@ fn forces_in_w_balance_the_object_at_the_preload_and_at_the_limit() {
         let moment = Vector3::new(d.wrench[3], d.wrench[4], d.wrench[5]) * d.alpha_max;
         assert!(f0.norm() <= 1e-9 * fmax, "preload net force {f0}");
         assert!(m0.norm() <= 1e-9 * fmax * 0.2, "preload net moment {m0}");
-        assert!((f1 + load).norm() <= 1e-9 * fmax, "limit: {f1} against {load}, direction {k}");
+        assert!(
+            (f1 + load).norm() <= 1e-9 * fmax,
+            "limit: {f1} against {load}, direction {k}"
+        );
         assert!(
             (m1 + moment).norm() <= 1e-9 * fmax * 0.2,
             "limit moment {m1}, direction {k}"
@@ -220,11 +234,18 @@ fn contacts_sit_where_the_scenario_puts_them_and_cones_open_by_atan_mu() {
     let fingers = ["f1", "f2", "f3"];
     for (c, ((x, y), f)) in scene.contacts.iter().zip(want.iter().zip(fingers)) {
         let p = v3(c.x_wc.translation);
-        assert!((p - Vector3::new(*x, *y, 0.09)).norm() < 5e-4, "contact {}: {p}", c.index);
+        assert!(
+            (p - Vector3::new(*x, *y, 0.09)).norm() < 5e-4,
+            "contact {}: {p}",
+            c.index
+        );
         assert_eq!(c.finger, f);
         // Inward normal: towards the beam's axis.
         let z = rot(&c.x_wc.rotation).column(2).into_owned();
-        assert!((z - Vector3::new(0.0, -y.signum(), 0.0)).norm() < 1e-2, "{z}");
+        assert!(
+            (z - Vector3::new(0.0, -y.signum(), 0.0)).norm() < 1e-2,
+            "{z}"
+        );
         // mu = 0.5 for every finger of robots/paper_hand.toml.
         assert_eq!(c.mu, 0.5);
         assert_eq!(c.cone_half_angle.to_bits(), 0.5f64.atan().to_bits());
@@ -296,7 +317,9 @@ fn the_deflected_axis_is_the_beam_line_exaggerated_by_the_stated_factor() {
     assert_eq!(one.deformed_axis.len(), ten.deformed_axis.len());
     // Offsets from the straight axis (the x axis of O at the limit) scale by the factor.
     let o = v3(one.x_wo_limit.unwrap().translation);
-    let ex = rot(&one.x_wo_limit.unwrap().rotation).column(0).into_owned();
+    let ex = rot(&one.x_wo_limit.unwrap().rotation)
+        .column(0)
+        .into_owned();
     let mut worst: f64 = 0.0;
     for (a, b) in one.deformed_axis.iter().zip(&ten.deformed_axis) {
         let off = |p: [f64; 3]| {
@@ -307,7 +330,11 @@ fn the_deflected_axis_is_the_beam_line_exaggerated_by_the_stated_factor() {
         assert!((ob - oa * 10.0).norm() <= 1e-12, "{oa} {ob}");
         worst = worst.max(oa.norm());
     }
-    assert!((worst - one.max_deflection).abs() <= 1e-12, "{worst} vs {}", one.max_deflection);
+    assert!(
+        (worst - one.max_deflection).abs() <= 1e-12,
+        "{worst} vs {}",
+        one.max_deflection
+    );
     // Sub-millimetre at these loads (a 10 mm wooden beam, tens of newtons).
     assert!(one.max_deflection > 1e-6 && one.max_deflection < 1e-3);
 }
@@ -350,7 +377,10 @@ fn a_plan_shows_its_best_grasp_and_its_results() {
         let x = num(&sc_c["x_wc"]["translation"][0]) - o_x;
         assert!((x - num(&c["x"])).abs() < 1e-6, "contact {i}: {x}");
         for a in 0..3 {
-            assert_eq!(bits(&sc_c["f_c_preload"][a]), bits(&best["preload_forces"][i][a]));
+            assert_eq!(
+                bits(&sc_c["f_c_preload"][a]),
+                bits(&best["preload_forces"][i][a])
+            );
         }
     }
     // Every task direction's alpha_max as the plan found it, and by default the worst.
@@ -359,7 +389,12 @@ fn a_plan_shows_its_best_grasp_and_its_results() {
     assert_eq!(dirs.len(), want.len());
     for (a, b) in dirs.iter().zip(want) {
         assert_eq!(a["name"], b["name"]);
-        assert_eq!(bits(&a["alpha_max"]), bits(&b["alpha_max"]), "{}", a["name"]);
+        assert_eq!(
+            bits(&a["alpha_max"]),
+            bits(&b["alpha_max"]),
+            "{}",
+            a["name"]
+        );
     }
     assert_eq!(scene["direction"]["index"], best["worst"]);
 }
@@ -380,7 +415,14 @@ fn svg_has_three_views_and_a_legend_with_units() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg"));
     assert!(text.trim_end().ends_with("</svg>"));
-    for v in ["front (x-z)", "side (y-z)", "top (x-y)", "20 mm", "1 N =", "alpha_max"] {
+    for v in [
+        "front (x-z)",
+        "side (y-z)",
+        "top (x-y)",
+        "20 mm",
+        "1 N =",
+        "alpha_max",
+    ] {
         assert!(text.contains(v), "{v}");
     }
     // Three cones and the beam in each view, at least: hulls are polygons.
@@ -399,7 +441,13 @@ fn direction_out_of_range_names_the_range() {
             "--out",
             s(&dir.path("x.html")),
         ],
-        &["command line", "--direction", "6 is out of range", "0 to 5", "6 directions"],
+        &[
+            "command line",
+            "--direction",
+            "6 is out of range",
+            "0 to 5",
+            "6 directions",
+        ],
     );
     assert!(!dir.path("x.html").exists());
 }
@@ -424,7 +472,13 @@ fn a_plan_of_another_contact_count_or_hand_is_refused_with_the_reason() {
     });
     run_bad(
         &["show", s(&scen), "--plan", s(&two), "--out", s(&out)],
-        &["two.json", "result.best.contacts", "2 contacts", "has 3", "another scenario"],
+        &[
+            "two.json",
+            "result.best.contacts",
+            "2 contacts",
+            "has 3",
+            "another scenario",
+        ],
     );
     // Another hand: its joints are not the paper hand's.
     let other = edit("other.json", &|b| {
@@ -435,14 +489,25 @@ fn a_plan_of_another_contact_count_or_hand_is_refused_with_the_reason() {
     });
     run_bad(
         &["show", s(&scen), "--plan", s(&other), "--out", s(&out)],
-        &["other.json", "result.best.gains[0].joint", "'index1_j1'", "'f1_j1'", "another hand"],
+        &[
+            "other.json",
+            "result.best.gains[0].joint",
+            "'index1_j1'",
+            "'f1_j1'",
+            "another hand",
+        ],
     );
     let fewer = edit("fewer.json", &|b| {
         b["gains"].as_array_mut().unwrap().truncate(4);
     });
     run_bad(
         &["show", s(&scen), "--plan", s(&fewer), "--out", s(&out)],
-        &["result.best.gains", "4 joint gains", "9 joint variables", "another hand"],
+        &[
+            "result.best.gains",
+            "4 joint gains",
+            "9 joint variables",
+            "another hand",
+        ],
     );
     // Other fingers at the contacts.
     let swapped = edit("swapped.json", &|b| {
@@ -460,7 +525,11 @@ fn a_plan_of_another_contact_count_or_hand_is_refused_with_the_reason() {
         &["junk.json", "JSON", "line 1"],
     );
     let empty = dir.path("empty.json");
-    std::fs::write(&empty, r#"{"status": "finished", "result": {"best": null}}"#).unwrap();
+    std::fs::write(
+        &empty,
+        r#"{"status": "finished", "result": {"best": null}}"#,
+    )
+    .unwrap();
     run_bad(
         &["show", s(&scen), "--plan", s(&empty), "--out", s(&out)],
         &["empty.json", "result.best", "no feasible"],
@@ -492,10 +561,16 @@ fn library_plan_check_matches_the_cli() {
     let dir = Scratch::new("lib-plan");
     let sc = load_scenario(&table1()).unwrap();
     let p = dir.path("p.json");
-    std::fs::write(&p, r#"{"result": {"best": {"lambda": 20.0, "contacts": [], "gains": []}}}"#)
-        .unwrap();
+    std::fs::write(
+        &p,
+        r#"{"result": {"best": {"lambda": 20.0, "contacts": [], "gains": []}}}"#,
+    )
+    .unwrap();
     let e = plan_file::load_plan(&p, &sc).unwrap_err().to_string();
-    assert!(e.contains("result.best.contacts") && e.contains("0 contacts"), "{e}");
+    assert!(
+        e.contains("result.best.contacts") && e.contains("0 contacts"),
+        "{e}"
+    );
 }
 
 // ------------------------------------------------------------ sweep plots (issue 14.3)
@@ -537,10 +612,16 @@ fn sweep_plot_marks_every_change_of_binding_that_the_csv_records() {
     // the binding changes along the sweep.
     let (csv, svg) = sweep(
         &table1(),
-        &["--param", "lambda", "--from", "2", "--to", "80", "--steps", "40"],
+        &[
+            "--param", "lambda", "--from", "2", "--to", "80", "--steps", "40",
+        ],
         &dir,
     );
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     let n_dirs = (rows[0].len() - 1) / 2;
     let mut changes = 0;
     for k in 0..n_dirs {
@@ -556,7 +637,10 @@ fn sweep_plot_marks_every_change_of_binding_that_the_csv_records() {
             }
         }
     }
-    assert!(changes > 0, "this sweep was chosen because its binding changes");
+    assert!(
+        changes > 0,
+        "this sweep was chosen because its binding changes"
+    );
     // One ring per change in the plot, one more in the legend.
     assert_eq!(svg.matches("<circle").count(), changes + 1);
     assert!(svg.contains("binding constraint"));
@@ -593,7 +677,10 @@ fn sweep_plot_ticks_read_in_gpa_and_the_legend_stays_off_the_curves() {
     // No change of binding on this sweep: no rings.
     assert_eq!(svg.matches("<circle").count(), 0);
     // The legend (the direction's name) lies right of the plot area (x > 640 px).
-    let (x, _) = texts.iter().find(|(_, t)| t == "(1, 0, 0)").expect("legend entry");
+    let (x, _) = texts
+        .iter()
+        .find(|(_, t)| t == "(1, 0, 0)")
+        .expect("legend entry");
     assert!(*x > 640.0, "legend at x = {x}");
 }
 
@@ -653,7 +740,11 @@ fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
     std::fs::create_dir_all(dir.path("meshes")).unwrap();
     std::fs::write(dir.path("meshes/palm.stl"), TETRA_STL).unwrap();
     std::fs::write(dir.path("paper_hand.urdf"), urdf).unwrap();
-    std::fs::copy(root().join("robots/paper_hand.toml"), dir.path("paper_hand.toml")).unwrap();
+    std::fs::copy(
+        root().join("robots/paper_hand.toml"),
+        dir.path("paper_hand.toml"),
+    )
+    .unwrap();
     let scen = std::fs::read_to_string(table1())
         .unwrap()
         .replace("../robots/paper_hand.toml", "paper_hand.toml");

@@ -40,7 +40,10 @@ struct Scratch(PathBuf);
 
 impl Scratch {
     fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("graspwell-show-browser-{}-{name}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!(
+            "graspwell-show-browser-{}-{name}",
+            std::process::id()
+        ));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         Scratch(dir)
@@ -96,7 +99,11 @@ fn browse(chrome: &Path, dir: &Path, page: &Path, extra: &[String]) -> (String, 
             None if Instant::now() > deadline => {
                 let _ = child.kill();
                 let _ = child.wait();
-                panic!("{} did not finish within 120 s on {}", chrome.display(), page.display());
+                panic!(
+                    "{} did not finish within 120 s on {}",
+                    chrome.display(),
+                    page.display()
+                );
             }
             None => std::thread::sleep(Duration::from_millis(50)),
         }
@@ -106,9 +113,12 @@ fn browse(chrome: &Path, dir: &Path, page: &Path, extra: &[String]) -> (String, 
 
 /// The value of `data-NAME="..."` on the status element of a dumped DOM.
 fn status_attr(dom: &str, name: &str) -> String {
-    let i = dom
-        .find(r#"id="graspwell-status""#)
-        .unwrap_or_else(|| panic!("no status element in the DOM:\n{}", &dom[..dom.len().min(2000)]));
+    let i = dom.find(r#"id="graspwell-status""#).unwrap_or_else(|| {
+        panic!(
+            "no status element in the DOM:\n{}",
+            &dom[..dom.len().min(2000)]
+        )
+    });
     let tag_end = i + dom[i..].find('>').unwrap();
     let tag = &dom[i..tag_end];
     let key = format!("data-{name}=\"");
@@ -167,7 +177,12 @@ fn the_page_renders_the_paper_grasp_in_headless_chromium() {
 
     // A picture, not a blank canvas.
     let shot = dir.0.join("shot.png");
-    browse(&chrome, &dir.0, &page, &[format!("--screenshot={}", shot.display())]);
+    browse(
+        &chrome,
+        &dir.0,
+        &page,
+        &[format!("--screenshot={}", shot.display())],
+    );
     let decoder = png::Decoder::new(std::io::BufReader::new(
         std::fs::File::open(&shot).unwrap_or_else(|e| panic!("no screenshot: {e}")),
     ));
@@ -188,13 +203,22 @@ fn the_page_renders_the_paper_grasp_in_headless_chromium() {
             sum += lum;
             sum2 += lum * lum;
             // The page's background is #f4f4f2.
-            if (p[0] as i32 - 0xf4).abs() + (p[1] as i32 - 0xf4).abs() + (p[2] as i32 - 0xf2).abs() > 24 {
+            if (p[0] as i32 - 0xf4).abs() + (p[1] as i32 - 0xf4).abs() + (p[2] as i32 - 0xf2).abs()
+                > 24
+            {
                 off_bg += 1;
             }
         }
     }
     let var = sum2 / n - (sum / n) * (sum / n);
-    assert!(var > 100.0, "screenshot nearly uniform: luminance variance {var}");
+    assert!(
+        var > 100.0,
+        "screenshot nearly uniform: luminance variance {var}"
+    );
     let share = off_bg as f64 / n;
-    assert!(share > 0.05, "only {:.1} % of the view is not background", 100.0 * share);
+    assert!(
+        share > 0.05,
+        "only {:.1} % of the view is not background",
+        100.0 * share
+    );
 }

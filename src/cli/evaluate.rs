@@ -256,10 +256,10 @@ pub fn sweep_svg(
         let root = SVGBackend::with_string(&mut svg, (900, 520)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
         let (plot, side) = root.split_horizontally(640);
-        let file = sc
-            .path
-            .file_name()
-            .map_or_else(|| sc.path.display().to_string(), |f| f.to_string_lossy().into_owned());
+        let file = sc.path.file_name().map_or_else(
+            || sc.path.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        );
         let title = format!("alpha_max vs {} ({file})", param.name());
         let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 18))
@@ -324,8 +324,12 @@ pub fn sweep_svg(
                 .map_err(|e| fail(e.to_string()))?;
             side.draw(&Text::new("binding constraint", (36, y - 7), font.clone()))
                 .map_err(|e| fail(e.to_string()))?;
-            side.draw(&Text::new("changes (to the label)", (36, y + 8), font.clone()))
-                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new(
+                "changes (to the label)",
+                (36, y + 8),
+                font.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
         }
         root.present().map_err(|e| fail(e.to_string()))?;
     }

@@ -30,10 +30,7 @@ pub fn show(a: &ShowArgs) -> Result<String> {
         }
     }
     let sc = crate::io::load_scenario(a.scenario)?;
-    let plan = a
-        .plan
-        .map(|p| plan_file::load_plan(p, &sc))
-        .transpose()?;
+    let plan = a.plan.map(|p| plan_file::load_plan(p, &sc)).transpose()?;
     let scene = build_scene(
         &sc,
         plan.as_ref(),
@@ -103,7 +100,10 @@ fn to_png(svg_text: &str, png: &Path) -> Result<()> {
                 tmp_svg.clone().into(),
             ],
         ),
-        ("magick", vec![tmp_svg.clone().into(), tmp_png.clone().into()]),
+        (
+            "magick",
+            vec![tmp_svg.clone().into(), tmp_png.clone().into()],
+        ),
     ];
     let mut done = false;
     for (tool, args) in &tools {

@@ -527,11 +527,7 @@ pub fn build_scene(
     };
     Ok(Scene {
         title: match plan {
-            Some(p) => format!(
-                "{}: best grasp of {}",
-                sc.path.display(),
-                p.path.display()
-            ),
+            Some(p) => format!("{}: best grasp of {}", sc.path.display(), p.path.display()),
             None => format!("{}", sc.path.display()),
         },
         scenario: sc.path.display().to_string(),
@@ -632,10 +628,9 @@ pub fn link_poses(
                         UnitQuaternion::from_scaled_axis(a * v),
                     )
                 }
-                urdf_rs::JointType::Prismatic => Isometry3::from_parts(
-                    Translation3::from(a * v),
-                    UnitQuaternion::identity(),
-                ),
+                urdf_rs::JointType::Prismatic => {
+                    Isometry3::from_parts(Translation3::from(a * v), UnitQuaternion::identity())
+                }
                 _ => Isometry3::identity(),
             };
             stack.push((j.child.link.as_str(), x * origin(&j.origin) * motion));
@@ -854,7 +849,8 @@ fn object_view(
         max_deflection: 0.0,
         note: "the object is given by its contact points only: its shape is not drawn".into(),
     };
-    let (ObjectSpec::Beam { length, .. }, ObjectKind::Beam(beam)) = (&sc.object, &grasp.object.kind)
+    let (ObjectSpec::Beam { length, .. }, ObjectKind::Beam(beam)) =
+        (&sc.object, &grasp.object.kind)
     else {
         return v;
     };
@@ -864,11 +860,7 @@ fn object_view(
         length: *length,
         radius,
     });
-    v.note = format!(
-        "beam, length {} m, diameter {} m",
-        length,
-        2.0 * radius
-    );
+    v.note = format!("beam, length {} m, diameter {} m", length, 2.0 * radius);
     let (Some((d, r)), Some(xl)) = (limit, x_wo_limit) else {
         return v;
     };
@@ -888,8 +880,14 @@ fn object_view(
     let defl: Vec<f64> = xs
         .iter()
         .map(|&x| {
-            crate::object::beam::deflection(ej, lay.x[1], lay.x[2], &[(lay.x[0], -f1z), (0.0, w_d)], x)
-                .0
+            crate::object::beam::deflection(
+                ej,
+                lay.x[1],
+                lay.x[2],
+                &[(lay.x[0], -f1z), (0.0, w_d)],
+                x,
+            )
+            .0
         })
         .collect();
     let vmax = defl.iter().fold(0.0f64, |m, d| m.max(d.abs()));
@@ -909,7 +907,8 @@ fn object_view(
         .iter()
         .zip(&defl)
         .map(|(&x, &dv)| {
-            let p = xl * nalgebra::Point3::from(Vector3::x() * x + lay.e_d.into_inner() * (dv * factor));
+            let p = xl
+                * nalgebra::Point3::from(Vector3::x() * x + lay.e_d.into_inner() * (dv * factor));
             [p.x, p.y, p.z]
         })
         .collect();

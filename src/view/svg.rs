@@ -108,7 +108,10 @@ fn ring(c: Vector3<f64>, ex: Vector3<f64>, ey: Vector3<f64>, r: f64) -> Vec<Vect
 fn cylinder_pts(p: &Pose, axis: usize, r: f64, l: f64) -> Vec<Vector3<f64>> {
     let m = rot(p);
     let a = m.column(axis).into_owned();
-    let (e1, e2) = (m.column((axis + 1) % 3).into_owned(), m.column((axis + 2) % 3).into_owned());
+    let (e1, e2) = (
+        m.column((axis + 1) % 3).into_owned(),
+        m.column((axis + 2) % 3).into_owned(),
+    );
     let c = Vector3::from(p.translation);
     let mut v = ring(c + a * (0.5 * l), e1, e2, r);
     v.extend(ring(c - a * (0.5 * l), e1, e2, r));
@@ -119,7 +122,12 @@ fn items(scene: &Scene) -> Vec<Item> {
     let mut out = Vec::new();
     for l in &scene.links {
         for v in &l.visuals {
-            let fill = if l.finger.is_some() { "#b8c2cc" } else { "#8a949e" }.to_string();
+            let fill = if l.finger.is_some() {
+                "#b8c2cc"
+            } else {
+                "#8a949e"
+            }
+            .to_string();
             let stroke = "#4a545e".to_string();
             match &v.geometry {
                 Geometry::Box { size } => {
@@ -134,7 +142,12 @@ fn items(scene: &Scene) -> Vec<Item> {
                             }
                         }
                     }
-                    out.push(Item::Hull { pts, fill, stroke, opacity: 0.9 });
+                    out.push(Item::Hull {
+                        pts,
+                        fill,
+                        stroke,
+                        opacity: 0.9,
+                    });
                 }
                 Geometry::Cylinder { radius, length } => out.push(Item::Hull {
                     pts: cylinder_pts(&v.x_wv, 2, *radius, *length),
@@ -196,7 +209,12 @@ fn items(scene: &Scene) -> Vec<Item> {
     }
     if scene.object.deformed_axis.len() > 1 {
         out.push(Item::Line {
-            pts: scene.object.deformed_axis.iter().map(|p| Vector3::from(*p)).collect(),
+            pts: scene
+                .object
+                .deformed_axis
+                .iter()
+                .map(|p| Vector3::from(*p))
+                .collect(),
             stroke: DEFORMED.into(),
             width: 2.0,
             dash: true,
@@ -208,7 +226,12 @@ fn items(scene: &Scene) -> Vec<Item> {
         let apex = Vector3::from(c.x_wc.translation);
         let z = m.column(2).into_owned();
         let r = h * c.cone_half_angle.tan().min(3.0);
-        let mut pts = ring(apex + z * h, m.column(0).into_owned(), m.column(1).into_owned(), r);
+        let mut pts = ring(
+            apex + z * h,
+            m.column(0).into_owned(),
+            m.column(1).into_owned(),
+            r,
+        );
         pts.push(apex);
         out.push(Item::Hull {
             pts,
@@ -248,13 +271,27 @@ fn items(scene: &Scene) -> Vec<Item> {
         let o = Vector3::from(scene.object.x_wo.translation);
         let f = Vector3::new(d.wrench[0], d.wrench[1], d.wrench[2]);
         let m = Vector3::new(d.wrench[3], d.wrench[4], d.wrench[5]);
-        let (v, dash) = if f.norm() > 0.0 { (f, false) } else { (m, true) };
+        let (v, dash) = if f.norm() > 0.0 {
+            (f, false)
+        } else {
+            (m, true)
+        };
         if v.norm() > 0.0 {
             let to = o + v.normalize() * scene.scales.direction;
             if dash {
-                out.push(Item::Line { pts: vec![o, to], stroke: DIRECTION.into(), width: 2.5, dash: true });
+                out.push(Item::Line {
+                    pts: vec![o, to],
+                    stroke: DIRECTION.into(),
+                    width: 2.5,
+                    dash: true,
+                });
             } else {
-                out.push(Item::Arrow { from: o, to, stroke: DIRECTION.into(), width: 3.0 });
+                out.push(Item::Arrow {
+                    from: o,
+                    to,
+                    stroke: DIRECTION.into(),
+                    width: 3.0,
+                });
             }
         }
     }
@@ -308,7 +345,10 @@ fn hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 
 /// Escape text for SVG.
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// Every W point an item spans (for the fit).
@@ -333,7 +373,12 @@ pub fn render(scene: &Scene) -> String {
     let mut boxes = Vec::new();
     let mut scale = f64::INFINITY;
     for v in &vs {
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for it in &all {
             for p in extent_points(it) {
                 let (x, y) = (p.dot(&v.right), p.dot(&v.up));
@@ -347,7 +392,9 @@ pub fn render(scene: &Scene) -> String {
             (x0, x1, y0, y1) = (-0.1, 0.1, -0.1, 0.1);
         }
         let inner = PANEL - 2.0 * MARGIN;
-        scale = scale.min(inner / (x1 - x0).max(1e-3)).min((inner - 20.0) / (y1 - y0).max(1e-3));
+        scale = scale
+            .min(inner / (x1 - x0).max(1e-3))
+            .min((inner - 20.0) / (y1 - y0).max(1e-3));
         boxes.push((x0, x1, y0, y1));
     }
     let lines = legend(scene);
@@ -362,7 +409,10 @@ pub fn render(scene: &Scene) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="13">"#
     );
     let _ = writeln!(s, r#"<title>{}</title>"#, esc(&scene.title));
-    let _ = writeln!(s, r#"<rect width="{width}" height="{height}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<rect width="{width}" height="{height}" fill="white"/>"#
+    );
     let _ = writeln!(
         s,
         r##"<defs>{}</defs>"##,
@@ -393,7 +443,12 @@ pub fn render(scene: &Scene) -> String {
         });
         for i in order {
             match &all[i] {
-                Item::Hull { pts, fill, stroke, opacity } => {
+                Item::Hull {
+                    pts,
+                    fill,
+                    stroke,
+                    opacity,
+                } => {
                     let h = hull(pts.iter().map(px).collect());
                     let d: Vec<String> = h.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
                     let _ = writeln!(
@@ -402,7 +457,14 @@ pub fn render(scene: &Scene) -> String {
                         d.join(" ")
                     );
                 }
-                Item::Circle { c, r, fill, stroke, width, opacity } => {
+                Item::Circle {
+                    c,
+                    r,
+                    fill,
+                    stroke,
+                    width,
+                    opacity,
+                } => {
                     let (x, y) = px(c);
                     let rr = (r * scale).max(2.0);
                     let _ = writeln!(
@@ -410,16 +472,34 @@ pub fn render(scene: &Scene) -> String {
                         r#"<circle cx="{x:.1}" cy="{y:.1}" r="{rr:.1}" fill="{fill}" fill-opacity="{opacity}" stroke="{stroke}" stroke-width="{width}"/>"#
                     );
                 }
-                Item::Line { pts, stroke, width, dash } => {
-                    let d: Vec<String> = pts.iter().map(px).map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+                Item::Line {
+                    pts,
+                    stroke,
+                    width,
+                    dash,
+                } => {
+                    let d: Vec<String> = pts
+                        .iter()
+                        .map(px)
+                        .map(|(x, y)| format!("{x:.1},{y:.1}"))
+                        .collect();
                     let _ = writeln!(
                         s,
                         r#"<polyline points="{}" fill="none" stroke="{stroke}" stroke-width="{width}"{}/>"#,
                         d.join(" "),
-                        if *dash { r#" stroke-dasharray="6,3""# } else { "" }
+                        if *dash {
+                            r#" stroke-dasharray="6,3""#
+                        } else {
+                            ""
+                        }
                     );
                 }
-                Item::Arrow { from, to, stroke, width } => {
+                Item::Arrow {
+                    from,
+                    to,
+                    stroke,
+                    width,
+                } => {
                     let (a, b) = (px(from), px(to));
                     if (a.0 - b.0).hypot(a.1 - b.1) < 1.0 {
                         continue; // seen end-on: nothing to show in this view
@@ -427,7 +507,11 @@ pub fn render(scene: &Scene) -> String {
                     let _ = writeln!(
                         s,
                         r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{stroke}" stroke-width="{width}" marker-end="url(#head{})"/>"#,
-                        a.0, a.1, b.0, b.1, &stroke[1..]
+                        a.0,
+                        a.1,
+                        b.0,
+                        b.1,
+                        &stroke[1..]
                     );
                 }
             }
@@ -495,7 +579,10 @@ fn legend(scene: &Scene) -> Vec<(Option<&'static str>, String)> {
         ),
     ));
     if scene.direction.is_some() {
-        lines.push((Some(LIMIT), "contact forces at the limit state (alpha = alpha_max)".into()));
+        lines.push((
+            Some(LIMIT),
+            "contact forces at the limit state (alpha = alpha_max)".into(),
+        ));
     }
     lines.push((
         Some(BINDING),
@@ -527,7 +614,13 @@ mod tests {
 
     #[test]
     fn hull_of_a_square_with_an_inner_point_is_its_corners() {
-        let h = hull(vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.5, 0.5)]);
+        let h = hull(vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.5, 0.5),
+        ]);
         assert_eq!(h.len(), 4);
         assert!(!h.contains(&(0.5, 0.5)));
     }
