@@ -3,8 +3,8 @@
 //! Every error caused by what a user supplied (a file, a field in it, a command-line
 //! argument) is an [`Error::Input`] or one of the more specific input variants, and
 //! names where the bad value came from, the field and what is wrong. The CLI maps
-//! [`Error::exit_code`] to the process exit code: 2 for bad input, 1 for an internal
-//! failure.
+//! [`Error::exit_code`] to the process exit code: 2 for bad input, 4 for an environment
+//! that refused a write (stdout closed or full, a disk full), 1 for an internal failure.
 
 use std::path::PathBuf;
 
@@ -63,6 +63,36 @@ pub enum Error {
     #[error("{0}")]
     Numerical(String),
 
+    /// An output file named on the command line (`--out`, `--csv`, `--plot`) cannot be
+    /// written there: checked before any computation, so a bad path costs nothing.
+    #[error("{option} {}: {message}", file.display())]
+    Output {
+        /// The command-line option that names the file.
+        option: String,
+        file: PathBuf,
+        message: String,
+    },
+
+    /// The environment refused a write that the command line asked for: stdout closed
+    /// (a pipe whose reader left) or full (`/dev/full`), a disk full while writing an
+    /// output file. Not a bug and not bad input: exit code 4.
+    #[error("{0}")]
+    Environment(String),
+
+    /// A computed quantity that would reach the output is not finite. The last line of
+    /// defence behind input validation: the value is never printed, and the error names
+    /// the output field and the input that produced it.
+    #[error(
+        "{input}: the result's {field} came out as {value}, not a finite number; it is not printed (the input leads to a degenerate computation)"
+    )]
+    NonFinite {
+        /// The input file(s) of the run.
+        input: String,
+        /// Where in the output, e.g. `cells[0][1].alpha_max`.
+        field: String,
+        value: f64,
+    },
+
     /// A bug: something the library should never produce.
     #[error("internal error: {0}")]
     Internal(String),
@@ -82,11 +112,12 @@ impl Error {
         }
     }
 
-    /// Process exit code for this error: 2 for bad input (the user can fix it), 1 for
-    /// an internal failure.
+    /// Process exit code for this error: 2 for bad input (the user can fix it), 4 for
+    /// the environment (stdout or a disk refused a write), 1 for an internal failure.
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Internal(_) => 1,
+            Error::Environment(_) => 4,
             _ => 2,
         }
     }

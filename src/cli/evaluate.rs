@@ -17,8 +17,11 @@ fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
 
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
+    // The table prints the same numbers as the JSON: check them once, on the JSON.
+    let report = TableJson::new(sc, t);
+    super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
-        return super::to_json(&TableJson::new(sc, t));
+        return super::to_json(&report);
     }
     let mut out = String::new();
     let mode = if sc.linear {
@@ -143,31 +146,21 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
     out
 }
 
-/// Write `text` to `path` atomically (a temporary file beside it, then a rename).
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| Error::Io {
-            file: path.to_path_buf(),
-            message: format!("cannot write: {e}"),
-        })
-}
-
-/// Plot alpha_max against the parameter, one line per direction, as SVG.
+/// Plot alpha_max against the parameter, one line per direction: the SVG text (`path`,
+/// the `--plot` file, names drawing errors).
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
     points: &[SweepPoint],
     path: &Path,
-) -> Result<()> {
+) -> Result<String> {
     use plotters::prelude::*;
-    let fail = |e: String| Error::Io {
-        file: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
+    // Drawing into a string has no environment to fail on: a failure is a bug.
+    let fail = |e: String| {
+        Error::Internal(format!(
+            "--plot {}: cannot draw the plot: {e}",
+            path.display()
+        ))
     };
     let (x0, x1) = (
         points.first().map_or(0.0, |p| p.value),
@@ -229,5 +222,5 @@ pub fn sweep_svg(
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    write_atomic(path, &svg)
+    Ok(svg)
 }

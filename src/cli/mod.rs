@@ -4,18 +4,20 @@
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
 //! are rendered as `error: <message>` on stderr with the exit code of
-//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 1 for an
+//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 4 for an
+//! environment that refused a write (stdout closed or full, a full disk), 1 for an
 //! internal failure. Nothing here panics on user input: every value is checked before
-//! it reaches the kinematics, which assert their preconditions.
+//! it reaches the kinematics, which assert their preconditions; every output path is
+//! checked before the computation, and every number before it is printed (`output`).
 
 mod evaluate;
 mod input;
 mod kinematics;
+mod output;
 mod plan;
 mod summary;
 
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
 
@@ -185,7 +187,7 @@ where
         }
     };
     match execute(&cli.command) {
-        Ok(out) => match write_stdout(&out) {
+        Ok(out) => match output::write_stdout(&out) {
             Ok(()) => 0,
             Err(e) => report(&e),
         },
@@ -203,6 +205,7 @@ fn execute(cmd: &Command) -> Result<String> {
     match cmd {
         Command::Hand { hand, json } => {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
+            output::check_finite(&summary::report(&h), &inputs(&[&h.file, &h.urdf]))?;
             summary::render(&h, *json)
         }
         Command::Kinematics { hand, q, json } => {
@@ -211,6 +214,7 @@ fn execute(cmd: &Command) -> Result<String> {
             for w in &q.warnings {
                 eprintln!("warning: {w}");
             }
+            output::check_finite(&kinematics::report(&h, &q), &inputs(&[&h.file, &h.urdf]))?;
             kinematics::render(&h, &q, *json)
         }
         Command::Evaluate {
@@ -282,19 +286,33 @@ fn execute(cmd: &Command) -> Result<String> {
                     "young_modulus applies to a beam object only".into(),
                 ));
             }
+            // Before the sweep, so a bad path costs nothing.
+            let sources = [sc.path.as_path(), &sc.hand.path, &sc.hand.urdf_path];
+            let csv = csv
+                .as_ref()
+                .map(|f| output::prepare("--csv", f, &sources))
+                .transpose()?;
+            let plot = plot
+                .as_ref()
+                .map(|f| output::prepare("--plot", f, &sources))
+                .transpose()?;
+            if let (Some(a), Some(b)) = (&csv, &plot) {
+                output::distinct(a, b)?;
+            }
             let values: Vec<f64> = (0..*steps)
                 .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
                 .collect();
             let points = crate::study::sweep(&sc, p, &values)?;
+            output::check_finite(&points, &inputs(&[&sc.path]))?;
             let text = evaluate::sweep_csv(&sc, p, &points);
-            if let Some(path) = plot {
-                evaluate::sweep_svg(&sc, p, &points, path)?;
-                eprintln!("wrote {}", path.display());
+            if let Some(out) = &plot {
+                out.write(evaluate::sweep_svg(&sc, p, &points, out.path())?.as_bytes())?;
+                eprintln!("wrote {}", out.path().display());
             }
-            match csv {
-                Some(path) => {
-                    evaluate::write_atomic(path, &text)?;
-                    eprintln!("wrote {}", path.display());
+            match &csv {
+                Some(out) => {
+                    out.write(text.as_bytes())?;
+                    eprintln!("wrote {}", out.path().display());
                     Ok(String::new())
                 }
                 None => Ok(text),
@@ -342,14 +360,12 @@ fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
     Ok(())
 }
 
-/// Write to stdout; a closed pipe (`graspwell ... | head`) is not an error.
-fn write_stdout(text: &str) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(Error::Internal(format!("cannot write to stdout: {e}"))),
-    }
+/// The input files of a run, for messages: `a.toml, b.toml`.
+fn inputs(files: &[&Path]) -> String {
+    let mut names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    // A bare URDF is both the hand and its URDF.
+    names.dedup();
+    names.join(", ")
 }
 
 /// Serialize a report as pretty JSON followed by a newline.

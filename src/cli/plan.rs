@@ -74,10 +74,21 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
         );
         b
     });
-    let mut write_error: Option<Error> = None;
     let sc = crate::io::load_scenario(a.scenario)?;
     let task = crate::io::load_task(a.task)?;
     check_task(&sc, &task)?;
+    // Before the search, so a bad path costs nothing.
+    let sources = [
+        sc.path.as_path(),
+        &task.path,
+        &sc.hand.path,
+        &sc.hand.urdf_path,
+    ];
+    let out = a
+        .out
+        .map(|f| super::output::prepare("--out", f, &sources))
+        .transpose()?;
+    let input = super::inputs(&[&sc.path, &task.path]);
     let mut planner = Planner::from_scenario(&sc, &task.directions)?;
     if let Some(b) = a.budget {
         planner = planner.budget(b);
@@ -91,16 +102,20 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     if let Some(k) = a.top {
         planner = planner.top(k);
     }
-    // Ctrl-C stops the search after the current batch; the result is the best so far.
+    // Ctrl-C, SIGTERM (what `timeout` and `kill` send) and SIGHUP (the terminal closed)
+    // stop the search after the current batch; the result is the best so far.
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let flag = cancel.clone();
         // Fails only if a handler is already installed (a second plan in one process).
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
-    let out = a.out.cloned();
     let bar_ref = bar.as_ref();
-    let write_error_ref = &mut write_error;
+    let out_ref = out.as_ref();
+    let input_ref = input.as_str();
+    // A snapshot that cannot be written (a disk full meanwhile) must not cost the
+    // search: say so once and go on; the final write reports the failure.
+    let mut warned = false;
     planner = planner
         .cancel_flag(cancel.clone())
         .on_progress(move |done, total, best| {
@@ -111,7 +126,7 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
                     b.set_message(format!("best margin {:.4}", c.score));
                 }
             }
-            if let Some(path) = &out {
+            if let Some(o) = out_ref {
                 let file = OutFile {
                     status: "running",
                     units: UNITS,
@@ -120,10 +135,14 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
                     best_so_far: best,
                     result: None,
                 };
-                if let Err(e) =
-                    super::to_json(&file).and_then(|t| super::evaluate::write_atomic(path, &t))
-                {
-                    write_error_ref.get_or_insert(e);
+                let written = super::output::check_finite(&file, input_ref)
+                    .and_then(|()| super::to_json(&file))
+                    .and_then(|t| o.write(t.as_bytes()));
+                if let Err(e) = written {
+                    if !warned {
+                        warned = true;
+                        eprintln!("warning: the best so far is not saved: {e}");
+                    }
                 }
             }
         });
@@ -131,10 +150,8 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if let Some(e) = write_error {
-        return Err(e);
-    }
-    if let Some(path) = a.out {
+    super::output::check_finite(&result, &input)?;
+    if let Some(o) = &out {
         let file = OutFile {
             status: if result.interrupted {
                 "interrupted"
@@ -147,8 +164,18 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
             best_so_far: None,
             result: Some(&result),
         };
-        super::evaluate::write_atomic(path, &super::to_json(&file)?)?;
-        eprintln!("wrote {}", path.display());
+        if let Err(e) = o.write(super::to_json(&file)?.as_bytes()) {
+            // The search is done: print its result before reporting that it could not
+            // be saved, so it is not lost.
+            let text = if a.json {
+                super::to_json(&result)?
+            } else {
+                summary(&sc, &result)
+            };
+            super::output::write_stdout(&text)?;
+            return Err(e);
+        }
+        eprintln!("wrote {}", o.path().display());
     }
     if a.json {
         return super::to_json(&result);
@@ -286,6 +313,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
     let mut ws = Workspace::new(&grasp);
     let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+    super::output::check_finite(&r, &super::inputs(&[&sc.path, &task.path]))?;
     if json {
         return super::to_json(&r);
     }
