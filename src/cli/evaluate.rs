@@ -224,3 +224,37 @@ pub fn sweep_svg(
     }
     Ok(svg)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's Table 1 with one alpha_max made NaN, as a broken evaluator would
+    /// leave it: neither the table nor the JSON may print it.
+    #[test]
+    fn a_nan_in_a_rendered_table_is_refused_naming_the_cell_and_the_scenario() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
+        let sc = crate::io::load_scenario(&path).unwrap();
+        let mut t = crate::study::evaluate_table(&sc).unwrap();
+        assert!(render_table(&sc, &t, false).is_ok());
+        t.cells[2][1].alpha_max = f64::NAN;
+        for json in [false, true] {
+            match render_table(&sc, &t, json) {
+                Err(Error::NonFinite {
+                    input,
+                    field,
+                    value,
+                }) => {
+                    assert_eq!(input, path.display().to_string());
+                    assert_eq!(field, "cells[2][1].alpha_max");
+                    assert!(value.is_nan());
+                }
+                other => panic!("json {json}: {other:?}"),
+            }
+        }
+        t.cells[2][1].alpha_max = 1.0;
+        t.cells[0][0].limit.energy = f64::INFINITY;
+        let e = render_table(&sc, &t, true).unwrap_err();
+        assert!(e.to_string().contains("cells[0][0].limit.energy"), "{e}");
+    }
+}

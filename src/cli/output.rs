@@ -597,3 +597,144 @@ impl serde::ser::SerializeStructVariant for FiniteCompound<'_> {
         self.finish()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh, empty directory for one test.
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!(
+            "graspwell-output-unit-{}-{name}",
+            std::process::id()
+        ));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[derive(serde::Serialize)]
+    struct Report {
+        name: String,
+        best: Option<Best>,
+        top: Vec<Best>,
+    }
+
+    #[derive(serde::Serialize)]
+    struct Best {
+        score: f64,
+        directions: Vec<[f64; 2]>,
+    }
+
+    fn report(x: f64) -> Report {
+        Report {
+            name: "r".into(),
+            best: Some(Best {
+                score: 1.5,
+                directions: vec![[1.0, 2.0], [3.0, x]],
+            }),
+            top: vec![],
+        }
+    }
+
+    #[test]
+    fn a_finite_report_passes_the_backstop() {
+        check_finite(&report(4.0), "a.toml").unwrap();
+    }
+
+    #[test]
+    fn a_nan_deep_in_a_report_is_refused_naming_its_field_and_the_input() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            match check_finite(&report(bad), "a.toml, task.toml") {
+                Err(Error::NonFinite {
+                    input,
+                    field,
+                    value,
+                }) => {
+                    assert_eq!(input, "a.toml, task.toml");
+                    assert_eq!(field, "best.directions[1][1]");
+                    assert_eq!(value.to_bits(), bad.to_bits());
+                }
+                other => panic!("{bad}: {other:?}"),
+            }
+        }
+        let e = check_finite(&report(f64::NAN), "a.toml").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("a.toml: "), "{msg}");
+        assert!(msg.contains("best.directions[1][1]") && msg.contains("NaN"), "{msg}");
+        assert_eq!(e.exit_code(), 2);
+    }
+
+    #[test]
+    fn a_failed_rename_leaves_no_temporary_file() {
+        let dir = scratch("rename");
+        let target = dir.join("best.json");
+        let out = prepare("--out", &target, &[]).unwrap();
+        // The check passed; now the target becomes a directory, so the rename fails
+        // after the temporary file was written.
+        fs::create_dir(&target).unwrap();
+        let e = out.write(b"{}\n").unwrap_err();
+        assert!(matches!(e, Error::Environment(_)), "{e:?}");
+        assert_eq!(e.exit_code(), 4);
+        assert!(e.to_string().contains("--out") && e.to_string().contains("best.json"));
+        assert_eq!(entries(&dir), ["best.json"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_vanished_directory_is_an_environment_error() {
+        let dir = scratch("vanished");
+        let sub = dir.join("sub");
+        fs::create_dir(&sub).unwrap();
+        let out = prepare("--csv", &sub.join("a.csv"), &[]).unwrap();
+        fs::remove_dir(&sub).unwrap();
+        let e = out.write(b"x\n").unwrap_err();
+        assert!(matches!(e, Error::Environment(_)), "{e:?}");
+        assert!(entries(&dir).is_empty());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_existing_file_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = scratch("perms");
+        let target = dir.join("a.csv");
+        fs::write(&target, "old").unwrap();
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o640)).unwrap();
+        prepare("--csv", &target, &[])
+            .unwrap()
+            .write(b"new")
+            .unwrap();
+        assert_eq!(fs::read_to_string(&target).unwrap(), "new");
+        let mode = fs::metadata(&target).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o640);
+        assert_eq!(entries(&dir), ["a.csv"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_symlink_loop_is_refused() {
+        let dir = scratch("loop");
+        std::os::unix::fs::symlink("b", dir.join("a")).unwrap();
+        std::os::unix::fs::symlink("a", dir.join("b")).unwrap();
+        let e = prepare("--out", &dir.join("a"), &[]).unwrap_err();
+        assert!(e.to_string().contains("symlinks"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_path_ending_in_a_slash_is_refused() {
+        let e = prepare("--out", Path::new("no_such_dir/"), &[]).unwrap_err();
+        assert!(e.to_string().contains("names a directory"), "{e}");
+    }
+}
