@@ -87,7 +87,10 @@ fn out_through_a_symlink_writes_its_target_and_keeps_the_link() {
         let o = run(&plan(&["--out", s(&link)]));
         assert!(o.status.success(), "round {round}: {}", text(&o.stderr));
         let meta = std::fs::symlink_metadata(&link).unwrap();
-        assert!(meta.file_type().is_symlink(), "round {round}: the link was replaced");
+        assert!(
+            meta.file_type().is_symlink(),
+            "round {round}: the link was replaced"
+        );
         assert_eq!(std::fs::read_link(&link).unwrap(), Path::new("real.json"));
         assert_eq!(read_json(&dir.join("real.json"))["status"], "finished");
         assert_eq!(entries(&dir), ["best.json", "real.json"], "round {round}");
@@ -112,7 +115,12 @@ fn out_through_a_symlink_writes_its_target_and_keeps_the_link() {
         s(&csv_link),
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    assert!(std::fs::symlink_metadata(&csv_link).unwrap().file_type().is_symlink());
+    assert!(
+        std::fs::symlink_metadata(&csv_link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
     let csv = std::fs::read_to_string(sub.join("target.csv")).unwrap();
     assert!(csv.starts_with("lambda_N,"), "{csv}");
     assert_eq!(csv.lines().count(), 3, "{csv}");
@@ -190,23 +198,37 @@ fn an_output_path_that_is_an_input_is_refused_before_computing() {
         let err = text(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains("--out") && err.contains("input"), "{err}");
-        assert!(o.stdout.is_empty(), "a summary was printed: {}", text(&o.stdout));
-        assert_eq!(std::fs::read(&task).unwrap(), original, "the task file changed");
+        assert!(
+            o.stdout.is_empty(),
+            "a summary was printed: {}",
+            text(&o.stdout)
+        );
+        assert_eq!(
+            std::fs::read(&task).unwrap(),
+            original,
+            "the task file changed"
+        );
     }
     // The scenario as --csv of a sweep, and the hand file as --plot.
     let sc = dir.join("fig4.toml");
     let body = std::fs::read_to_string(root().join("examples/paper_fig4.toml")).unwrap();
     let hand = root().join("robots/paper_hand.toml");
-    std::fs::write(
-        &sc,
-        body.replace("../robots/paper_hand.toml", s(&hand)),
-    )
-    .unwrap();
+    std::fs::write(&sc, body.replace("../robots/paper_hand.toml", s(&hand))).unwrap();
     let hand_before = std::fs::read(&hand).unwrap();
     for (opt, out) in [("--csv", s(&sc)), ("--plot", s(&hand))] {
         let o = run(&[
-            "sweep", s(&sc), "--param", "lambda", "--from", "20", "--to", "30", "--steps", "2",
-            opt, out,
+            "sweep",
+            s(&sc),
+            "--param",
+            "lambda",
+            "--from",
+            "20",
+            "--to",
+            "30",
+            "--steps",
+            "2",
+            opt,
+            out,
         ]);
         let err = text(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{opt}: {err}");
@@ -235,12 +257,19 @@ fn two_runs_writing_the_same_path_both_succeed() {
     for (name, c) in [("first", a), ("second", b)] {
         let o = c.wait_with_output().unwrap();
         assert!(o.status.success(), "{name}: {}", text(&o.stderr));
-        assert!(text(&o.stdout).contains("400 candidates evaluated"), "{name}");
+        assert!(
+            text(&o.stdout).contains("400 candidates evaluated"),
+            "{name}"
+        );
     }
     let j = read_json(&out);
     assert_eq!(j["status"], "finished");
     assert_eq!(j["result"]["counts"]["evaluated"], 400);
-    assert_eq!(entries(&dir), ["best.json"], "a temporary file was left behind");
+    assert_eq!(
+        entries(&dir),
+        ["best.json"],
+        "a temporary file was left behind"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -252,7 +281,10 @@ fn a_directory_as_target_is_refused_and_leaves_nothing_behind() {
     let o = run(&plan(&["--out", s(&target)]));
     let err = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--out") && err.contains("is a directory"), "{err}");
+    assert!(
+        err.contains("--out") && err.contains("is a directory"),
+        "{err}"
+    );
     assert!(o.stdout.is_empty());
     assert_eq!(entries(&dir), ["best.json"]);
     assert!(entries(&target).is_empty());
@@ -308,7 +340,10 @@ fn a_bad_output_path_is_refused_before_the_search() {
         "{err}"
     );
     assert!(o.stdout.is_empty(), "{}", text(&o.stdout));
-    assert!(!err.contains("wrote") && !err.contains("candidates"), "{err}");
+    assert!(
+        !err.contains("wrote") && !err.contains("candidates"),
+        "{err}"
+    );
     for opt in ["--csv", "--plot"] {
         let o = run(&[
             "sweep",
@@ -326,7 +361,10 @@ fn a_bad_output_path_is_refused_before_the_search() {
         ]);
         let err = text(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{opt}: {err}");
-        assert!(err.contains(&format!("{opt} no/such/directory/fig4")), "{err}");
+        assert!(
+            err.contains(&format!("{opt} no/such/directory/fig4")),
+            "{err}"
+        );
         assert!(o.stdout.is_empty(), "{opt}");
     }
 }
@@ -336,12 +374,27 @@ fn csv_and_plot_naming_one_file_are_refused() {
     let dir = scratch("same");
     let f = dir.join("fig4");
     let o = run(&[
-        "sweep", "examples/paper_fig4.toml", "--param", "lambda", "--from", "20", "--to", "30",
-        "--steps", "2", "--csv", s(&f), "--plot", s(&f),
+        "sweep",
+        "examples/paper_fig4.toml",
+        "--param",
+        "lambda",
+        "--from",
+        "20",
+        "--to",
+        "30",
+        "--steps",
+        "2",
+        "--csv",
+        s(&f),
+        "--plot",
+        s(&f),
     ]);
     let err = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--plot") && err.contains("same file as --csv"), "{err}");
+    assert!(
+        err.contains("--plot") && err.contains("same file as --csv"),
+        "{err}"
+    );
     assert!(entries(&dir).is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -381,7 +434,12 @@ fn signal_ends_a_plan(signal: &str) {
     assert!(sent.success());
     let o = child.wait_with_output().unwrap();
     let (stdout, stderr) = (text(&o.stdout), text(&o.stderr));
-    assert_eq!(o.status.code(), Some(0), "{signal}: {:?} {stderr}", o.status);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{signal}: {:?} {stderr}",
+        o.status
+    );
     let j = read_json(&out);
     assert_eq!(j["status"], "interrupted", "{signal}");
     assert_eq!(j["result"]["interrupted"], true);
@@ -436,15 +494,17 @@ fn a_full_stdout_is_an_environment_error() {
 #[test]
 fn a_closed_stdout_is_an_environment_error() {
     for args in [vec!["evaluate", "examples/paper_table1.toml"], plan(&[])] {
-        let mut child = bin()
+        // A pipe whose only reader (`true`) has exited before graspwell starts: its
+        // write meets EPIPE, whatever the timing.
+        let mut reader = Command::new("true").stdin(Stdio::piped()).spawn().unwrap();
+        let pipe = reader.stdin.take().unwrap();
+        assert!(reader.wait().unwrap().success());
+        let o = bin()
             .args(&args)
-            .stdout(Stdio::piped())
+            .stdout(Stdio::from(pipe))
             .stderr(Stdio::piped())
-            .spawn()
+            .output()
             .unwrap();
-        // Close the reading end before the result is written: the write meets EPIPE.
-        drop(child.stdout.take());
-        let o = child.wait_with_output().unwrap();
         let err = text(&o.stderr);
         assert_eq!(o.status.code(), Some(4), "{args:?}: {err}");
         assert!(
@@ -452,4 +512,45 @@ fn a_closed_stdout_is_an_environment_error() {
             "{args:?}: {err}"
         );
     }
+}
+
+#[test]
+fn a_full_stderr_does_not_turn_into_a_panic() {
+    let dir = scratch("stderr");
+    let csv = dir.join("a.csv");
+    // A note ("wrote ...") and an error message that stderr refuses: the exit code
+    // still tells what happened.
+    for (args, code) in [
+        (
+            vec![
+                "sweep",
+                "examples/paper_fig4.toml",
+                "--param",
+                "lambda",
+                "--from",
+                "20",
+                "--to",
+                "30",
+                "--steps",
+                "2",
+                "--csv",
+                s(&csv),
+            ],
+            0,
+        ),
+        (vec!["evaluate", "no/such/scenario.toml"], 2),
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = bin().args(&args).stderr(full).output().unwrap();
+        assert_eq!(o.status.code(), Some(code), "{args:?}");
+    }
+    assert!(
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .starts_with("lambda_N,")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -196,7 +196,7 @@ where
 }
 
 fn report(e: &Error) -> i32 {
-    eprintln!("error: {e}");
+    output::note(format_args!("error: {e}"));
     e.exit_code()
 }
 
@@ -212,7 +212,7 @@ fn execute(cmd: &Command) -> Result<String> {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
             let q = input::configuration(&h, q.as_deref())?;
             for w in &q.warnings {
-                eprintln!("warning: {w}");
+                output::note(format_args!("warning: {w}"));
             }
             output::check_finite(&kinematics::report(&h, &q), &inputs(&[&h.file, &h.urdf]))?;
             kinematics::render(&h, &q, *json)
@@ -307,12 +307,12 @@ fn execute(cmd: &Command) -> Result<String> {
             let text = evaluate::sweep_csv(&sc, p, &points);
             if let Some(out) = &plot {
                 out.write(evaluate::sweep_svg(&sc, p, &points, out.path())?.as_bytes())?;
-                eprintln!("wrote {}", out.path().display());
+                output::note(format_args!("wrote {}", out.path().display()));
             }
             match &csv {
                 Some(out) => {
                     out.write(text.as_bytes())?;
-                    eprintln!("wrote {}", out.path().display());
+                    output::note(format_args!("wrote {}", out.path().display()));
                     Ok(String::new())
                 }
                 None => Ok(text),

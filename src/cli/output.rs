@@ -83,8 +83,12 @@ pub(crate) fn prepare(option: &'static str, path: &Path, inputs: &[&Path]) -> Re
     } else {
         // The same kind of temporary file the write makes, removed when dropped: proves
         // that the directory exists, is writable and has room for a file.
-        out.temporary()
-            .map_err(|e| refuse(format!("cannot create a file in {}: {e}", out.dir().display())))?;
+        out.temporary().map_err(|e| {
+            refuse(format!(
+                "cannot create a file in {}: {e}",
+                out.dir().display()
+            ))
+        })?;
     }
     Ok(out)
 }
@@ -129,9 +133,13 @@ impl Output {
         // An existing file keeps its permissions; a new one gets the umask's (set by
         // `temporary`). Dropping `tmp` on any error below removes it.
         if let Ok(m) = fs::metadata(&self.target) {
-            tmp.as_file().set_permissions(m.permissions()).map_err(fail)?;
+            tmp.as_file()
+                .set_permissions(m.permissions())
+                .map_err(fail)?;
         }
-        tmp.write_all(bytes).and_then(|()| tmp.flush()).map_err(fail)?;
+        tmp.write_all(bytes)
+            .and_then(|()| tmp.flush())
+            .map_err(fail)?;
         // On failure the error owns the temporary file, and dropping it removes it.
         tmp.persist(&self.target).map_err(|e| fail(e.error))?;
         Ok(())
@@ -229,6 +237,13 @@ pub(crate) fn write_stdout(text: &str) -> Result<()> {
             };
             Error::Environment(format!("cannot write the result to stdout: {why}: {e}"))
         })
+}
+
+/// A line on stderr (a note, a warning, an error). `eprintln!` would panic on a stderr
+/// that refuses it (`2>/dev/full`); there is nowhere left to report that, so it is
+/// dropped and the exit code still tells.
+pub(crate) fn note(line: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
 /// The backstop behind input validation: every number in `value` (as it would be
@@ -670,7 +685,10 @@ mod tests {
         let e = check_finite(&report(f64::NAN), "a.toml").unwrap_err();
         let msg = e.to_string();
         assert!(msg.starts_with("a.toml: "), "{msg}");
-        assert!(msg.contains("best.directions[1][1]") && msg.contains("NaN"), "{msg}");
+        assert!(
+            msg.contains("best.directions[1][1]") && msg.contains("NaN"),
+            "{msg}"
+        );
         assert_eq!(e.exit_code(), 2);
     }
 

@@ -141,7 +141,9 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
                 if let Err(e) = written {
                     if !warned {
                         warned = true;
-                        eprintln!("warning: the best so far is not saved: {e}");
+                        super::output::note(format_args!(
+                            "warning: the best so far is not saved: {e}"
+                        ));
                     }
                 }
             }
@@ -175,7 +177,7 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
             super::output::write_stdout(&text)?;
             return Err(e);
         }
-        eprintln!("wrote {}", o.path().display());
+        super::output::note(format_args!("wrote {}", o.path().display()));
     }
     if a.json {
         return super::to_json(&result);
