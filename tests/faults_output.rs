@@ -3,6 +3,9 @@
 //! temporary file), when a bad path is refused (before the computation), signals that
 //! end a plan (SIGTERM, SIGHUP: like Ctrl-C), and a stdout that is full or closed.
 
+// Symlinks, device nodes, FIFOs and signals are Unix's.
+#![cfg(unix)]
+
 use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};

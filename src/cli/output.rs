@@ -613,7 +613,7 @@ impl serde::ser::SerializeStructVariant for FiniteCompound<'_> {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, unix))]
 mod tests {
     use super::*;
 
