@@ -557,3 +557,52 @@ fn a_full_stderr_does_not_turn_into_a_panic() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_output_directory_removed_during_the_run_costs_the_file_not_the_result() {
+    let dir = scratch("removed");
+    let sub = dir.join("results");
+    std::fs::create_dir(&sub).unwrap();
+    let out = sub.join("best.json");
+    let child = bin()
+        .args(plan_of("10000000", &["--out", s(&out)]))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !out.exists() && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(out.exists(), "no best-so-far file");
+    // From here on every write fails (the directory is gone): the search goes on. A
+    // snapshot may drop a temporary file in while the directory is being emptied (then
+    // removing it fails, not empty): try again.
+    let mut removed = std::fs::remove_dir_all(&sub);
+    for _ in 0..100 {
+        if removed.is_ok() {
+            break;
+        }
+        removed = std::fs::remove_dir_all(&sub);
+    }
+    removed.unwrap();
+    let sent = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let (stdout, stderr) = (text(&o.stdout), text(&o.stderr));
+    assert_eq!(o.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains(&format!("error: --out {}: cannot write", out.display())),
+        "{stderr}"
+    );
+    // The result is printed all the same.
+    assert!(
+        stdout.contains("candidates evaluated") && stdout.contains("best grasp"),
+        "{stdout}"
+    );
+    assert_eq!(entries(&dir), Vec::<String>::new());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
