@@ -17,8 +17,11 @@ fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
 
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
+    // The table prints the same numbers as the JSON: check them once, on the JSON.
+    let report = TableJson::new(sc, t);
+    super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
-        return super::to_json(&TableJson::new(sc, t));
+        return super::to_json(&report);
     }
     let mut out = String::new();
     let mode = if sc.linear {
@@ -143,31 +146,21 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
     out
 }
 
-/// Write `text` to `path` atomically (a temporary file beside it, then a rename).
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| Error::Io {
-            file: path.to_path_buf(),
-            message: format!("cannot write: {e}"),
-        })
-}
-
-/// Plot alpha_max against the parameter, one line per direction, as SVG.
+/// Plot alpha_max against the parameter, one line per direction: the SVG text (`path`,
+/// the `--plot` file, names drawing errors).
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
     points: &[SweepPoint],
     path: &Path,
-) -> Result<()> {
+) -> Result<String> {
     use plotters::prelude::*;
-    let fail = |e: String| Error::Io {
-        file: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
+    // Drawing into a string has no environment to fail on: a failure is a bug.
+    let fail = |e: String| {
+        Error::Internal(format!(
+            "--plot {}: cannot draw the plot: {e}",
+            path.display()
+        ))
     };
     let (x0, x1) = (
         points.first().map_or(0.0, |p| p.value),
@@ -229,5 +222,39 @@ pub fn sweep_svg(
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    write_atomic(path, &svg)
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's Table 1 with one alpha_max made NaN, as a broken evaluator would
+    /// leave it: neither the table nor the JSON may print it.
+    #[test]
+    fn a_nan_in_a_rendered_table_is_refused_naming_the_cell_and_the_scenario() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
+        let sc = crate::io::load_scenario(&path).unwrap();
+        let mut t = crate::study::evaluate_table(&sc).unwrap();
+        assert!(render_table(&sc, &t, false).is_ok());
+        t.cells[2][1].alpha_max = f64::NAN;
+        for json in [false, true] {
+            match render_table(&sc, &t, json) {
+                Err(Error::NonFinite {
+                    input,
+                    field,
+                    value,
+                }) => {
+                    assert_eq!(input, path.display().to_string());
+                    assert_eq!(field, "cells[2][1].alpha_max");
+                    assert!(value.is_nan());
+                }
+                other => panic!("json {json}: {other:?}"),
+            }
+        }
+        t.cells[2][1].alpha_max = 1.0;
+        t.cells[0][0].limit.energy = f64::INFINITY;
+        let e = render_table(&sc, &t, true).unwrap_err();
+        assert!(e.to_string().contains("cells[0][0].limit.energy"), "{e}");
+    }
 }
