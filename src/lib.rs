@@ -20,6 +20,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod error;
+pub mod fsio;
 pub mod grasp;
 pub mod hand;
 pub mod io;

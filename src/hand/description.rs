@@ -27,6 +27,7 @@ use serde::Deserialize;
 use super::model::{HandModel, Pad};
 use super::urdf::{FingerSpec, build_hand, read_urdf};
 use crate::error::{Error, Result, Source};
+use crate::fsio::read_text;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -70,14 +71,6 @@ pub struct LoadedHand {
 /// Read a TOML file into `T`, with errors naming the file, the line and the field.
 pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     parse_toml(&read_text(path)?, path)
-}
-
-/// A file's text; an error names the file.
-pub(crate) fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })
 }
 
 /// Parse the TOML `text` of the file `path` into `T`, with errors naming the file, the

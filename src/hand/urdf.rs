@@ -24,13 +24,10 @@ pub struct FingerSpec {
     pub pad: Pad,
 }
 
-/// Read and parse a URDF file. Errors name the file.
+/// Read and parse a URDF file (a regular file of at most [`crate::fsio::MAX_FILE_BYTES`]).
+/// Errors name the file.
 pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    parse_urdf(&text, path)
+    parse_urdf(&crate::fsio::read_text(path)?, path)
 }
 
 /// Parse the URDF `text` of the file `path` (named in errors). A malformed document's

@@ -57,7 +57,7 @@ use serde::Deserialize;
 
 use crate::analysis::{Direction, TaskDirection};
 use crate::error::{Error, Result, Source};
-use crate::hand::description::read_text;
+use crate::fsio::read_text;
 use crate::hand::parse_toml;
 
 /// Standard gravity in W when a move does not give `g` (W's z axis up), m/s^2.
