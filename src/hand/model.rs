@@ -177,3 +177,24 @@ impl HandModel {
             .collect()
     }
 }
+
+/// Largest length accepted in a hand model, m: joint origins (each coordinate), pad
+/// centres and radii. A hand spans centimetres; a value beyond a kilometre is a unit
+/// or typing error, and bounding it keeps every product and sum of the kinematics
+/// finite (coordinates near 1e308 overflow to infinity in the first addition).
+pub const MAX_LENGTH: f64 = 1e3;
+
+/// Largest joint value accepted, rad or m: joint limits, mimic offsets and the joint
+/// values of a configuration. 1000 rad is 159 turns (a joint that needs more is
+/// `continuous`) and 1000 m no finger's stroke; the bound keeps FK finite.
+pub const MAX_JOINT_VALUE: f64 = 1e3;
+
+/// Range of the magnitude of a mimic joint's multiplier, composed along a chain of
+/// mimics (value = multiplier * source + offset). Real hands use 0.01 to 10; 1e-6 and
+/// 1e6 are far out, and keep the composed multiplier, the mimic's limits divided by it
+/// and its Jacobian columns finite.
+pub const MIMIC_MULTIPLIER_RANGE: (f64, f64) = (1e-6, 1e6);
+
+/// Longest chain of mimics (a mimic of a mimic of ...) followed: real hands have one
+/// level, rarely two. Bounding it keeps resolving a joint constant-time.
+pub const MAX_MIMIC_DEPTH: usize = 16;

@@ -31,67 +31,173 @@ const NUMERIC: [&str; 20] = [
     "damping",
 ];
 
-/// The first problem found in the URDF `text`, as "line N: what".
-pub(crate) fn diagnose(text: &str) -> Option<String> {
-    let mut stack: Vec<(String, usize)> = Vec::new();
+/// Deepest element nesting accepted in a URDF. Real URDFs nest 4 to 8 deep
+/// (`robot` > `link` > `visual` > `geometry` > `mesh`, a few more in `gazebo`
+/// extensions); the XML reader behind urdf-rs builds and drops its element tree by
+/// recursion, so a hostile file nested 50,000 deep would overflow the stack.
+pub(crate) const MAX_DEPTH: usize = 100;
+
+/// Line numbers of byte offsets visited in increasing order, counting each newline
+/// once: asking for every tag's line from the start of the text would make a scan of
+/// a large file quadratic.
+struct Lines<'a> {
+    text: &'a str,
+    at: usize,
+    line: usize,
+}
+
+impl<'a> Lines<'a> {
+    fn new(text: &'a str) -> Self {
+        Lines {
+            text,
+            at: 0,
+            line: 1,
+        }
+    }
+
+    /// The line of byte `byte`, which must not precede the previous call's.
+    fn of(&mut self, byte: usize) -> usize {
+        debug_assert!(byte >= self.at);
+        self.line += self.text.as_bytes()[self.at..byte]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.at = byte;
+        self.line
+    }
+}
+
+/// One step of the scan: an element tag, or the end of what can be scanned.
+enum Step<'a> {
+    /// `<name ...>` or `<name .../>`: the name, the attribute text, whether it closes
+    /// itself, and where the scan goes on.
+    Open(&'a str, &'a str, bool, usize),
+    /// `</name>`, and where the scan goes on.
+    Close(&'a str, usize),
+    /// A comment, CDATA section, processing instruction or declaration, skipped.
+    Skip(usize),
+    /// A comment, CDATA section, processing instruction or declaration never closed,
+    /// as the message to show.
+    Unclosed(String),
+    /// A tag with no '>' before the next '<' or the end of the text.
+    OpenTag,
+}
+
+/// The tag starting at byte `start` of `text` (where a '<' is).
+fn step(text: &str, start: usize) -> Step<'_> {
+    let rest = &text[start..];
+    let skip = [
+        ("<!--", "-->"),
+        ("<![CDATA[", "]]>"),
+        ("<?", "?>"),
+        ("<!", ">"),
+    ]
+    .iter()
+    .find(|(open, _)| rest.starts_with(open));
+    if let Some((_, close)) = skip {
+        return match rest.find(close) {
+            Some(e) => Step::Skip(start + e + close.len()),
+            None => Step::Unclosed(format!("'{}' is never closed", &rest[..2])),
+        };
+    }
+    let Some(end) = tag_end(rest) else {
+        return Step::OpenTag;
+    };
+    let tag = &rest[1..end];
+    let next = start + end + 1;
+    if let Some(name) = tag.strip_prefix('/') {
+        return Step::Close(name.trim(), next);
+    }
+    let self_closing = tag.ends_with('/');
+    let body = tag.trim_end_matches('/');
+    let name_len = body.find(char::is_whitespace).unwrap_or(body.len());
+    Step::Open(&body[..name_len], &body[name_len..], self_closing, next)
+}
+
+/// Refuse a URDF `text` nested deeper than [`MAX_DEPTH`], as "line N: what", before
+/// any XML parser sees it. One pass; a tag the scan cannot read is stepped over (the
+/// scan goes on at the next '<'), so a malformed tag cannot hide deep nesting after it.
+pub(crate) fn too_deep(text: &str) -> Option<String> {
+    let mut lines = Lines::new(text);
+    let mut depth = 0usize;
     let mut pos = 0;
     while let Some(off) = text[pos..].find('<') {
         let start = pos + off;
-        let line = line_of(text, start);
-        let rest = &text[start..];
-        // Skip what is not an element tag.
-        let skip = [
-            ("<!--", "-->"),
-            ("<![CDATA[", "]]>"),
-            ("<?", "?>"),
-            ("<!", ">"),
-        ]
-        .iter()
-        .find(|(open, _)| rest.starts_with(open));
-        if let Some((_, close)) = skip {
-            match rest.find(close) {
-                Some(e) => {
-                    pos = start + e + close.len();
-                    continue;
+        pos = match step(text, start) {
+            Step::Open(name, _, self_closing, next) => {
+                if !self_closing {
+                    depth += 1;
+                    if depth > MAX_DEPTH {
+                        return Some(format!(
+                            "line {}: <{name}> is nested {depth} elements deep; a URDF may nest at most {MAX_DEPTH}",
+                            lines.of(start)
+                        ));
+                    }
                 }
-                None => return Some(format!("line {line}: '{}' is never closed", &rest[..2])),
+                next
             }
-        }
-        let Some(end) = tag_end(rest) else {
-            return Some(format!("line {line}: tag is never closed with '>'"));
+            Step::Close(_, next) => {
+                depth = depth.saturating_sub(1);
+                next
+            }
+            Step::Skip(next) => next,
+            // Whatever follows an unclosed comment is comment to a parser too.
+            Step::Unclosed(_) => return None,
+            Step::OpenTag => start + 1,
         };
-        let tag = &rest[1..end];
-        pos = start + end + 1;
-        if let Some(name) = tag.strip_prefix('/') {
-            let name = name.trim();
-            match stack.pop() {
-                Some((open, _)) if open == name => {}
-                Some((open, at)) => {
-                    return Some(format!(
-                        "line {line}: </{name}> closes <{open}>, opened at line {at}; elements must nest"
-                    ));
-                }
-                None => return Some(format!("line {line}: </{name}> closes nothing")),
+    }
+    None
+}
+
+/// The first problem found in the URDF `text`, as "line N: what". One pass over the
+/// text: linear in its size.
+pub(crate) fn diagnose(text: &str) -> Option<String> {
+    let mut lines = Lines::new(text);
+    let mut stack: Vec<(&str, usize)> = Vec::new();
+    let mut pos = 0;
+    while let Some(off) = text[pos..].find('<') {
+        let start = pos + off;
+        match step(text, start) {
+            Step::Skip(next) => pos = next,
+            Step::Unclosed(what) => return Some(format!("line {}: {what}", lines.of(start))),
+            Step::OpenTag => {
+                return Some(format!(
+                    "line {}: tag is never closed with '>'",
+                    lines.of(start)
+                ));
             }
-            continue;
-        }
-        let self_closing = tag.ends_with('/');
-        let body = tag.trim_end_matches('/');
-        let name: String = body.chars().take_while(|c| !c.is_whitespace()).collect();
-        if let Some(msg) = bad_number(&name, &body[name.len()..]) {
-            return Some(format!("line {line}: {msg}"));
-        }
-        if !self_closing {
-            stack.push((name, line));
+            Step::Close(name, next) => {
+                pos = next;
+                match stack.pop() {
+                    Some((open, _)) if open == name => {}
+                    Some((open, at)) => {
+                        return Some(format!(
+                            "line {}: </{name}> closes <{open}>, opened at line {at}; elements must nest",
+                            lines.of(start)
+                        ));
+                    }
+                    None => {
+                        return Some(format!(
+                            "line {}: </{name}> closes nothing",
+                            lines.of(start)
+                        ));
+                    }
+                }
+            }
+            Step::Open(name, attrs, self_closing, next) => {
+                pos = next;
+                if let Some(msg) = bad_number(name, attrs) {
+                    return Some(format!("line {}: {msg}", lines.of(start)));
+                }
+                if !self_closing {
+                    stack.push((name, lines.of(start)));
+                }
+            }
         }
     }
     stack
         .pop()
         .map(|(name, at)| format!("line {at}: <{name}> is never closed"))
-}
-
-fn line_of(text: &str, byte: usize) -> usize {
-    text[..byte].matches('\n').count() + 1
 }
 
 /// Index of the '>' ending the tag that starts `s`, outside quoted attribute values.
@@ -133,7 +239,25 @@ fn bad_number(elem: &str, attrs: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::diagnose;
+    use super::{MAX_DEPTH, diagnose, too_deep};
+
+    #[test]
+    fn nesting_is_bounded_and_counted_past_comments_and_bad_tags() {
+        let nest = |n: usize| format!("{}{}", "<a>\n".repeat(n), "</a>".repeat(n));
+        assert_eq!(too_deep(&nest(MAX_DEPTH)), None);
+        let d = too_deep(&nest(MAX_DEPTH + 1)).unwrap();
+        assert!(
+            d.starts_with(&format!("line {}: <a>", MAX_DEPTH + 1))
+                && d.contains(&format!("{} elements deep", MAX_DEPTH + 1)),
+            "{d}"
+        );
+        // Self-closing tags, comments and quoted '>' open nothing.
+        let flat = "<r x=\"a>b\"><!-- <a><a> --><b/><b/></r>".repeat(500);
+        assert_eq!(too_deep(&flat), None);
+        // A tag with no '>' before the next '<' does not stop the count.
+        let hidden = format!("<r><x {}</r>", nest(MAX_DEPTH + 5));
+        assert!(too_deep(&hidden).is_some());
+    }
 
     #[test]
     fn finds_nesting_and_number_errors() {
