@@ -1,12 +1,12 @@
 //! What the user names on the command line: the hand (a hand description file, or a
 //! bare URDF with `--tips`) and the joint configuration `--q`.
 
-use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result, Source};
 use crate::hand::{
-    FingerSpec, HandModel, Pad, build_hand, check_configuration, load_hand, read_urdf,
+    FingerSpec, HandModel, MAX_LENGTH, Pad, UrdfTree, build_hand, check_configuration, load_hand,
+    read_urdf, urdf_tree,
 };
 
 /// A hand loaded for a command.
@@ -32,14 +32,24 @@ fn looks_like_urdf(path: &Path) -> bool {
 /// Load the hand named by `file` (and `tips`, for a bare URDF).
 pub(crate) fn load(file: &Path, tips: Option<&str>) -> Result<Hand> {
     match tips {
-        None if looks_like_urdf(file) => Err(Error::input(
-            Source::CommandLine,
-            "--tips",
-            format!(
-                "{} is a URDF: name its fingertips with --tips LINK[@x:y:z],... or give a hand description file (.toml)",
-                file.display()
-            ),
-        )),
+        None if looks_like_urdf(file) => {
+            // A user inspecting an unfamiliar URDF needs the candidates to pick from.
+            let candidates = match read_urdf(file).and_then(|robot| {
+                let tree = urdf_tree(&robot, &Source::from(file))?;
+                Ok(candidate_tips(&robot, &tree))
+            }) {
+                Ok(c) => format!("; {c}"),
+                Err(e) => format!(" (and the URDF does not load: {e})"),
+            };
+            Err(Error::input(
+                Source::CommandLine,
+                "--tips",
+                format!(
+                    "{} is a URDF: name its fingertips with --tips LINK[@x:y:z],... or give a hand description file (.toml){candidates}",
+                    file.display()
+                ),
+            ))
+        }
         None => {
             let h = load_hand(file)?;
             Ok(Hand {
@@ -71,38 +81,20 @@ pub(crate) fn load(file: &Path, tips: Option<&str>) -> Result<Hand> {
 fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
     let tips = parse_tips(tips)?;
     let robot = read_urdf(file)?;
-    // W is the root. If there is no single root, build_hand reports that before it
-    // looks at the fingers, so any placeholder base will do here.
-    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let root = robot
-        .links
-        .iter()
-        .map(|l| l.name.as_str())
-        .find(|l| !children.contains(l))
-        .unwrap_or_default()
-        .to_string();
-    // A user inspecting an unfamiliar URDF needs the candidates, not just "not there".
+    // W is the root; the tree is checked here so that the candidates below can be
+    // listed along it.
+    let tree = urdf_tree(&robot, &Source::from(file))?;
+    let root = tree.root.to_string();
     for (i, t) in tips.iter().enumerate() {
-        if !robot.links.iter().any(|l| l.name == t.link) {
-            let parents: HashSet<&str> = robot
-                .joints
-                .iter()
-                .map(|j| j.parent.link.as_str())
-                .collect();
-            let leaves: Vec<&str> = robot
-                .links
-                .iter()
-                .map(|l| l.name.as_str())
-                .filter(|l| !parents.contains(l))
-                .collect();
+        if !tree.links.contains(t.link.as_str()) {
             return Err(Error::input(
                 Source::CommandLine,
                 format!("--tips[{i}]"),
                 format!(
-                    "link '{}' is not in {}; its leaf links (likely tips) are: {}",
+                    "link '{}' is not in {}; {}",
                     t.link,
                     file.display(),
-                    leaves.join(", ")
+                    candidate_tips(&robot, &tree)
                 ),
             ));
         }
@@ -135,6 +127,43 @@ fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
         urdf: file.to_path_buf(),
         bare: true,
     })
+}
+
+/// At most this many candidate tips are listed; at most this many links of a chain.
+const MAX_TIPS_SHOWN: usize = 20;
+const MAX_CHAIN_SHOWN: usize = 8;
+
+/// The leaf links of a URDF (the likely fingertips), each with its chain of links from
+/// the root, for messages: "candidate tip links (...): a (root > b > a), ...". Long
+/// lists and chains are cut short, since a URDF can have thousands of links.
+fn candidate_tips(robot: &urdf_rs::Robot, tree: &UrdfTree) -> String {
+    let leaves = tree.leaves(robot);
+    let mut items: Vec<String> = leaves
+        .iter()
+        .take(MAX_TIPS_SHOWN)
+        .map(|&leaf| {
+            let chain = tree.chain(robot, leaf);
+            let shown = if chain.len() > MAX_CHAIN_SHOWN {
+                format!(
+                    "{} > ... > {} ({} links)",
+                    chain[..2].join(" > "),
+                    chain[chain.len() - 3..].join(" > "),
+                    chain.len()
+                )
+            } else {
+                chain.join(" > ")
+            };
+            format!("{leaf} ({shown})")
+        })
+        .collect();
+    if leaves.len() > MAX_TIPS_SHOWN {
+        items.push(format!("and {} more", leaves.len() - MAX_TIPS_SHOWN));
+    }
+    format!(
+        "candidate tip links (leaf links, with their chain from the root '{}'): {}",
+        tree.root,
+        items.join(", ")
+    )
 }
 
 /// One `--tips` entry: a point fixed in a link.
@@ -185,6 +214,14 @@ pub(crate) fn parse_tips(s: &str) -> Result<Vec<Tip>> {
                     return Err(bad(
                         i,
                         format!("coordinate {v} of link '{link}' is not a finite length (m)"),
+                    ));
+                }
+                if v.abs() > MAX_LENGTH {
+                    return Err(bad(
+                        i,
+                        format!(
+                            "coordinate {v:e} m of link '{link}' is beyond {MAX_LENGTH:e} m in magnitude"
+                        ),
                     ));
                 }
                 p_tp[c] = v;
@@ -368,7 +405,7 @@ mod tests {
         );
         assert_eq!(t[1].link, "b.0_tip");
         assert_eq!(t[1].p_tp, [0.1, -2e-3, 0.0]);
-        for bad in ["", "a,,b", "@1:2:3", "a@1:2", "a@1:x:3", "a@1:inf:3"] {
+        for bad in ["", "a,,b", "@1:2:3", "a@1:2", "a@1:x:3", "a@1:inf:3", "a@1:1e300:0"] {
             assert!(parse_tips(bad).is_err(), "{bad}");
         }
     }

@@ -40,8 +40,14 @@ pub(crate) struct JointReport {
     pub effort: Option<f64>,
     /// URDF velocity limit (rad/s or m/s).
     pub velocity: f64,
-    /// Default servo gain k_p (N m/rad or N/m); null for a bare URDF.
+    /// Default servo gain k_p (in `kp_unit`); null for a bare URDF.
     pub kp: Option<f64>,
+    /// Unit of the joint value and limits: "rad" (revolute) or "m" (prismatic).
+    pub unit: &'static str,
+    /// Unit of `effort`: "N m" (revolute) or "N" (prismatic).
+    pub effort_unit: &'static str,
+    /// Unit of `kp`: "N m/rad" (revolute) or "N/m" (prismatic).
+    pub kp_unit: &'static str,
     /// The finger whose servo drives this joint.
     pub finger: Option<String>,
 }
@@ -116,6 +122,9 @@ pub(crate) fn report(h: &Hand) -> HandReport {
                 effort: finite(j.effort),
                 velocity: j.velocity,
                 kp: finite(m.kp[i]),
+                unit: unit(j.kind),
+                effort_unit: effort_unit(j.kind),
+                kp_unit: gain_unit(j.kind),
                 finger: owner[i].map(|k| m.fingers[k].name.clone()),
             })
             .collect(),

@@ -24,10 +24,21 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::model::{HandModel, Pad};
+use super::model::{HandModel, JointKind, MAX_LENGTH, Pad};
 use super::urdf::{FingerSpec, build_hand, read_urdf};
 use crate::error::{Error, Result, Source};
 use crate::fsio::read_text;
+
+/// Largest pad compliance accepted, m/N: a pad that gives 1 m per N holds nothing
+/// (real pads: 1e-6 to 1e-3 m/N).
+pub const MAX_PAD_COMPLIANCE: f64 = 1.0;
+
+/// Largest friction coefficient accepted: rubber on rubber reaches 2 to 3.
+pub const MAX_MU: f64 = 100.0;
+
+/// Largest servo gain accepted, N m/rad or N/m: real finger servos have 1 to 1e4;
+/// the bound keeps the stiffness sums of the grasp finite.
+pub const MAX_GAIN: f64 = 1e9;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -169,21 +180,43 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
                     format!("{v} is not a finite length (m)"),
                 ));
             }
+            if v.abs() > MAX_LENGTH {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!(
+                        "{v:e} m is beyond {MAX_LENGTH:e} m in magnitude; a pad centre is near its tip link (unit error?)"
+                    ),
+                ));
+            }
         }
-        for (name, v, unit) in [
-            ("pad_radius", f.pad_radius, "m"),
-            ("pad_compliance.normal", f.pad_compliance.normal, "m/N"),
+        // Upper bounds far above any real hand, so that sums and products of these
+        // in the grasp quantities stay finite.
+        for (name, v, unit, max) in [
+            ("pad_radius", f.pad_radius, "m", MAX_LENGTH),
+            (
+                "pad_compliance.normal",
+                f.pad_compliance.normal,
+                "m/N",
+                MAX_PAD_COMPLIANCE,
+            ),
             (
                 "pad_compliance.tangential",
                 f.pad_compliance.tangential,
                 "m/N",
+                MAX_PAD_COMPLIANCE,
             ),
-            ("mu", f.mu, "(dimensionless)"),
+            ("mu", f.mu, "(dimensionless)", MAX_MU),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(bad(
                     format!("{ff}.{name}"),
                     format!("{v} must be finite and >= 0 {unit}"),
+                ));
+            }
+            if v > max {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!("{v:e} {unit} is above the largest accepted, {max:e} {unit}"),
                 ));
             }
         }
@@ -249,11 +282,19 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
             ));
         }
         for (j, (&v, &kp)) in f.own_vars.iter().zip(&entry.kp).enumerate() {
-            if !kp.is_finite() || kp <= 0.0 {
+            let unit = match model.joints[v].kind {
+                JointKind::Revolute => "N m/rad",
+                JointKind::Prismatic => "N/m",
+            };
+            if !kp.is_finite() || kp <= 0.0 || kp > MAX_GAIN {
                 return Err(bad(
                     format!("{ff}[{j}]"),
                     format!(
-                        "gain {kp} of joint '{}' must be finite and > 0 (N m/rad or N/m)",
+                        "gain {kp} {unit} of {} joint '{}' must be finite, > 0 and at most {MAX_GAIN:e} {unit}",
+                        match model.joints[v].kind {
+                            JointKind::Revolute => "revolute",
+                            JointKind::Prismatic => "prismatic",
+                        },
                         model.joints[v].name
                     ),
                 ));

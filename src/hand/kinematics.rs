@@ -8,7 +8,7 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3xX, Point3, Translation3, UnitQuaternion, Vector3,
 };
 
-use super::model::{HandModel, JointKind};
+use super::model::{HandModel, JointKind, MAX_JOINT_VALUE};
 use crate::error::{Error, Result};
 
 /// Per-configuration workspace of a hand. Sizes are fixed by the model.
@@ -182,8 +182,10 @@ pub fn angular_jacobian(
     }
 }
 
-/// Check a user-supplied configuration: its length, finite values, and (if
-/// `check_limits`) the joint limits. `field` names the input in errors.
+/// Check a user-supplied configuration: its length, finite values within
+/// [`MAX_JOINT_VALUE`] (rad or m; beyond it the forward kinematics of a prismatic joint
+/// overflow), and (if `check_limits`) the joint limits. `field` names the input in
+/// errors.
 pub fn check_configuration(
     model: &HandModel,
     q: &[f64],
@@ -208,6 +210,20 @@ pub fn check_configuration(
                 source,
                 format!("{field}[{i}]"),
                 format!("joint '{}' value {v} is not finite", j.name),
+            ));
+        }
+        if v.abs() > MAX_JOINT_VALUE {
+            return Err(Error::input(
+                source,
+                format!("{field}[{i}]"),
+                format!(
+                    "joint '{}' value {v:e} is beyond {MAX_JOINT_VALUE:e} {} in magnitude",
+                    j.name,
+                    match j.kind {
+                        JointKind::Revolute => "rad",
+                        JointKind::Prismatic => "m",
+                    }
+                ),
             ));
         }
         if check_limits && !j.within_limits(*v, 1e-12) {

@@ -244,10 +244,14 @@ fn explicit_directions(
             ));
         }
         let required = d.required.unwrap_or(1.0);
-        if !(required.is_finite() && required > 0.0) {
+        // At least 1e-12: a margin alpha_max / required of a subnormal required (1e-320)
+        // overflows to infinity; alpha_max is bounded (by alpha_cap), so 1e-12 keeps it finite.
+        if !(required.is_finite() && required >= 1e-12) {
             return Err(bad(
                 &field("required"),
-                format!("{required} must be finite and > 0 (units of alpha: N for a unit force)"),
+                format!(
+                    "{required:e} must be finite and > 0, at least 1e-12 (units of alpha: N for a unit force)"
+                ),
             ));
         }
         let name = d.name.clone().unwrap_or_else(|| {
