@@ -228,9 +228,12 @@ pub fn urdf_tree<'a>(robot: &'a urdf_rs::Robot, source: &Source) -> Result<UrdfT
                 return Err(err(
                     format!("joint '{}'", cycle[0]),
                     format!(
-                        "joints {} form a cycle (link '{l}' is its own ancestor), cut off from the root link{}; a URDF must be a tree",
+                        "joints {} form a cycle (link '{l}' is its own ancestor), {}; a URDF must be a tree",
                         name_list(&cycle),
-                        roots.first().map_or(String::new(), |r| format!(" '{r}'"))
+                        roots.first().map_or(
+                            "and no link is left without a parent joint to be the root".to_string(),
+                            |r| format!("cut off from the root link '{r}'")
+                        )
                     ),
                 ));
             }
