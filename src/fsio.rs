@@ -14,8 +14,10 @@ use crate::error::{Error, Result};
 
 /// Largest input file read, in bytes: 16 MiB. The public hand URDFs of
 /// `../shared/robots` are 5 to 25 kB (meshes are referenced, not inlined) and a
-/// scenario or task file a few kB, so 16 MiB is more than 600 times any real input,
-/// while a file of that size still reads and parses in about a second.
+/// scenario or task file a few kB, so 16 MiB is more than 600 times any real input.
+/// Reading is instant; parsing is linear, and the slowest parser, urdf-rs, takes about
+/// 0.75 s per MB of dense URDF on the project's machine (3.7 s for 5 MB), so a URDF at
+/// the cap is refused or loaded within about 12 s, never read without end.
 pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// The text of the file `path`, checked to be a regular file of at most

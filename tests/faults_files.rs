@@ -652,16 +652,31 @@ fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
         &[
             "command line",
             "--tips",
-            "candidate tip links",
-            "root 'palm'",
-            "a_tip (palm > mount_a > a_base > a_prox > a_dist > a_tip)",
-            "b_tip (palm > b_carriage > b_prox > b_tip)",
+            "candidate tip links (the leaf links): a_tip, b_tip;",
+            "their chains from the root 'palm': palm > mount_a > a_base > a_prox > a_dist > a_tip; palm > b_carriage > b_prox > b_tip",
         ],
     );
     // And for a tip that is not there, the same list.
     refused(
         &fixtures,
         &["hand", "two_finger.urdf", "--tips", "a_tipp"],
-        &["--tips[0]", "'a_tipp'", "a_tip (palm > mount_a"],
+        &["--tips[0]", "'a_tipp'", "a_tip, b_tip;", "palm > mount_a > a_base"],
     );
+    // A long chain is cut short, and so is a long list of leaves.
+    let s = Scratch::new("many-leaves");
+    let names: Vec<String> = (0..30).map(|i| format!("c{i}")).collect();
+    let mut links: Vec<&str> = vec!["palm"];
+    links.extend(names.iter().map(String::as_str));
+    let jn: Vec<String> = (0..30).map(|i| format!("k{i}")).collect();
+    // c0 .. c9 in a chain below the palm; c10 .. c29 leaves on the palm.
+    let joints: Vec<(&str, &str, &str, &str, &str)> = (0..30)
+        .map(|i| {
+            let parent = if (1..10).contains(&i) { links[i] } else { "palm" };
+            (jn[i].as_str(), "fixed", parent, links[i + 1], "")
+        })
+        .collect();
+    s.write("many.urdf", &urdf(&links, &joints));
+    let err = refused(&s.0, &["hand", "many.urdf"], &["--tips", "and 1 more;"]);
+    assert!(err.contains("palm > c0 > ... > c7 > c8 > c9 (11 links)"), "{err}");
+    assert!(!err.contains("c29"), "{err}");
 }

@@ -133,17 +133,23 @@ fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
 const MAX_TIPS_SHOWN: usize = 20;
 const MAX_CHAIN_SHOWN: usize = 8;
 
-/// The leaf links of a URDF (the likely fingertips), each with its chain of links from
-/// the root, for messages: "candidate tip links (...): a (root > b > a), ...". Long
-/// lists and chains are cut short, since a URDF can have thousands of links.
+/// The leaf links of a URDF (the likely fingertips), then each one's chain of links
+/// from the root, for messages: "candidate tip links (the leaf links): a, b; their
+/// chains from the root 'r': r > x > a; r > b". Long lists and chains are cut short,
+/// since a URDF can have thousands of links.
 fn candidate_tips(robot: &urdf_rs::Robot, tree: &UrdfTree) -> String {
     let leaves = tree.leaves(robot);
-    let mut items: Vec<String> = leaves
+    let more = if leaves.len() > MAX_TIPS_SHOWN {
+        format!(", and {} more", leaves.len() - MAX_TIPS_SHOWN)
+    } else {
+        String::new()
+    };
+    let shown = &leaves[..leaves.len().min(MAX_TIPS_SHOWN)];
+    let chains: Vec<String> = shown
         .iter()
-        .take(MAX_TIPS_SHOWN)
         .map(|&leaf| {
             let chain = tree.chain(robot, leaf);
-            let shown = if chain.len() > MAX_CHAIN_SHOWN {
+            if chain.len() > MAX_CHAIN_SHOWN {
                 format!(
                     "{} > ... > {} ({} links)",
                     chain[..2].join(" > "),
@@ -152,17 +158,14 @@ fn candidate_tips(robot: &urdf_rs::Robot, tree: &UrdfTree) -> String {
                 )
             } else {
                 chain.join(" > ")
-            };
-            format!("{leaf} ({shown})")
+            }
         })
         .collect();
-    if leaves.len() > MAX_TIPS_SHOWN {
-        items.push(format!("and {} more", leaves.len() - MAX_TIPS_SHOWN));
-    }
     format!(
-        "candidate tip links (leaf links, with their chain from the root '{}'): {}",
+        "candidate tip links (the leaf links): {}{more}; their chains from the root '{}': {}",
+        shown.join(", "),
         tree.root,
-        items.join(", ")
+        chains.join("; ")
     )
 }
 
