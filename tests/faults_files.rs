@@ -680,3 +680,103 @@ fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
     assert!(err.contains("palm > c0 > ... > c7 > c8 > c9 (11 links)"), "{err}");
     assert!(!err.contains("c29"), "{err}");
 }
+
+/// A TOML error on a 100 kB line quotes an excerpt around the error, not the line: a
+/// 16 MiB file on one line must not become a 16 MiB message.
+#[test]
+fn a_toml_error_on_a_huge_line_quotes_an_excerpt() {
+    let s = Scratch::new("toml-line");
+    let n = 50_000;
+    s.write("deep.toml", &format!("name = {}{}\n", "[".repeat(n), "]".repeat(n)));
+    let err = refused(&s.0, &["hand", "deep.toml"], &["deep.toml", "line 1", "...`"]);
+    assert!(err.len() < 400, "{} bytes: {err}", err.len());
+    // A short line is quoted whole, as before.
+    s.write("short.toml", "name = \"h\"\nurdf = 3\n");
+    refused(&s.0, &["hand", "short.toml"], &["short.toml", "line 2: `urdf = 3`"]);
+}
+
+/// A hand at every bound at once (origins of 1000 m, prismatic strokes of +-1000 m,
+/// a mimic chain whose multiplier composes to 1e6, joint values of 1000): the bounds
+/// are what keeps the kinematics finite, so at the bounds every printed number is
+/// finite and every quaternion a unit one.
+#[test]
+fn a_hand_at_every_bound_has_finite_kinematics() {
+    let s = Scratch::new("at-bounds");
+    let far = r#"<origin xyz="1000 -1000 1000" rpy="1000 -1000 3"/><axis xyz="1e300 -1e300 1e300"/><limit lower="-1000" upper="1000" effort="1e300" velocity="1e300"/>"#;
+    let n = 30;
+    let names: Vec<String> = (0..n).map(|i| format!("l{i}")).collect();
+    let mut links: Vec<&str> = vec!["palm"];
+    links.extend(names.iter().map(String::as_str));
+    let jn: Vec<String> = (0..n).map(|i| format!("j{i}")).collect();
+    // Every third joint a mimic of the one before, itself a mimic every sixth: the
+    // composed multiplier reaches 1e3 * 1e3 = 1e6.
+    let extras: Vec<String> = (0..n)
+        .map(|i| match i % 3 {
+            2 => format!(r#"{far}<mimic joint="j{}" multiplier="1e3" offset="0.5"/>"#, i - 1),
+            1 if i % 6 == 1 && i > 1 => {
+                format!(r#"{far}<mimic joint="j{}" multiplier="-1e3" offset="0.5"/>"#, i - 1)
+            }
+            _ => far.to_string(),
+        })
+        .collect();
+    let joints: Vec<(&str, &str, &str, &str, &str)> = (0..n)
+        .map(|i| {
+            let kind = if i % 2 == 0 { "prismatic" } else { "revolute" };
+            (jn[i].as_str(), kind, links[i], links[i + 1], extras[i].as_str())
+        })
+        .collect();
+    // Mimics must be of their source's kind: make each mimic and its source prismatic.
+    let joints: Vec<(&str, &str, &str, &str, &str)> = joints
+        .into_iter()
+        .map(|(name, _, p, c, e)| (name, "prismatic", p, c, e))
+        .collect();
+    s.write("h.urdf", &urdf(&links, &joints));
+    let tip = links[n];
+    let hand = accepted(&s.0, &["hand", "h.urdf", "--tips", &format!("{tip}@1000:-1000:1000"), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&hand).unwrap();
+    let order: Vec<String> = v["joint_order"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap().to_string())
+        .collect();
+    assert!(order.len() < n, "the mimics are not variables");
+    let q: Vec<String> = order.iter().map(|j| format!("{j}=1000")).collect();
+    let out = accepted(
+        &s.0,
+        &[
+            "kinematics",
+            "h.urdf",
+            "--tips",
+            &format!("{tip}@1000:-1000:1000"),
+            "--q",
+            &q.join(","),
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f = &v["fingers"][0];
+    let all = |x: &serde_json::Value| -> Vec<f64> {
+        fn walk(x: &serde_json::Value, out: &mut Vec<f64>) {
+            match x {
+                serde_json::Value::Array(a) => a.iter().for_each(|y| walk(y, out)),
+                serde_json::Value::Object(o) => o.values().for_each(|y| walk(y, out)),
+                serde_json::Value::Number(n) => out.push(n.as_f64().unwrap()),
+                serde_json::Value::Null => out.push(f64::NAN),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        walk(x, &mut out);
+        out
+    };
+    let numbers = all(f);
+    assert!(numbers.len() > 3 * order.len(), "{f}");
+    assert!(numbers.iter().all(|x| x.is_finite()), "{f}");
+    // The prismatic travel alone is at least 1000 m along unit axes: far, but finite.
+    let p: Vec<f64> = all(&f["p_wpad"]);
+    assert!(p.iter().map(|x| x * x).sum::<f64>().sqrt() > 1e3, "{p:?}");
+    let qt = all(&f["x_wt"]["quaternion_wxyz"]);
+    let norm = qt.iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!((norm - 1.0).abs() <= 1e-12, "{qt:?}");
+}

@@ -121,11 +121,41 @@ fn toml_location(text: &str, start: usize) -> String {
             table = Some(name);
         }
     }
-    let line = text.lines().nth(line_no - 1).unwrap_or("").trim();
+    let line = excerpt(text, start.min(text.len()));
     match table {
         Some(t) => format!("line {line_no} (in {t}): `{line}`"),
         None => format!("line {line_no}: `{line}`"),
     }
+}
+
+/// Widest excerpt of a line quoted in an error, in bytes on each side of the error: a
+/// 16 MiB file on one line must not become a 16 MiB message.
+const EXCERPT_HALF_WIDTH: usize = 60;
+
+/// The line of `text` around byte `at`, trimmed, cut to [`EXCERPT_HALF_WIDTH`] bytes
+/// on each side of `at` (at character boundaries) with "..." where it was cut.
+fn excerpt(text: &str, mut at: usize) -> String {
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let begin = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[at..].find('\n').map_or(text.len(), |i| at + i);
+    let mut lo = at.saturating_sub(EXCERPT_HALF_WIDTH).max(begin);
+    while !text.is_char_boundary(lo) {
+        lo -= 1;
+    }
+    let mut hi = (at + EXCERPT_HALF_WIDTH).min(end);
+    while !text.is_char_boundary(hi) {
+        hi += 1;
+    }
+    let mut s = text[lo..hi].trim().to_string();
+    if lo > begin {
+        s.insert_str(0, "...");
+    }
+    if hi < end {
+        s.push_str("...");
+    }
+    s
 }
 
 /// Load a hand description file and the URDF it names, validating every value.
