@@ -780,3 +780,55 @@ fn a_hand_at_every_bound_has_finite_kinematics() {
     let norm = qt.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!((norm - 1.0).abs() <= 1e-12, "{qt:?}");
 }
+
+/// More fingers than a hand has are refused, in the hand file and in --tips.
+#[test]
+fn too_many_fingers_are_refused() {
+    let s = Scratch::new("fingers");
+    s.write("h.urdf", &finger_urdf(REV));
+    let n = graspwell::hand::MAX_FINGERS + 1;
+    let mut toml = String::from("name = \"h\"\nurdf = \"h.urdf\"\n");
+    for i in 0..n {
+        toml += &format!(
+            "\n[[finger]]\nname = \"f{i}\"\nbase = \"palm\"\ntip = \"tip\"\ntip_offset = [0.0, 0.0, 0.0]\n\
+             pad_radius = 0.008\npad_compliance = {{ normal = 2.0e-5, tangential = 1.0e-5 }}\nkp = [3.0, 3.0]\nmu = 0.8\n"
+        );
+    }
+    s.write("h.toml", &toml);
+    refused(&s.0, &["hand", "h.toml"], &["h.toml", "finger:", "65 [[finger]] entries", "at most 64"]);
+    let tips = vec!["tip"; n].join(",");
+    refused(&s.0, &["hand", "h.urdf", "--tips", &tips], &["--tips[64]", "at most 64 fingers"]);
+}
+
+/// A finger of 5,000 joints: loaded, printed and its kinematics computed, with the joint
+/// order and every number intact (no recursion along the chain, no list cut short
+/// where the user asked for all of it).
+#[test]
+fn a_chain_of_five_thousand_joints_loads_and_prints() {
+    let s = Scratch::new("long-chain");
+    let n = 5000;
+    let names: Vec<String> = (0..n).map(|i| format!("l{i}")).collect();
+    let mut links: Vec<&str> = vec!["palm"];
+    links.extend(names.iter().map(String::as_str));
+    let jn: Vec<String> = (0..n).map(|i| format!("j{i}")).collect();
+    let joints: Vec<(&str, &str, &str, &str, &str)> = (0..n)
+        .map(|i| (jn[i].as_str(), "revolute", links[i], links[i + 1], REV))
+        .collect();
+    s.write("h.urdf", &urdf(&links, &joints));
+    let tips = format!("--tips={}", links[n]);
+    let out = accepted(&s.0, &["hand", "h.urdf", &tips, "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n_q"], n);
+    assert_eq!(v["joint_order"][n - 1], format!("j{}", n - 1));
+    let out = accepted(&s.0, &["kinematics", "h.urdf", &tips]);
+    assert!(out.contains(&format!("q[{}] j{}", n - 1, n - 1)), "the joint order is printed whole");
+    // With every joint at 0 the chain is straight up: 5,000 origins of 0.05 m.
+    let q = vec!["0"; n].join(",");
+    let out = accepted(&s.0, &["kinematics", "h.urdf", &tips, "--q", &q, "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let z = v["fingers"][0]["x_wt"]["translation"][2].as_f64().unwrap();
+    assert!((z - 0.05 * n as f64).abs() <= 1e-9, "{z}");
+    // A wrong count names the count and cuts the joint list short.
+    let err = refused(&s.0, &["kinematics", "h.urdf", &tips, "--q", "0,0"], &["--q", "got 2 values", "5000 joints", "and 4950 more"]);
+    assert!(err.len() < 2000, "{} bytes", err.len());
+}

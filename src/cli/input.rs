@@ -230,6 +230,16 @@ pub(crate) fn parse_tips(s: &str) -> Result<Vec<Tip>> {
                 p_tp[c] = v;
             }
         }
+        if out.len() == crate::hand::MAX_FINGERS {
+            return Err(bad(
+                i,
+                format!(
+                    "more than {} tips: a hand may have at most {} fingers",
+                    crate::hand::MAX_FINGERS,
+                    crate::hand::MAX_FINGERS
+                ),
+            ));
+        }
         out.push(Tip {
             link: link.to_string(),
             p_tp,
@@ -300,13 +310,20 @@ pub(crate) fn unit(kind: crate::hand::JointKind) -> &'static str {
     }
 }
 
+/// The joint order, for messages; the first 50 names of a longer one.
 fn joint_list(model: &HandModel) -> String {
-    model
+    const SHOWN: usize = 50;
+    let mut s = model
         .joints
         .iter()
+        .take(SHOWN)
         .map(|j| j.name.as_str())
         .collect::<Vec<_>>()
-        .join(", ")
+        .join(", ");
+    if model.nq() > SHOWN {
+        s += &format!(", and {} more", model.nq() - SHOWN);
+    }
+    s
 }
 
 fn parse_value(field: String, text: &str, what: &str) -> Result<f64> {
@@ -347,6 +364,13 @@ fn named(hand: &Hand, items: &[&str]) -> Result<Vec<f64>> {
     let model = &hand.model;
     let mut q = model.mid_configuration();
     let mut seen = vec![false; model.nq()];
+    // Looked up by name, not by a scan per item: both lists can be long.
+    let index: std::collections::HashMap<&str, usize> = model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.as_str(), i))
+        .collect();
     for (i, it) in items.iter().enumerate() {
         let field = format!("--q[{i}]");
         let bad = |msg: String| Error::input(Source::CommandLine, field.clone(), msg);
@@ -357,7 +381,7 @@ fn named(hand: &Hand, items: &[&str]) -> Result<Vec<f64>> {
         };
         let name = name.trim();
         let value = parse_value(field.clone(), value.trim(), &format!("value of '{name}'"))?;
-        let Some(v) = model.joints.iter().position(|j| j.name == name) else {
+        let Some(&v) = index.get(name) else {
             if let Some(cj) = model
                 .fingers
                 .iter()

@@ -177,10 +177,12 @@ fn table(h: &Hand, r: &KinematicsReport) -> String {
             vec3(&f.p_wpad),
             vec3(&f.p_tpad).trim_start()
         );
-        // Only this finger's columns: the others are zero by construction.
+        // Only this finger's columns: the others are zero by construction. (A flag per
+        // variable, not a search of `cols`: a chain can have 100,000 joints.)
         let mut cols: Vec<usize> = Vec::new();
+        let mut listed = vec![false; r.n_q];
         for cj in &m.fingers[k].joints {
-            if !cols.contains(&cj.var) {
+            if !std::mem::replace(&mut listed[cj.var], true) {
                 cols.push(cj.var);
             }
         }

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::model::{HandModel, JointKind, MAX_LENGTH, Pad};
+use super::model::{HandModel, JointKind, MAX_FINGERS, MAX_LENGTH, Pad};
 use super::urdf::{FingerSpec, build_hand, read_urdf};
 use crate::error::{Error, Result, Source};
 use crate::fsio::read_text;
@@ -179,6 +179,15 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
             "the hand has no [[finger]] entries".into(),
         ));
     }
+    if file.fingers.len() > MAX_FINGERS {
+        return Err(bad(
+            "finger".into(),
+            format!(
+                "{} [[finger]] entries: a hand may have at most {MAX_FINGERS}",
+                file.fingers.len()
+            ),
+        ));
+    }
     let mut specs = Vec::with_capacity(file.fingers.len());
     for (i, f) in file.fingers.iter().enumerate() {
         let ff = format!("finger[{i}]");
@@ -296,11 +305,16 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
     for (i, (f, entry)) in model.fingers.iter().zip(&file.fingers).enumerate() {
         let ff = format!("finger[{i}].kp");
         if entry.kp.len() != f.own_vars.len() {
-            let names: Vec<&str> = f
+            // The first names only: a hostile chain can have 100,000 joints.
+            let mut names: Vec<&str> = f
                 .own_vars
                 .iter()
+                .take(10)
                 .map(|&v| model.joints[v].name.as_str())
                 .collect();
+            if f.own_vars.len() > 10 {
+                names.push("...");
+            }
             return Err(bad(
                 ff,
                 format!(

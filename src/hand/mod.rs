@@ -14,5 +14,7 @@ pub use kinematics::{
     inverse_kinematics_points, point_jacobian,
 };
 pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
-pub use model::{MAX_JOINT_VALUE, MAX_LENGTH, MAX_MIMIC_DEPTH, MIMIC_MULTIPLIER_RANGE};
+pub use model::{
+    MAX_FINGERS, MAX_JOINT_VALUE, MAX_LENGTH, MAX_MIMIC_DEPTH, MIMIC_MULTIPLIER_RANGE,
+};
 pub use urdf::{FingerSpec, MAX_XML_DEPTH, UrdfTree, build_hand, parse_urdf, read_urdf, urdf_tree};

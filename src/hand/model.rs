@@ -198,3 +198,8 @@ pub const MIMIC_MULTIPLIER_RANGE: (f64, f64) = (1e-6, 1e6);
 /// Longest chain of mimics (a mimic of a mimic of ...) followed: real hands have one
 /// level, rarely two. Bounding it keeps resolving a joint constant-time.
 pub const MAX_MIMIC_DEPTH: usize = 16;
+
+/// Most fingers a hand may have. Hands have 2 to 5; a grasp analysis with more than a
+/// few dozen contacts is not what this library is for, and the bound keeps the checks
+/// between fingers (names, shared joints) and the per-finger walks of the URDF small.
+pub const MAX_FINGERS: usize = 64;

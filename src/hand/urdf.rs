@@ -13,7 +13,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::model::{
-    ChainJoint, Finger, HandModel, JointKind, JointVar, MAX_JOINT_VALUE, MAX_LENGTH,
+    ChainJoint, Finger, HandModel, JointKind, JointVar, MAX_FINGERS, MAX_JOINT_VALUE, MAX_LENGTH,
     MAX_MIMIC_DEPTH, MIMIC_MULTIPLIER_RANGE, Pad,
 };
 use crate::error::{Error, Result, Source};
@@ -266,6 +266,15 @@ pub fn build_hand(
 ) -> Result<HandModel> {
     let err = |field: String, msg: String| Error::input(source.clone(), field, msg);
 
+    if fingers.len() > MAX_FINGERS {
+        return Err(err(
+            finger_field(MAX_FINGERS),
+            format!(
+                "{} fingers: a hand may have at most {MAX_FINGERS}",
+                fingers.len()
+            ),
+        ));
+    }
     let tree = urdf_tree(robot, source)?;
     for j in &robot.joints {
         validate_joint(j).map_err(|m| err(format!("joint '{}'", j.name), m))?;
