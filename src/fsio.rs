@@ -96,7 +96,11 @@ fn file_kind(t: &std::fs::FileType) -> &'static str {
             return "a socket";
         }
     }
-    if t.is_dir() { "a directory" } else { "not a regular file" }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
+    }
 }
 
 #[cfg(test)]
@@ -117,7 +121,10 @@ mod tests {
         std::fs::write(&p, "0123456789").unwrap();
         assert_eq!(read_text_capped(&p, 10).unwrap(), "0123456789");
         let e = read_text_capped(&p, 9).unwrap_err().to_string();
-        assert!(e.contains("a.toml") && e.contains("larger than 9 bytes"), "{e}");
+        assert!(
+            e.contains("a.toml") && e.contains("larger than 9 bytes"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(&d);
     }
 

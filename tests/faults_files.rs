@@ -12,8 +12,7 @@ use std::process::{Command, Output};
 
 use graspwell::error::{Error, Source};
 use graspwell::hand::{
-    FingerSpec, HandData, MAX_XML_DEPTH, Pad, build_hand, forward_kinematics, parse_urdf,
-    read_urdf,
+    FingerSpec, HandData, MAX_XML_DEPTH, Pad, build_hand, forward_kinematics, parse_urdf, read_urdf,
 };
 
 /// A scratch folder for one case, removed on drop.
@@ -71,7 +70,10 @@ fn refused(dir: &Path, args: &[&str], want: &[&str]) -> String {
     assert_eq!(err.lines().count(), 1, "graspwell {args:?}: {err}");
     assert!(out.is_empty(), "graspwell {args:?}: stdout {out}");
     for w in want {
-        assert!(err.contains(w), "graspwell {args:?}: stderr lacks {w:?}: {err}");
+        assert!(
+            err.contains(w),
+            "graspwell {args:?}: stderr lacks {w:?}: {err}"
+        );
     }
     err
 }
@@ -82,7 +84,10 @@ fn accepted(dir: &Path, args: &[&str]) -> String {
     let err = String::from_utf8_lossy(&o.stderr);
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(o.status.success(), "graspwell {args:?}: {err}");
-    assert!(non_finite_words(&out).is_empty(), "graspwell {args:?}: {out}");
+    assert!(
+        non_finite_words(&out).is_empty(),
+        "graspwell {args:?}: {out}"
+    );
     out
 }
 
@@ -171,8 +176,15 @@ fn a_joint_from_a_link_to_itself_is_refused_by_the_binary() {
             ],
         ),
     );
-    s.write("h.toml", &hand_toml("h.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"));
-    refused(&s.0, &["hand", "h.toml"], &["h.urdf", "joint 'j2'", "itself"]);
+    s.write(
+        "h.toml",
+        &hand_toml("h.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"),
+    );
+    refused(
+        &s.0,
+        &["hand", "h.toml"],
+        &["h.urdf", "joint 'j2'", "itself"],
+    );
     refused(
         &s.0,
         &["kinematics", "h.urdf", "--tips", "tip"],
@@ -217,7 +229,13 @@ fn a_cycle_through_every_link_is_refused() {
     );
     let (field, msg) = input_error(build(&text, "tip"));
     assert!(field.starts_with("joint 'j"), "{field}: {msg}");
-    for w in ["'j1'", "'j2'", "'j3'", "cycle", "no link is left without a parent"] {
+    for w in [
+        "'j1'",
+        "'j2'",
+        "'j3'",
+        "cycle",
+        "no link is left without a parent",
+    ] {
         assert!(msg.contains(w), "{w}: {msg}");
     }
 }
@@ -273,11 +291,18 @@ fn fifty_thousand_nested_elements_are_refused_not_a_stack_overflow() {
     text += &"</gazebo>".repeat(n);
     text += "\n</robot>\n";
     s.write("deep.urdf", &text);
-    s.write("h.toml", &hand_toml("deep.urdf", "palm", "[]", "[0.0, 0.0, 0.0]"));
+    s.write(
+        "h.toml",
+        &hand_toml("deep.urdf", "palm", "[]", "[0.0, 0.0, 0.0]"),
+    );
     // <robot> is depth 1 on line 1, the k-th <gazebo> depth k + 1 on line k + 2.
     let line = format!("line {}:", MAX_XML_DEPTH + 2);
     let depth = format!("nested {} elements deep", MAX_XML_DEPTH + 1);
-    refused(&s.0, &["hand", "h.toml"], &["deep.urdf", "URDF", &line, &depth]);
+    refused(
+        &s.0,
+        &["hand", "h.toml"],
+        &["deep.urdf", "URDF", &line, &depth],
+    );
     refused(
         &s.0,
         &["hand", "deep.urdf", "--tips", "palm"],
@@ -304,14 +329,26 @@ fn nesting_at_the_bound_loads() {
 #[test]
 fn a_urdf_that_is_not_a_regular_file_is_refused_naming_the_hand_files_field() {
     let s = Scratch::new("devices");
-    s.write("zero.toml", &hand_toml("/dev/zero", "tip", "[3.0]", "[0.0, 0.0, 0.0]"));
+    s.write(
+        "zero.toml",
+        &hand_toml("/dev/zero", "tip", "[3.0]", "[0.0, 0.0, 0.0]"),
+    );
     refused(
         &s.0,
         &["hand", "zero.toml"],
-        &["zero.toml", "urdf:", "/dev/zero", "character device", "not a regular file"],
+        &[
+            "zero.toml",
+            "urdf:",
+            "/dev/zero",
+            "character device",
+            "not a regular file",
+        ],
     );
     std::fs::create_dir(s.0.join("dir.urdf")).unwrap();
-    s.write("dir.toml", &hand_toml("dir.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"));
+    s.write(
+        "dir.toml",
+        &hand_toml("dir.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"),
+    );
     refused(
         &s.0,
         &["hand", "dir.toml"],
@@ -326,8 +363,15 @@ fn a_urdf_that_is_not_a_regular_file_is_refused_naming_the_hand_files_field() {
     let fifo = s.0.join("pipe.urdf");
     match Command::new("mkfifo").arg(&fifo).status() {
         Ok(st) if st.success() => {
-            s.write("pipe.toml", &hand_toml("pipe.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"));
-            refused(&s.0, &["hand", "pipe.toml"], &["pipe.toml", "urdf:", "FIFO"]);
+            s.write(
+                "pipe.toml",
+                &hand_toml("pipe.urdf", "tip", "[3.0]", "[0.0, 0.0, 0.0]"),
+            );
+            refused(
+                &s.0,
+                &["hand", "pipe.toml"],
+                &["pipe.toml", "urdf:", "FIFO"],
+            );
             refused(&s.0, &["evaluate", "pipe.urdf"], &["pipe.urdf", "FIFO"]);
         }
         _ => eprintln!("SKIPPED the FIFO case: mkfifo is not available"),
@@ -364,7 +408,10 @@ fn a_urdf_over_the_read_cap_is_refused_and_one_under_it_is_read() {
     let pad = |n: usize| format!("{head}<!--{}-->\n", " ".repeat(n - head.len() - 8));
     s.write("under.urdf", &pad(cap));
     s.write("over.urdf", &pad(cap + 1));
-    assert_eq!(std::fs::metadata(s.0.join("under.urdf")).unwrap().len() as usize, cap);
+    assert_eq!(
+        std::fs::metadata(s.0.join("under.urdf")).unwrap().len() as usize,
+        cap
+    );
     refused(
         &s.0,
         &["hand", "over.urdf", "--tips", "tip"],
@@ -379,7 +426,8 @@ fn a_urdf_over_the_read_cap_is_refused_and_one_under_it_is_read() {
 /// the right line of the big file.
 #[test]
 fn the_line_hint_on_a_five_megabyte_urdf_names_the_bad_tag() {
-    let mut text = String::from("<?xml version=\"1.0\"?>\n<robot name=\"big\">\n  <link name=\"palm\"/>\n");
+    let mut text =
+        String::from("<?xml version=\"1.0\"?>\n<robot name=\"big\">\n  <link name=\"palm\"/>\n");
     let mut lines = 3;
     let mut i = 0;
     while text.len() < 5_000_000 {
@@ -397,10 +445,15 @@ fn the_line_hint_on_a_five_megabyte_urdf_names_the_bad_tag() {
             assert_eq!(field, "URDF");
             message
         }
-        other => panic!("expected a malformed-URDF error, got {:?}", other.map(|r| r.name)),
+        other => panic!(
+            "expected a malformed-URDF error, got {:?}",
+            other.map(|r| r.name)
+        ),
     };
     assert!(
-        msg.contains(&format!("at line {bad_line}: <origin xyz=\"0 zero 0\">: 'zero' is not a number")),
+        msg.contains(&format!(
+            "at line {bad_line}: <origin xyz=\"0 zero 0\">: 'zero' is not a number"
+        )),
         "{msg}"
     );
 }
@@ -417,7 +470,10 @@ fn a_joint_origin_near_the_largest_double_is_refused() {
         "tip",
     ));
     assert_eq!(field, "joint 'j2'");
-    assert!(msg.contains("origin xyz has 1e308 m") && msg.contains("1e3 m"), "{msg}");
+    assert!(
+        msg.contains("origin xyz has 1e308 m") && msg.contains("1e3 m"),
+        "{msg}"
+    );
 }
 
 /// A limit of 1e308 rad made the joint range (upper - lower) infinite.
@@ -430,7 +486,10 @@ fn a_huge_joint_limit_is_refused() {
         "tip",
     ));
     assert_eq!(field, "joint 'j2'");
-    assert!(msg.contains("limit [-1e308, 1e308]") && msg.contains("continuous"), "{msg}");
+    assert!(
+        msg.contains("limit [-1e308, 1e308]") && msg.contains("continuous"),
+        "{msg}"
+    );
 }
 
 /// A mimic of a mimic with multipliers 1e200 each: the composed multiplier 1e400 is
@@ -465,7 +524,10 @@ fn a_mimic_of_a_mimic_with_huge_multipliers_is_refused() {
     let text = text.replace("1e200", "1e4");
     let (field, msg) = input_error(build(&text, "tip"));
     assert_eq!(field, "joint 'j3'.mimic");
-    assert!(msg.contains("1e8") && msg.contains("from 'j3' to 'j1'"), "{msg}");
+    assert!(
+        msg.contains("1e8") && msg.contains("from 'j3' to 'j1'"),
+        "{msg}"
+    );
     // A single multiplier of 1e-320 (subnormal) divides the mimic's limits to infinity.
     let text = urdf(
         &["palm", "l1", "tip"],
@@ -550,7 +612,18 @@ fn kinematics_with_an_overflowing_axis_prints_finite_numbers_and_a_unit_quaterni
             r#"<origin xyz="0 0 0.05" rpy="0 0 0"/><axis xyz="1e300 1e300 0"/><limit lower="-1" upper="1" effort="2" velocity="2"/>"#,
         ),
     );
-    let out = accepted(&s.0, &["kinematics", "h.urdf", "--tips", "tip", "--q", "0.3,-0.7", "--json"]);
+    let out = accepted(
+        &s.0,
+        &[
+            "kinematics",
+            "h.urdf",
+            "--tips",
+            "tip",
+            "--q",
+            "0.3,-0.7",
+            "--json",
+        ],
+    );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let qt: Vec<f64> = v["fingers"][0]["x_wt"]["quaternion_wxyz"]
         .as_array()
@@ -567,8 +640,15 @@ fn kinematics_with_an_overflowing_axis_prints_finite_numbers_and_a_unit_quaterni
 fn a_huge_tip_offset_is_refused() {
     let s = Scratch::new("tip-offset");
     s.write("h.urdf", &finger_urdf(REV));
-    s.write("h.toml", &hand_toml("h.urdf", "tip", "[3.0, 3.0]", "[0.0, 1e300, 0.0]"));
-    refused(&s.0, &["hand", "h.toml"], &["h.toml", "finger[0].tip_offset[1]", "1e300 m", "1e3 m"]);
+    s.write(
+        "h.toml",
+        &hand_toml("h.urdf", "tip", "[3.0, 3.0]", "[0.0, 1e300, 0.0]"),
+    );
+    refused(
+        &s.0,
+        &["hand", "h.toml"],
+        &["h.toml", "finger[0].tip_offset[1]", "1e300 m", "1e3 m"],
+    );
     refused(
         &s.0,
         &["kinematics", "h.urdf", "--tips", "tip@0:0:-1e300"],
@@ -594,10 +674,28 @@ fn a_prismatic_joint_value_near_the_largest_double_is_refused() {
     );
     refused(
         &s.0,
-        &["kinematics", "h.urdf", "--tips", "tip", "--q", "slide=1e308"],
+        &[
+            "kinematics",
+            "h.urdf",
+            "--tips",
+            "tip",
+            "--q",
+            "slide=1e308",
+        ],
         &["command line", "--q[0]", "slide", "1e308", "1e3 m"],
     );
-    let o = run(&s.0, &["kinematics", "h.urdf", "--tips", "tip", "--q", "slide=2.5", "--json"]);
+    let o = run(
+        &s.0,
+        &[
+            "kinematics",
+            "h.urdf",
+            "--tips",
+            "tip",
+            "--q",
+            "slide=2.5",
+            "--json",
+        ],
+    );
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(non_finite_words(&out).is_empty(), "{out}");
@@ -626,15 +724,28 @@ fn a_subnormal_required_is_refused_naming_the_field() {
 fn hand_prints_the_unit_of_each_joints_gain() {
     let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cli");
     let out = accepted(&fixtures, &["hand", "two_finger.toml"]);
-    let slide = out.lines().find(|l| l.contains("b_slide") && l.contains("kp")).unwrap();
-    assert!(slide.contains("kp 400 N/m") && !slide.contains("rad"), "{slide}");
-    let j1 = out.lines().find(|l| l.contains("b_j1") && l.contains("kp")).unwrap();
+    let slide = out
+        .lines()
+        .find(|l| l.contains("b_slide") && l.contains("kp"))
+        .unwrap();
+    assert!(
+        slide.contains("kp 400 N/m") && !slide.contains("rad"),
+        "{slide}"
+    );
+    let j1 = out
+        .lines()
+        .find(|l| l.contains("b_j1") && l.contains("kp"))
+        .unwrap();
     assert!(j1.contains("kp 4 N m/rad"), "{j1}");
     let v: serde_json::Value =
         serde_json::from_str(&accepted(&fixtures, &["hand", "two_finger.toml", "--json"])).unwrap();
     for j in v["joints"].as_array().unwrap() {
         let prismatic = j["kind"] == "prismatic";
-        assert_eq!(j["kp_unit"], if prismatic { "N/m" } else { "N m/rad" }, "{j}");
+        assert_eq!(
+            j["kp_unit"],
+            if prismatic { "N/m" } else { "N m/rad" },
+            "{j}"
+        );
         assert_eq!(j["unit"], if prismatic { "m" } else { "rad" }, "{j}");
         assert_eq!(j["effort_unit"], if prismatic { "N" } else { "N m" }, "{j}");
     }
@@ -660,7 +771,12 @@ fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
     refused(
         &fixtures,
         &["hand", "two_finger.urdf", "--tips", "a_tipp"],
-        &["--tips[0]", "'a_tipp'", "a_tip, b_tip;", "palm > mount_a > a_base"],
+        &[
+            "--tips[0]",
+            "'a_tipp'",
+            "a_tip, b_tip;",
+            "palm > mount_a > a_base",
+        ],
     );
     // A long chain is cut short, and so is a long list of leaves.
     let s = Scratch::new("many-leaves");
@@ -671,13 +787,20 @@ fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
     // c0 .. c9 in a chain below the palm; c10 .. c29 leaves on the palm.
     let joints: Vec<(&str, &str, &str, &str, &str)> = (0..30)
         .map(|i| {
-            let parent = if (1..10).contains(&i) { links[i] } else { "palm" };
+            let parent = if (1..10).contains(&i) {
+                links[i]
+            } else {
+                "palm"
+            };
             (jn[i].as_str(), "fixed", parent, links[i + 1], "")
         })
         .collect();
     s.write("many.urdf", &urdf(&links, &joints));
     let err = refused(&s.0, &["hand", "many.urdf"], &["--tips", "and 1 more;"]);
-    assert!(err.contains("palm > c0 > ... > c7 > c8 > c9 (11 links)"), "{err}");
+    assert!(
+        err.contains("palm > c0 > ... > c7 > c8 > c9 (11 links)"),
+        "{err}"
+    );
     assert!(!err.contains("c29"), "{err}");
 }
 
@@ -687,12 +810,23 @@ fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
 fn a_toml_error_on_a_huge_line_quotes_an_excerpt() {
     let s = Scratch::new("toml-line");
     let n = 50_000;
-    s.write("deep.toml", &format!("name = {}{}\n", "[".repeat(n), "]".repeat(n)));
-    let err = refused(&s.0, &["hand", "deep.toml"], &["deep.toml", "line 1", "...`"]);
+    s.write(
+        "deep.toml",
+        &format!("name = {}{}\n", "[".repeat(n), "]".repeat(n)),
+    );
+    let err = refused(
+        &s.0,
+        &["hand", "deep.toml"],
+        &["deep.toml", "line 1", "...`"],
+    );
     assert!(err.len() < 400, "{} bytes: {err}", err.len());
     // A short line is quoted whole, as before.
     s.write("short.toml", "name = \"h\"\nurdf = 3\n");
-    refused(&s.0, &["hand", "short.toml"], &["short.toml", "line 2: `urdf = 3`"]);
+    refused(
+        &s.0,
+        &["hand", "short.toml"],
+        &["short.toml", "line 2: `urdf = 3`"],
+    );
 }
 
 /// A hand at every bound at once (origins of 1000 m, prismatic strokes of +-1000 m,
@@ -712,9 +846,15 @@ fn a_hand_at_every_bound_has_finite_kinematics() {
     // composed multiplier reaches 1e3 * 1e3 = 1e6.
     let extras: Vec<String> = (0..n)
         .map(|i| match i % 3 {
-            2 => format!(r#"{far}<mimic joint="j{}" multiplier="1e3" offset="0.5"/>"#, i - 1),
+            2 => format!(
+                r#"{far}<mimic joint="j{}" multiplier="1e3" offset="0.5"/>"#,
+                i - 1
+            ),
             1 if i % 6 == 1 && i > 1 => {
-                format!(r#"{far}<mimic joint="j{}" multiplier="-1e3" offset="0.5"/>"#, i - 1)
+                format!(
+                    r#"{far}<mimic joint="j{}" multiplier="-1e3" offset="0.5"/>"#,
+                    i - 1
+                )
             }
             _ => far.to_string(),
         })
@@ -722,7 +862,13 @@ fn a_hand_at_every_bound_has_finite_kinematics() {
     let joints: Vec<(&str, &str, &str, &str, &str)> = (0..n)
         .map(|i| {
             let kind = if i % 2 == 0 { "prismatic" } else { "revolute" };
-            (jn[i].as_str(), kind, links[i], links[i + 1], extras[i].as_str())
+            (
+                jn[i].as_str(),
+                kind,
+                links[i],
+                links[i + 1],
+                extras[i].as_str(),
+            )
         })
         .collect();
     // Mimics must be of their source's kind: make each mimic and its source prismatic.
@@ -732,7 +878,16 @@ fn a_hand_at_every_bound_has_finite_kinematics() {
         .collect();
     s.write("h.urdf", &urdf(&links, &joints));
     let tip = links[n];
-    let hand = accepted(&s.0, &["hand", "h.urdf", "--tips", &format!("{tip}@1000:-1000:1000"), "--json"]);
+    let hand = accepted(
+        &s.0,
+        &[
+            "hand",
+            "h.urdf",
+            "--tips",
+            &format!("{tip}@1000:-1000:1000"),
+            "--json",
+        ],
+    );
     let v: serde_json::Value = serde_json::from_str(&hand).unwrap();
     let order: Vec<String> = v["joint_order"]
         .as_array()
@@ -795,9 +950,17 @@ fn too_many_fingers_are_refused() {
         );
     }
     s.write("h.toml", &toml);
-    refused(&s.0, &["hand", "h.toml"], &["h.toml", "finger:", "65 [[finger]] entries", "at most 64"]);
+    refused(
+        &s.0,
+        &["hand", "h.toml"],
+        &["h.toml", "finger:", "65 [[finger]] entries", "at most 64"],
+    );
     let tips = vec!["tip"; n].join(",");
-    refused(&s.0, &["hand", "h.urdf", "--tips", &tips], &["--tips[64]", "at most 64 fingers"]);
+    refused(
+        &s.0,
+        &["hand", "h.urdf", "--tips", &tips],
+        &["--tips[64]", "at most 64 fingers"],
+    );
 }
 
 /// A finger of 5,000 joints: loaded, printed and its kinematics computed, with the joint
@@ -821,7 +984,10 @@ fn a_chain_of_five_thousand_joints_loads_and_prints() {
     assert_eq!(v["n_q"], n);
     assert_eq!(v["joint_order"][n - 1], format!("j{}", n - 1));
     let out = accepted(&s.0, &["kinematics", "h.urdf", &tips]);
-    assert!(out.contains(&format!("q[{}] j{}", n - 1, n - 1)), "the joint order is printed whole");
+    assert!(
+        out.contains(&format!("q[{}] j{}", n - 1, n - 1)),
+        "the joint order is printed whole"
+    );
     // With every joint at 0 the chain is straight up: 5,000 origins of 0.05 m.
     let q = vec!["0"; n].join(",");
     let out = accepted(&s.0, &["kinematics", "h.urdf", &tips, "--q", &q, "--json"]);
@@ -829,6 +995,10 @@ fn a_chain_of_five_thousand_joints_loads_and_prints() {
     let z = v["fingers"][0]["x_wt"]["translation"][2].as_f64().unwrap();
     assert!((z - 0.05 * n as f64).abs() <= 1e-9, "{z}");
     // A wrong count names the count and cuts the joint list short.
-    let err = refused(&s.0, &["kinematics", "h.urdf", &tips, "--q", "0,0"], &["--q", "got 2 values", "5000 joints", "and 4950 more"]);
+    let err = refused(
+        &s.0,
+        &["kinematics", "h.urdf", &tips, "--q", "0,0"],
+        &["--q", "got 2 values", "5000 joints", "and 4950 more"],
+    );
     assert!(err.len() < 2000, "{} bytes", err.len());
 }

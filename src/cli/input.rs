@@ -432,7 +432,15 @@ mod tests {
         );
         assert_eq!(t[1].link, "b.0_tip");
         assert_eq!(t[1].p_tp, [0.1, -2e-3, 0.0]);
-        for bad in ["", "a,,b", "@1:2:3", "a@1:2", "a@1:x:3", "a@1:inf:3", "a@1:1e300:0"] {
+        for bad in [
+            "",
+            "a,,b",
+            "@1:2:3",
+            "a@1:2",
+            "a@1:x:3",
+            "a@1:inf:3",
+            "a@1:1e300:0",
+        ] {
             assert!(parse_tips(bad).is_err(), "{bad}");
         }
     }

@@ -100,7 +100,11 @@ impl UrdfTree<'_> {
 
     /// The leaf links (no child joint), in the URDF's order: the likely fingertips.
     pub fn leaves<'r>(&self, robot: &'r urdf_rs::Robot) -> Vec<&'r str> {
-        let parents: HashSet<&str> = robot.joints.iter().map(|j| j.parent.link.as_str()).collect();
+        let parents: HashSet<&str> = robot
+            .joints
+            .iter()
+            .map(|j| j.parent.link.as_str())
+            .collect();
         robot
             .links
             .iter()

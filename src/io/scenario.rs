@@ -38,8 +38,8 @@ use crate::analysis::validate::{
 };
 use crate::analysis::{Direction, Grasp, Settings, Squeeze};
 use crate::error::{Error, Result, Source};
-use crate::grasp::contact_frame;
 use crate::fsio::read_text;
+use crate::grasp::contact_frame;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
 use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
 
