@@ -325,7 +325,7 @@ pub fn build_hand(
                     robot.joints[start].name, robot.joints[src].name
                 ));
             }
-            if !(o.abs() <= MAX_JOINT_VALUE) {
+            if o.is_nan() || o.abs() > MAX_JOINT_VALUE {
                 return Err(format!(
                     "the offset {o:e} composed along the mimics from '{}' to '{}' is beyond {MAX_JOINT_VALUE:e} (rad or m) in magnitude (this offset: {mo:e})",
                     robot.joints[start].name, robot.joints[src].name
