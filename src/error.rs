@@ -58,14 +58,239 @@ pub enum Error {
         residual: f64,
     },
 
-    /// A numerical failure with a named physical cause (singular configuration, a
-    /// compliance matrix that is not positive definite, ...).
+    /// Placement: inverse kinematics could not put one or more pads on their contacts
+    /// within the joint limits. Every contact was tried; each one missed is listed.
+    #[error("{}", misses_text(misses))]
+    ContactsUnreachable { misses: Vec<Miss> },
+
+    /// Preload: a finger cannot follow the object as the squeeze deforms it (the pads'
+    /// material points could not be kept on the deformed contacts).
+    #[error(
+        "cannot follow the object during the preload (lambda = {lambda:.3} N): {}",
+        misses_text(misses)
+    )]
+    CannotFollow { lambda: f64, misses: Vec<Miss> },
+
+    /// A finger's pad Jacobian has lost rank at its contact: it cannot hold the contact
+    /// stiffly in every direction its joints should cover.
+    #[error(
+        "singular configuration: finger '{finger}' (contact {contact}) has a pad Jacobian of rank < {expected_rank} at its contact (smallest singular value {sigma_min:.3e} m/rad)"
+    )]
+    SingularFinger {
+        contact: usize,
+        finger: String,
+        /// The rank its joints should give: min(3, number of joint variables).
+        expected_rank: usize,
+        /// The `expected_rank`-th singular value (m/rad or m/m).
+        sigma_min: f64,
+    },
+
+    /// An explicit squeeze pattern has a net wrench: it is not an internal force.
+    #[error(
+        "the squeeze pattern is not internal: it has a net wrench ({:.1} % of its size lies outside null(G))",
+        100.0 * outside
+    )]
+    PatternNotInternal {
+        /// |f - P_null f| / |f|: the share of the pattern outside null(G).
+        outside: f64,
+    },
+
+    /// The squeeze pattern pulls (normal component <= 0) at a contact.
+    #[error(
+        "no squeezing grasp on these contacts: the squeeze pattern pulls at contact {contact} (finger '{finger}'), normal component {normal:.3e}"
+    )]
+    PatternPulls {
+        contact: usize,
+        finger: String,
+        /// Normal component of the unit pattern (largest push 1).
+        normal: f64,
+    },
+
+    /// The squeeze pattern leaves the friction cone at a contact.
+    #[error(
+        "no squeezing grasp on these contacts: the squeeze pattern leaves the friction cone at contact {contact} (finger '{finger}'): tangential {tangential:.3e} > mu {mu} x normal {normal:.3e}"
+    )]
+    PatternOutsideCone {
+        contact: usize,
+        finger: String,
+        tangential: f64,
+        normal: f64,
+        mu: f64,
+    },
+
+    /// The squeeze pattern (the default one: the inward normals projected onto null(G),
+    /// or an explicit one after projection) pushes nowhere.
+    #[error(
+        "no squeezing grasp on these contacts: the squeeze pattern has no push (no positive normal component)"
+    )]
+    NoPush,
+
+    /// The squeeze bends the object beyond what f64 represents, or so far that its
+    /// deformed contacts admit no squeezing pattern.
+    #[error(
+        "the squeeze deforms the object without bound: at lambda = {lambda:e} N (preload increment {increment} of {steps}) {} (lower the squeeze, or stiffen the object)",
+        if *frames_finite { "the deformed contacts admit no squeezing pattern" } else { "the contact frames are no longer finite" }
+    )]
+    SqueezeUnbounded {
+        lambda: f64,
+        increment: usize,
+        steps: usize,
+        /// Whether the deformed frames were still finite.
+        frames_finite: bool,
+    },
+
+    /// The preload's fixed point (frames carrying the forces that deform them) does not
+    /// settle: the deformation is of the order of the grasp's own geometry.
+    #[error(
+        "the object deforms too much under the squeeze: its contact frames do not settle at lambda = {lambda:.3} N (the deformation changes the forces that cause it by as much as they are)"
+    )]
+    FramesUnsettled { lambda: f64 },
+
+    /// The preload alone stores more elastic energy in the object than E_max.
+    #[error("the preload stores {energy:.6e} J in the object, above E_max = {e_max:.6e} J")]
+    PreloadEnergy { energy: f64, e_max: f64 },
+
+    /// The object model cannot be built from its data (a beam layout the model does not
+    /// cover, a compliance that is not symmetric PSD, ...).
     #[error("{0}")]
-    Numerical(String),
+    Object(#[from] ObjectError),
+
+    /// The contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite
+    /// (its Cholesky factorisation fails at a pivot of this contact).
+    #[error(
+        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: contact {contact}'s direction {axis} has zero, negative or non-finite compliance"
+    )]
+    ComplianceNotPositiveDefinite {
+        contact: usize,
+        /// 0, 1 (tangents x, y) or 2 (normal z) of the contact frame.
+        axis: usize,
+    },
+
+    /// The grasp stiffness K_O = G K G^T is not positive definite on range(G).
+    #[error("the grasp stiffness K_O is not positive definite: unstable")]
+    GraspStiffnessNotPositiveDefinite,
+
+    /// The geometric stiffness of the load cancels the grasp stiffness (I - P Gamma T
+    /// is singular).
+    #[error("the geometric stiffness cancels the grasp stiffness: unstable")]
+    GeometricStiffnessCancels,
+
+    /// The continuation's step control cannot meet its tolerance.
+    #[error(
+        "the continuation stalls at alpha = {alpha:e} after {steps} steps: step control cannot meet step_tolerance (a grasp without squeeze or stiffness, or forces beyond the range of f64)"
+    )]
+    Stalled { alpha: f64, steps: usize },
+
+    /// The grasp matrix at the preloaded state has another rank than the preload found.
+    #[error(
+        "the grasp matrix at the preloaded state has rank {rank}, the preload found {preload_rank}"
+    )]
+    RankChanged { rank: usize, preload_rank: usize },
 
     /// A bug: something the library should never produce.
     #[error("internal error: {0}")]
     Internal(String),
+}
+
+/// One contact that inverse kinematics could not reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Miss {
+    /// Contact index (in the grasp's contact order).
+    pub contact: usize,
+    /// The finger touching it.
+    pub finger: String,
+    /// Where the pad point had to go, in W (m).
+    pub target: [f64; 3],
+    /// Distance left between the pad point and the target (m).
+    pub residual: f64,
+}
+
+fn misses_text(misses: &[Miss]) -> String {
+    let each: Vec<String> = misses
+        .iter()
+        .map(|m| {
+            format!(
+                "finger '{}' (contact {}): target ({:.6}, {:.6}, {:.6}) m, residual {:.3e} m",
+                m.finger, m.contact, m.target[0], m.target[1], m.target[2], m.residual
+            )
+        })
+        .collect();
+    format!(
+        "{} unreachable within the joint limits: {}",
+        if misses.len() == 1 {
+            "a contact is"
+        } else {
+            "contacts are"
+        },
+        each.join("; ")
+    )
+}
+
+/// Why a beam's contact layout is not one the beam model covers (two supports on one
+/// side, the load between them on the other).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LayoutError {
+    #[error(
+        "the beam model needs exactly three contacts (two supports on one side, one load between them on the other), got {got}"
+    )]
+    ContactCount { got: usize },
+    #[error("contact {contact}'s normal is not perpendicular to the beam axis (x of O)")]
+    NormalAlongAxis { contact: usize },
+    #[error(
+        "the beam model covers two contacts on one side and one on the opposite side (normals +n, +n, -n); this layout is not that"
+    )]
+    NotTwoAgainstOne,
+    #[error(
+        "the load contact (x = {x_load} m) must lie strictly between the two supports (x = {} m and {} m)",
+        x_supports[0], x_supports[1]
+    )]
+    LoadNotBetween { x_load: f64, x_supports: [f64; 2] },
+}
+
+/// Why an object model cannot be built from its data.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ObjectError {
+    /// The beam model does not cover the contact layout.
+    #[error("{0}")]
+    Layout(#[from] LayoutError),
+    /// A beam's Young modulus (Pa) is not finite, not > 0, or subnormal.
+    #[error("Young modulus {} Pa {problem}", crate::analysis::validate::show(*value))]
+    YoungModulus { value: f64, problem: &'static str },
+    /// A beam's second moment of area (m^4) is not finite, not > 0, or subnormal.
+    #[error("second moment of area {} m^4 {problem}", crate::analysis::validate::show(*value))]
+    SecondMoment { value: f64, problem: &'static str },
+    /// E J_z is so small that the beam's compliances L^3 / (E J_z) overflow.
+    #[error(
+        "bending stiffness E J_z = {young_modulus:e} Pa x {j_z:e} m^4 is too small: the beam's compliances are not finite"
+    )]
+    BendingStiffness { young_modulus: f64, j_z: f64 },
+    #[error("compliance must be {expected} x {expected} for {} contacts, got {rows} x {cols}", expected / 3)]
+    MatrixShape {
+        expected: usize,
+        rows: usize,
+        cols: usize,
+    },
+    #[error("compliance has a non-finite entry")]
+    MatrixNonFinite,
+    #[error("compliance is not symmetric (largest |C - C^T| {asymmetry:.3e} m/N)")]
+    MatrixNotSymmetric { asymmetry: f64 },
+    #[error(
+        "compliance is not positive semi-definite (smallest eigenvalue {min_eigenvalue:.3e} m/N)"
+    )]
+    MatrixNotPositiveSemiDefinite { min_eigenvalue: f64 },
+    #[error("expected one stiffness per contact ({expected}), got {got}")]
+    StiffnessCount { expected: usize, got: usize },
+    #[error("contact {contact}: a rigid (infinite) direction must have zero coupling terms")]
+    RigidCoupling { contact: usize },
+    #[error("contact {contact}: entry ({row}, {col}) = {value} is not allowed")]
+    StiffnessEntry {
+        contact: usize,
+        row: usize,
+        col: usize,
+        value: f64,
+    },
+    #[error("contact {contact}: stiffness is not symmetric positive definite")]
+    StiffnessNotPositiveDefinite { contact: usize },
 }
 
 impl Error {

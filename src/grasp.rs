@@ -66,7 +66,7 @@ pub fn null_space(g: &DMatrix<f64>, rel_tol: f64) -> Result<(DMatrix<f64>, usize
     let gf = faer::Mat::<f64>::from_fn(m, n, |i, j| g[(i, j)]);
     let svd = gf
         .svd()
-        .map_err(|e| Error::Numerical(format!("SVD of the grasp matrix failed: {e:?}")))?;
+        .map_err(|e| Error::Internal(format!("SVD of the grasp matrix failed: {e:?}")))?;
     let s = svd.S().column_vector();
     let smax = (0..s.nrows()).map(|i| s[i]).fold(0.0, f64::max);
     let rank = (0..s.nrows()).filter(|&i| s[i] > rel_tol * smax).count();
@@ -91,7 +91,8 @@ pub fn pad_contact_point(
 
 /// Place each finger on its contact: inverse kinematics puts finger `fingers[i]`'s pad
 /// centre at p_WCi - rho z_WCi (W), starting from `q`, which receives the solution.
-/// Errors name the unreachable finger and its residual.
+/// Errors: [`Error::ContactsUnreachable`], naming every contact left unreached and
+/// its residual.
 pub fn place_fingers(
     model: &HandModel,
     data: &mut HandData,
@@ -113,7 +114,65 @@ pub fn place_fingers(
             }
         })
         .collect();
-    inverse_kinematics(model, data, &targets, q, settings)
+    inverse_kinematics(model, data, &targets, q, settings).map_err(|e| match e {
+        Error::Unreachable { .. } => {
+            let points: Vec<Vector3<f64>> = fingers
+                .iter()
+                .map(|&k| Vector3::from(model.fingers[k].pad.p_tpad))
+                .collect();
+            Error::ContactsUnreachable {
+                misses: misses(model, data, &targets, &points, settings.tolerance),
+            }
+        }
+        other => other,
+    })
+}
+
+/// Every target that inverse kinematics left unmet (residual above `tolerance`, m) at
+/// the configuration of `data` (the best found, as inverse kinematics leaves it),
+/// contact by contact: the IK error names only the worst finger, and a user moving
+/// contacts needs all of them. Target `i` is contact `i`; `points_t[i]` is the point of
+/// its tip link that had to reach it.
+pub fn misses(
+    model: &HandModel,
+    data: &HandData,
+    targets: &[IkTarget],
+    points_t: &[Vector3<f64>],
+    tolerance: f64,
+) -> Vec<crate::error::Miss> {
+    let mut out: Vec<crate::error::Miss> = targets
+        .iter()
+        .zip(points_t)
+        .enumerate()
+        .filter_map(|(i, (t, p))| {
+            let residual = (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm();
+            // NaN-safe: a residual that is not a number is a miss too.
+            (!(residual <= tolerance)).then(|| crate::error::Miss {
+                contact: i,
+                finger: model.fingers[t.finger].name.clone(),
+                target: [t.p_w.x, t.p_w.y, t.p_w.z],
+                residual,
+            })
+        })
+        .collect();
+    // Inverse kinematics said it failed: never return an empty list (its tolerance
+    // test and this one could differ by round-off), name the worst then.
+    if out.is_empty()
+        && let Some((i, (t, p))) = targets.iter().zip(points_t).enumerate().max_by(|a, b| {
+            let r = |(t, p): (&IkTarget, &Vector3<f64>)| {
+                (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm()
+            };
+            r(a.1).total_cmp(&r(b.1))
+        })
+    {
+        out.push(crate::error::Miss {
+            contact: i,
+            finger: model.fingers[t.finger].name.clone(),
+            target: [t.p_w.x, t.p_w.y, t.p_w.z],
+            residual: (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm(),
+        });
+    }
+    out
 }
 
 /// Workspace of the grasp quantities for one hand and a fixed number of contacts.
@@ -267,8 +326,11 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
         15 => stiffness_kernel(15, c, g, l, y, kgt, k_o),
         _ => stiffness_kernel(m, c, g, l, y, kgt, k_o),
     };
-    if !ok {
-        return Err(not_positive_definite());
+    if let Err(pivot) = ok {
+        return Err(Error::ComplianceNotPositiveDefinite {
+            contact: pivot / 3,
+            axis: pivot % 3,
+        });
     }
     if gd.want_k {
         compliance_inverse(gd);
@@ -279,9 +341,10 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
 /// The work of [`stiffness`] on column-major slices, m = 3n contact force components:
 /// the Cholesky factor L of C into `l` (lower triangle; the strict upper triangle keeps
 /// C's entries), Y = L^-1 G^T into `y` (m x 6), K_O = Y^T Y and K G^T = L^-T Y into
-/// `kgt` (m x 6); six triangular solves, no inverse. Returns false if C is not
-/// numerically positive definite (a pivot <= 1e-13 times its largest diagonal entry,
-/// or NaN).
+/// `kgt` (m x 6); six triangular solves, no inverse. Returns the index of the failing
+/// pivot if C is not numerically positive definite (a pivot <= 1e-13 times its largest
+/// diagonal entry, or NaN; a non-finite or all-zero diagonal fails at its first bad
+/// entry).
 #[inline(always)]
 fn stiffness_kernel(
     m: usize,
@@ -291,13 +354,13 @@ fn stiffness_kernel(
     y: &mut [f64],
     kgt: &mut [f64],
     k_o: &mut Matrix6<f64>,
-) -> bool {
+) -> std::result::Result<(), usize> {
     let (c, g) = (&c[..m * m], &g[..6 * m]);
     let (l, y, kgt) = (&mut l[..m * m], &mut y[..6 * m], &mut kgt[..6 * m]);
     l.copy_from_slice(c);
     let scale = (0..m).map(|i| l[i * m + i].abs()).fold(0.0, f64::max);
     if !(scale.is_finite() && scale > 0.0) {
-        return false;
+        return Err((0..m).find(|&i| !l[i * m + i].is_finite()).unwrap_or(0));
     }
     let tol = 1e-13 * scale;
     // L(i, j) is l[j * m + i].
@@ -307,7 +370,7 @@ fn stiffness_kernel(
             d -= l[k * m + j] * l[k * m + j];
         }
         if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
-            return false;
+            return Err(j);
         }
         let d = d.sqrt();
         l[j * m + j] = d;
@@ -349,13 +412,7 @@ fn stiffness_kernel(
             kgt[col * m + r] = v / l[r * m + r];
         }
     }
-    true
-}
-
-fn not_positive_definite() -> Error {
-    Error::Numerical(
-        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: some contact direction has zero or negative compliance".into(),
-    )
+    Ok(())
 }
 
 /// K = C^-1 into `gd.k` from the factor in `gd.chol`.

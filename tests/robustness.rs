@@ -676,7 +676,8 @@ fn a_load_contact_almost_over_a_support_is_degenerate_but_handled() {
         15e9,
         circle_second_moment(0.01),
     )
-    .expect_err("a load contact on a support is not a beam layout");
+    .expect_err("a load contact on a support is not a beam layout")
+    .to_string();
     assert!(err.contains("strictly between"), "{err}");
 }
 

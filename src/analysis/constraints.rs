@@ -3,6 +3,7 @@
 //! them is the root of their minimum.
 
 use super::Grasp;
+use super::continuation::AlphaMax;
 use super::evaluate::{Evaluation, joint_torques, object_energy};
 use crate::hand::HandModel;
 
@@ -79,6 +80,23 @@ pub fn label(b: &Binding, hand: &HandModel, fingers: &[usize]) -> String {
         ),
         (_, Some(j)) => format!("{} of joint {}", b.kind.describe(), hand.joints[j].name),
         _ => b.kind.describe().to_string(),
+    }
+}
+
+/// Label of a result for people: the binding constraint's [`label`], and, when the
+/// preload alone already stores more than E_max (alpha_max = 0, bound by the object's
+/// energy), the amounts, so that the reader sees by how much the squeeze overshoots:
+/// "object energy: the preload stores 1.2e-1 J, above E_max = 5e-2 J". `e_max` is the
+/// object's E_max (J).
+pub fn result_label(r: &AlphaMax, e_max: f64, hand: &HandModel, fingers: &[usize]) -> String {
+    let base = label(&r.binding, hand, fingers);
+    if r.binding.kind == ConstraintKind::Energy && r.alpha_max == 0.0 && r.limit.energy > e_max {
+        format!(
+            "{base}: the preload stores {:.3e} J, above E_max = {e_max:.3e} J",
+            r.limit.energy
+        )
+    } else {
+        base
     }
 }
 

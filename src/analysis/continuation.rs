@@ -258,9 +258,7 @@ fn stall_guard(at_floor: &mut usize, h: f64, floor: f64, steps: usize, alpha: f6
         0
     };
     if *at_floor > MAX_STEPS_AT_FLOOR || steps >= MAX_STEPS {
-        return Err(Error::Numerical(format!(
-            "the continuation stalls at alpha = {alpha:e} after {steps} steps: step control cannot meet step_tolerance (a grasp without squeeze or stiffness, or forces beyond the range of f64)"
-        )));
+        return Err(Error::Stalled { alpha, steps });
     }
     Ok(())
 }

@@ -369,9 +369,7 @@ pub(crate) fn respond(
     out: &mut Increment,
 ) -> Result<()> {
     if ws.ko_chol.is_none() {
-        return Err(Error::Numerical(
-            "the grasp stiffness K_O is not positive definite: unstable".into(),
-        ));
+        return Err(Error::GraspStiffnessNotPositiveDefinite);
     }
     out.dx = ws.kinv_p * u;
     let gd = &ws.grasp;
@@ -420,11 +418,7 @@ pub(crate) fn respond_geometric(
         ws.m_lu
             .as_ref()
             .and_then(|lu| lu.solve(&pw))
-            .ok_or_else(|| {
-                Error::Numerical(
-                    "the geometric stiffness cancels the grasp stiffness: unstable".into(),
-                )
-            })?
+            .ok_or_else(|| Error::GeometricStiffnessCancels)?
     };
     respond(grasp, ws, &u, out)
 }
@@ -439,9 +433,7 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
     let w_m = Vector3::new(ws.w_o[3], ws.w_o[4], ws.w_o[5]);
     let rigid = grasp.object.is_rigid();
     if ws.ko_chol.is_none() {
-        return Err(Error::Numerical(
-            "the grasp stiffness K_O is not positive definite: unstable".into(),
-        ));
+        return Err(Error::GraspStiffnessNotPositiveDefinite);
     }
     let mut m = Matrix6::identity();
     for k in 0..6 {

@@ -92,18 +92,17 @@ pub fn alpha_max_linear(
                     };
                     cone.min(zero)
                 }
-                ConstraintKind::Energy => {
-                    let c = grasp
-                        .object
-                        .c_obj
-                        .as_ref()
-                        .expect("energy limit implies a compliance");
-                    let cf1 = c * &d1.df_c;
-                    let qa = 0.5 * d1.df_c.dot(&cf1);
-                    let qb = f0.dot(&cf1);
-                    let qc = object_energy(grasp, ws) - grasp.object.e_max;
-                    first_root(qa, qb, qc)
-                }
+                // A rigid object stores no energy: an E_max on it never binds.
+                ConstraintKind::Energy => match grasp.object.c_obj.as_ref() {
+                    None => f64::INFINITY,
+                    Some(c) => {
+                        let cf1 = c * &d1.df_c;
+                        let qa = 0.5 * d1.df_c.dot(&cf1);
+                        let qb = f0.dot(&cf1);
+                        let qc = object_energy(grasp, ws) - grasp.object.e_max;
+                        first_root(qa, qb, qc)
+                    }
+                },
                 ConstraintKind::Stability => f64::INFINITY,
                 ConstraintKind::JointLimit => {
                     let jv = &grasp.hand.joints[id.joint.unwrap_or(0)];

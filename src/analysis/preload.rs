@@ -108,10 +108,7 @@ pub fn preload(
             let proj = &null0 * (null0.transpose() * &v);
             let rel = (&proj - &v).norm() / v.norm().max(f64::MIN_POSITIVE);
             if rel > 1e-6 {
-                return Err(Error::Numerical(format!(
-                    "the squeeze pattern is not internal: it has a net wrench ({:.1} % of its size lies outside null(G))",
-                    100.0 * rel
-                )));
+                return Err(Error::PatternNotInternal { outside: rel });
             }
             normalise(&proj)?
         }
@@ -119,16 +116,20 @@ pub fn preload(
     for i in 0..n {
         let (fx, fy, fz) = (f_hat[3 * i], f_hat[3 * i + 1], f_hat[3 * i + 2]);
         if fz <= 1e-9 {
-            return Err(Error::Numerical(format!(
-                "no squeezing grasp on these contacts: the squeeze pattern pulls at contact {i} (finger '{}'), normal component {fz:.3e}",
-                hand.fingers[grasp.fingers[i]].name
-            )));
+            return Err(Error::PatternPulls {
+                contact: i,
+                finger: hand.fingers[grasp.fingers[i]].name.clone(),
+                normal: fz,
+            });
         }
         if fx.hypot(fy) > grasp.mu[i] * fz {
-            return Err(Error::Numerical(format!(
-                "no squeezing grasp on these contacts: the squeeze pattern leaves the friction cone at contact {i} (finger '{}')",
-                hand.fingers[grasp.fingers[i]].name
-            )));
+            return Err(Error::PatternOutsideCone {
+                contact: i,
+                finger: hand.fingers[grasp.fingers[i]].name.clone(),
+                tangential: fx.hypot(fy),
+                normal: fz,
+                mu: grasp.mu[i],
+            });
         }
     }
 
@@ -160,9 +161,12 @@ pub fn preload(
             // here, the squeeze has bent the object so far (or past the range of f64)
             // that its deformed contacts admit none.
             let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v)).map_err(|_| {
-                Error::Numerical(format!(
-                    "the squeeze deforms the object without bound: at lambda = {lambda:e} N (preload increment {k} of {steps}) the deformed contacts admit no squeezing pattern (lower the squeeze, or stiffen the object)"
-                ))
+                Error::SqueezeUnbounded {
+                    lambda,
+                    increment: k,
+                    steps,
+                    frames_finite: true,
+                }
             })?;
             f_c = DVector::from_vec(pattern) * lambda;
             for i in 0..n {
@@ -177,9 +181,12 @@ pub fn preload(
                 x.translation.vector.iter().any(|v| !v.is_finite())
                     || x.rotation.coords.iter().any(|v| !v.is_finite())
             }) {
-                return Err(Error::Numerical(format!(
-                    "the squeeze deforms the object without bound: at lambda = {lambda:e} N (preload increment {k} of {steps}) the contact frames are no longer finite (lower the squeeze, or stiffen the object)"
-                )));
+                return Err(Error::SqueezeUnbounded {
+                    lambda,
+                    increment: k,
+                    steps,
+                    frames_finite: false,
+                });
             }
             if frames_change(&frames_prev, &frames, length) <= FRAME_SETTLED {
                 settled = true;
@@ -187,9 +194,7 @@ pub fn preload(
             }
         }
         if !settled {
-            return Err(Error::Numerical(format!(
-                "the object deforms too much under the squeeze: its contact frames do not settle at lambda = {lambda:.3} N (the deformation changes the forces that cause it by as much as they are)"
-            )));
+            return Err(Error::FramesUnsettled { lambda });
         }
         // The pads follow: material point P_i = C_i + R_WC C_tip f_i (pad compressed).
         targets.clear();
@@ -207,12 +212,21 @@ pub fn preload(
                 p_w: Point3::from(x_wc.translation.vector + x_wc.rotation * comp),
             });
         }
-        inverse_kinematics_points(hand, &mut data, &targets, &p_tc, &mut q, &settings.ik).map_err(|e| match e {
-            Error::Unreachable { finger, residual, .. } => Error::Numerical(format!(
-                "finger '{finger}' cannot follow the object during the preload (lambda = {lambda:.3} N): residual {residual:.3e} m within the joint limits"
-            )),
-            other => other,
-        })?;
+        inverse_kinematics_points(hand, &mut data, &targets, &p_tc, &mut q, &settings.ik).map_err(
+            |e| match e {
+                Error::Unreachable { .. } => Error::CannotFollow {
+                    lambda,
+                    misses: crate::grasp::misses(
+                        hand,
+                        &data,
+                        &targets,
+                        &p_tc,
+                        settings.ik.tolerance,
+                    ),
+                },
+                other => other,
+            },
+        )?;
     }
     grasp_matrix(&frames, &mut g);
     let net = &g * &f_c;
@@ -301,9 +315,7 @@ fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
         .fold(f64::NEG_INFINITY, f64::max);
     // NaN-safe: a NaN pattern has no push either.
     if max_z.is_nan() || max_z <= 1e-12 * v.norm().max(f64::MIN_POSITIVE) {
-        return Err(Error::Numerical(
-            "no squeezing grasp on these contacts: the squeeze pattern has no push (no positive normal component)".into(),
-        ));
+        return Err(Error::NoPush);
     }
     Ok(v.iter().map(|x| x / max_z).collect())
 }
@@ -313,7 +325,7 @@ fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
 fn check_singular(grasp: &Grasp, data: &HandData) -> Result<()> {
     let hand = grasp.hand;
     let mut jac = nalgebra::Matrix3xX::zeros(hand.nq());
-    for &k in &grasp.fingers {
+    for (i, &k) in grasp.fingers.iter().enumerate() {
         let f = &hand.fingers[k];
         let p = Vector3::from(f.pad.p_tpad);
         point_jacobian(hand, data, k, &p, &mut jac);
@@ -330,11 +342,12 @@ fn check_singular(grasp: &Grasp, data: &HandData) -> Result<()> {
         let mut sorted: Vec<f64> = sv.iter().copied().collect();
         sorted.sort_by(|a, b| b.total_cmp(a));
         if smax <= 0.0 || sorted[expected - 1] < 1e-6 * smax {
-            return Err(Error::Numerical(format!(
-                "singular configuration: finger '{}' has a pad Jacobian of rank < {expected} at its contact (smallest singular value {:.3e} m/rad)",
-                f.name,
-                sorted[expected - 1]
-            )));
+            return Err(Error::SingularFinger {
+                contact: i,
+                finger: f.name.clone(),
+                expected_rank: expected,
+                sigma_min: sorted[expected - 1],
+            });
         }
     }
     Ok(())

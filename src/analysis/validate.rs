@@ -39,6 +39,76 @@ pub fn scaled_norm(v: &[f64]) -> f64 {
     m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
 }
 
+/// What is wrong with a value that must be a finite, normal number > 0 (a servo gain,
+/// a Young modulus, a second moment of area), if anything. A subnormal value (below
+/// 2.2e-308) passes "finite and > 0", but its reciprocal, the compliance it stands for,
+/// overflows to infinity; the failure would then surface far from the field that
+/// caused it.
+pub fn normal_positive_problem(v: f64) -> Option<&'static str> {
+    if !(v.is_finite() && v > 0.0) {
+        Some("must be finite and > 0")
+    } else if v < f64::MIN_POSITIVE {
+        Some(
+            "is subnormal (below 2.2250738585072014e-308): its reciprocal, a compliance, is not finite",
+        )
+    } else {
+        None
+    }
+}
+
+/// What is wrong with a servo gain k_p (N m/rad or N/m), if anything: the rule of
+/// [`normal_positive_problem`] (its compliance 1/k_p must be finite). The hand file,
+/// the scenario's `contact[i].kp` and [`check_grasp`] all apply it.
+pub fn gain_problem(k: f64) -> Option<&'static str> {
+    normal_positive_problem(k)
+}
+
+/// A number for an error message: as Rust prints it in the usual range, in exponent
+/// form when it is tiny or huge (a subnormal gain would otherwise print as 324 digits).
+pub fn show(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Smallest and largest magnitude allowed for the largest component of an explicit
+/// squeeze pattern. The pattern is a direction only (it is normalised so that the
+/// hardest push is 1), but its projection onto null(G) sums squares of its entries
+/// first: from 1e-100 to 1e100 they stay finite and normal with a margin of 1e100
+/// either way.
+pub const PATTERN_RANGE: (f64, f64) = (1e-100, 1e100);
+
+/// What is wrong with an explicit squeeze pattern for `n_contacts` contacts, if
+/// anything: 3 finite values per contact, a largest magnitude within
+/// [`PATTERN_RANGE`], and at least one contact that pushes (a positive normal
+/// component). The scenario loader and [`check_squeeze`] both apply it.
+pub fn pattern_problem(p: &[f64], n_contacts: usize) -> Option<String> {
+    if p.len() != 3 * n_contacts {
+        return Some(format!(
+            "expected {} values (3 per contact), got {}",
+            3 * n_contacts,
+            p.len()
+        ));
+    }
+    if p.iter().any(|v| !v.is_finite()) {
+        return Some("must be finite".into());
+    }
+    let (lo, hi) = PATTERN_RANGE;
+    let size = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(lo..=hi).contains(&size) {
+        return Some(format!(
+            "its largest magnitude {size:e} lies outside [{lo:e}, {hi:e}]: the pattern is a direction only (normalised so that the hardest push is 1), scale it towards 1"
+        ));
+    }
+    if (0..n_contacts).all(|i| p[3 * i + 2] <= 0.0) {
+        return Some("no contact pushes (every normal component is <= 0)".into());
+    }
+    None
+}
+
 fn bad(field: &str, message: String) -> Error {
     Error::input(Source::Api, field, message)
 }
@@ -147,13 +217,49 @@ pub fn check_grasp(g: &Grasp) -> Result<()> {
             ));
         }
     }
-    for &k in &g.kp {
-        positive("grasp.kp", k, " N m/rad")?;
+    for (j, &k) in g.kp.iter().enumerate() {
+        if let Some(m) = gain_problem(k) {
+            return Err(bad(
+                &format!("grasp.kp[{j}]"),
+                format!("{} N m/rad {m}", show(k)),
+            ));
+        }
     }
     if g.x_wo.translation.vector.iter().any(|v| !v.is_finite())
         || g.x_wo.rotation.coords.iter().any(|v| !v.is_finite())
     {
         return Err(bad("grasp.x_wo", "the object pose is not finite".into()));
+    }
+    // The object's kind decides which data it reads: a deformable one without its
+    // compliance (fields set by hand) would fail deep in the path.
+    let deformable = !g.object.is_rigid();
+    match &g.object.c_obj {
+        Some(c) if c.shape() != (3 * n, 3 * n) => {
+            return Err(bad(
+                "grasp.object.c_obj",
+                format!(
+                    "must be {0} x {0} (3 per contact), got {1} x {2}",
+                    3 * n,
+                    c.nrows(),
+                    c.ncols()
+                ),
+            ));
+        }
+        None if deformable => {
+            return Err(bad(
+                "grasp.object.c_obj",
+                "missing: a deformable object needs its compliance".into(),
+            ));
+        }
+        _ => {}
+    }
+    if let crate::object::ObjectKind::Beam(_) = g.object.kind
+        && n != 3
+    {
+        return Err(bad(
+            "grasp.object",
+            format!("a beam object has three contacts, the grasp has {n}"),
+        ));
     }
     if let Some(c) = &g.object.c_obj
         && c.iter().any(|v| !v.is_finite())
@@ -172,24 +278,14 @@ pub fn check_grasp(g: &Grasp) -> Result<()> {
     Ok(())
 }
 
-/// Check a squeeze: lambda finite and > 0, a pattern (if any) of 3 finite values per
-/// contact.
+/// Check a squeeze: lambda finite and > 0, a pattern (if any) that passes
+/// [`pattern_problem`].
 pub fn check_squeeze(s: &Squeeze, n_contacts: usize) -> Result<()> {
     positive("squeeze.lambda", s.lambda, " N")?;
-    if let Some(p) = &s.pattern {
-        if p.len() != 3 * n_contacts {
-            return Err(bad(
-                "squeeze.pattern",
-                format!(
-                    "expected {} values (3 per contact), got {}",
-                    3 * n_contacts,
-                    p.len()
-                ),
-            ));
-        }
-        if p.iter().any(|v| !v.is_finite()) {
-            return Err(bad("squeeze.pattern", "must be finite".into()));
-        }
+    if let Some(p) = &s.pattern
+        && let Some(m) = pattern_problem(p, n_contacts)
+    {
+        return Err(bad("squeeze.pattern", m));
     }
     Ok(())
 }

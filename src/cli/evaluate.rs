@@ -4,14 +4,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, label};
+use crate::analysis::{AlphaMax, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
 use crate::study::{SweepParam, SweepPoint, Table};
 
 /// One cell: alpha_max (N for unit force directions) and what binds, for people.
 fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
-    let what = label(&r.binding, &sc.hand.model, &sc.fingers);
+    let what = result_label(r, sc.e_max, &sc.hand.model, &sc.fingers);
     format!("{:.3} ({what})", r.alpha_max)
 }
 
@@ -108,7 +108,7 @@ impl<'a> TableJson<'a> {
                 .map(|row| {
                     row.iter()
                         .map(|c| CellJson {
-                            binding_label: label(&c.binding, &sc.hand.model, &sc.fingers),
+                            binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
                             result: c,
                         })
                         .collect()
@@ -135,7 +135,7 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
                 out,
                 ",{:.12e},{}",
                 r.alpha_max,
-                label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
+                result_label(r, sc.e_max, &sc.hand.model, &sc.fingers).replace(',', ";")
             );
         }
         out.push('\n');

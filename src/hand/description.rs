@@ -256,11 +256,15 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
             ));
         }
         for (j, (&v, &kp)) in f.own_vars.iter().zip(&entry.kp).enumerate() {
-            if !kp.is_finite() || kp <= 0.0 {
+            // The analysis's own rule for gains, so that a gain it would refuse (a
+            // subnormal one, whose compliance 1/k_p is infinite) is refused here, naming
+            // this file and field.
+            if let Some(m) = crate::analysis::validate::gain_problem(kp) {
                 return Err(bad(
                     format!("{ff}[{j}]"),
                     format!(
-                        "gain {kp} of joint '{}' must be finite and > 0 (N m/rad or N/m)",
+                        "gain {} of joint '{}' {m} (N m/rad or N/m)",
+                        crate::analysis::validate::show(kp),
                         model.joints[v].name
                     ),
                 ));

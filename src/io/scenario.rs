@@ -34,10 +34,10 @@ use serde::Deserialize;
 
 use crate::analysis::validate::{
     ALPHA_TOLERANCE_MAX, PRELOAD_STEPS_MAX, STEP_TOLERANCE_MAX, STEP_TOLERANCE_MIN,
-    direction_problem,
+    direction_problem, gain_problem, normal_positive_problem, pattern_problem, show,
 };
 use crate::analysis::{Direction, Grasp, Settings, Squeeze};
-use crate::error::{Error, Result, Source};
+use crate::error::{Error, ObjectError, Result, Source};
 use crate::grasp::contact_frame;
 use crate::hand::description::read_text;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
@@ -399,10 +399,10 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                 ));
             }
             for (j, (&v, &gain)) in own.iter().zip(g).enumerate() {
-                if !gain.is_finite() || gain <= 0.0 {
+                if let Some(m) = gain_problem(gain) {
                     return Err(bad(
                         &format!("{}[{j}]", field("kp")),
-                        format!("{gain} must be finite and > 0"),
+                        format!("{} N m/rad (N/m for prismatic) {m}", show(gain)),
                     ));
                 }
                 kp[v] = gain;
@@ -435,7 +435,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     .map(|b| Matrix3::from_fn(|r, s| b[r][s]))
                     .collect();
                 let om = ObjectModel::from_contact_stiffness(x0_oc.clone(), &blocks)
-                    .map_err(|e| bad("object.contact_stiffness", e))?;
+                    .map_err(|e| bad("object.contact_stiffness", e.to_string()))?;
                 om.c_obj.expect("matrix object")
             } else {
                 return Err(bad(
@@ -444,7 +444,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                 ));
             };
             ObjectModel::matrix(x0_oc.clone(), c.clone())
-                .map_err(|e| bad("object.compliance", e))?;
+                .map_err(|e| bad("object.compliance", e.to_string()))?;
             (
                 ObjectSpec::Matrix(c),
                 vec![Variant {
@@ -470,10 +470,10 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             }
             let j_z = match o.j_z {
                 None => circle_second_moment(d),
-                Some(j) if j.is_finite() && j > 0.0 => j,
-                Some(j) => {
-                    return Err(bad("object.j_z", format!("{j} m^4 must be finite and > 0")));
-                }
+                Some(j) => match normal_positive_problem(j) {
+                    None => j,
+                    Some(m) => return Err(bad("object.j_z", format!("{} m^4 {m}", show(j)))),
+                },
             };
             let length = o
                 .length
@@ -487,10 +487,10 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             let mut variants = Vec::new();
             if let Some(e) = &o.young_modulus {
                 for (k, e) in e.to_vec().into_iter().enumerate() {
-                    if !(e.is_finite() && e > 0.0) {
+                    if let Some(m) = normal_positive_problem(e) {
                         return Err(bad(
                             &format!("object.young_modulus[{k}]"),
-                            format!("{e} Pa must be finite and > 0"),
+                            format!("{} Pa {m}", show(e)),
                         ));
                     }
                     variants.push(Variant {
@@ -521,9 +521,33 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     "a beam needs young_modulus (Pa) or material".into(),
                 ));
             }
-            // The layout must be one the beam model covers.
-            ObjectModel::beam(x0_oc.clone(), variants[0].young_modulus.unwrap_or(1.0), j_z)
-                .map_err(|e| bad("contact", e))?;
+            // The layout must be one the beam model covers, and every variant's beam
+            // buildable: the same checks the library makes, named by this file's fields.
+            let n_given = o.young_modulus.as_ref().map_or(0, |e| e.to_vec().len());
+            for (k, v) in variants.iter().enumerate() {
+                let e = v.young_modulus.unwrap_or(f64::NAN);
+                if let Err(err) = ObjectModel::beam(x0_oc.clone(), e, j_z) {
+                    let variant = if k < n_given {
+                        format!("object.young_modulus[{k}]")
+                    } else {
+                        format!("object.material[{}]", k - n_given)
+                    };
+                    let section = if o.j_z.is_some() {
+                        "object.j_z"
+                    } else {
+                        "object.diameter"
+                    };
+                    let field = match &err {
+                        ObjectError::Layout(_) => "contact".to_string(),
+                        ObjectError::SecondMoment { .. } => section.to_string(),
+                        ObjectError::BendingStiffness { .. } => {
+                            format!("{variant} (with {section})")
+                        }
+                        _ => variant,
+                    };
+                    return Err(bad(&field, err.to_string()));
+                }
+            }
             (ObjectSpec::Beam { j_z, length }, variants)
         }
     };
@@ -536,26 +560,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             format!("{} N must be finite and > 0", s.lambda),
         ));
     }
-    if let Some(p) = &s.pattern {
-        if p.len() != 3 * fingers.len() {
-            return Err(bad(
-                "squeeze.pattern",
-                format!(
-                    "expected {} values (3 per contact), got {}",
-                    3 * fingers.len(),
-                    p.len()
-                ),
-            ));
-        }
-        if !finite(p) {
-            return Err(bad("squeeze.pattern", "must be finite".into()));
-        }
-        if (0..fingers.len()).all(|i| p[3 * i + 2] <= 0.0) {
-            return Err(bad(
-                "squeeze.pattern",
-                "no contact pushes (every normal component is <= 0)".into(),
-            ));
-        }
+    // The same rule as the library's check of a squeeze.
+    if let Some(p) = &s.pattern
+        && let Some(m) = pattern_problem(p, fingers.len())
+    {
+        return Err(bad("squeeze.pattern", m));
     }
     let mut settings = Settings::default();
     if let Some(n) = s.steps {
@@ -676,8 +685,10 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
 
 impl Scenario {
     /// Name the scenario file and the field to blame in an error of the grasp itself
-    /// (a contact the hand cannot reach, a singular finger at its contact): they are
-    /// errors of the scenario's contact placement or object pose.
+    /// (a contact the hand cannot reach, a singular finger at its contact, a squeeze
+    /// that bends the object without bound, ...): errors of the scenario's contact
+    /// placement, object, squeeze or settings. An exhaustive match on the typed causes:
+    /// a new variant must say here which field it blames.
     pub fn locate_error(&self, e: Error) -> Error {
         let src = Source::File(self.path.clone());
         let contact_of = |finger: &str| {
@@ -687,32 +698,76 @@ impl Scenario {
                 .map(|i| format!("contact[{i}]"))
                 .unwrap_or_else(|| "contact".into())
         };
-        match e {
-            Error::Unreachable { ref finger, .. } => Error::input(
-                src,
-                format!("{} (or object.position)", contact_of(finger)),
-                format!("{e}: move the object or the contact"),
-            ),
-            Error::Numerical(msg) if msg.starts_with("the squeeze deforms") => {
-                Error::input(src, "squeeze.lambda", msg)
+        let contacts = |misses: &[crate::error::Miss]| {
+            let each: Vec<String> = misses
+                .iter()
+                .map(|m| format!("contact[{}]", m.contact))
+                .collect();
+            each.join(", ")
+        };
+        // Without an explicit pattern, the default one follows from the contacts.
+        let pattern_or = |contact: String| {
+            if self.squeeze.pattern.is_some() {
+                "squeeze.pattern".to_string()
+            } else {
+                contact
             }
-            Error::Numerical(msg) if msg.starts_with("the continuation stalls") => {
-                Error::input(src, "analysis.step_tolerance (or squeeze.lambda)", msg)
+        };
+        let field = match &e {
+            Error::Unreachable { finger, .. } => {
+                format!("{} (or object.position)", contact_of(finger))
             }
-            Error::Numerical(msg) => {
-                let field = self
-                    .fingers
-                    .iter()
-                    .enumerate()
-                    .find(|(_, k)| {
-                        msg.contains(&format!("'{}'", self.hand.model.fingers[**k].name))
-                    })
-                    .map(|(i, _)| format!("contact[{i}]"))
-                    .unwrap_or_else(|| "contact".into());
-                Error::input(src, field, msg)
+            Error::ContactsUnreachable { misses } => {
+                format!("{} (or object.position)", contacts(misses))
             }
-            other => other,
-        }
+            Error::CannotFollow { misses, .. } => {
+                format!("{} (or squeeze.lambda)", contacts(misses))
+            }
+            Error::SingularFinger { contact, .. } => format!("contact[{contact}]"),
+            Error::PatternNotInternal { .. } => "squeeze.pattern".to_string(),
+            Error::PatternPulls { contact, .. } | Error::PatternOutsideCone { contact, .. } => {
+                pattern_or(format!("contact[{contact}]"))
+            }
+            Error::NoPush => pattern_or("contact".to_string()),
+            Error::SqueezeUnbounded { .. } | Error::FramesUnsettled { .. } => {
+                "squeeze.lambda".to_string()
+            }
+            Error::PreloadEnergy { .. } => "object.e_max (or squeeze.lambda)".to_string(),
+            Error::Object(o) => match o {
+                ObjectError::Layout(_) => "contact".to_string(),
+                ObjectError::YoungModulus { .. } => "object.young_modulus".to_string(),
+                ObjectError::SecondMoment { .. } => "object.j_z".to_string(),
+                ObjectError::BendingStiffness { .. } => {
+                    "object.young_modulus (with object.j_z)".to_string()
+                }
+                ObjectError::MatrixShape { .. }
+                | ObjectError::MatrixNonFinite
+                | ObjectError::MatrixNotSymmetric { .. }
+                | ObjectError::MatrixNotPositiveSemiDefinite { .. } => {
+                    "object.compliance".to_string()
+                }
+                ObjectError::StiffnessCount { .. }
+                | ObjectError::RigidCoupling { .. }
+                | ObjectError::StiffnessEntry { .. }
+                | ObjectError::StiffnessNotPositiveDefinite { .. } => {
+                    "object.contact_stiffness".to_string()
+                }
+            },
+            Error::ComplianceNotPositiveDefinite { contact, .. } => format!("contact[{contact}]"),
+            Error::GraspStiffnessNotPositiveDefinite
+            | Error::GeometricStiffnessCancels
+            | Error::RankChanged { .. } => "contact".to_string(),
+            Error::Stalled { .. } => "analysis.step_tolerance (or squeeze.lambda)".to_string(),
+            // Already named, or not the scenario's fault.
+            Error::Io { .. } | Error::Input { .. } | Error::Internal(_) => return e,
+        };
+        let message = match &e {
+            Error::Unreachable { .. } | Error::ContactsUnreachable { .. } => {
+                format!("{e}: move the object or the contact")
+            }
+            _ => e.to_string(),
+        };
+        Error::input(src, field, message)
     }
 
     /// The grasp for an object variant (`young_modulus` overrides the beam's modulus,
@@ -722,13 +777,13 @@ impl Scenario {
         let mut object = match &self.object {
             ObjectSpec::Rigid => ObjectModel::rigid(self.x0_oc.clone()),
             ObjectSpec::Matrix(c) => ObjectModel::matrix(self.x0_oc.clone(), c.clone())
-                .map_err(|e| Error::input(src.clone(), "object.compliance", e))?,
+                .map_err(|e| self.locate_error(e.into()))?,
             ObjectSpec::Beam { j_z, .. } => {
                 let e = young_modulus
                     .or(self.variants[0].young_modulus)
                     .ok_or_else(|| Error::input(src.clone(), "object.young_modulus", "missing"))?;
                 ObjectModel::beam(self.x0_oc.clone(), e, *j_z)
-                    .map_err(|m| Error::input(src.clone(), "object", m))?
+                    .map_err(|err| self.locate_error(err.into()))?
             }
         };
         object.e_max = self.e_max;

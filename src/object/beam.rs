@@ -12,6 +12,8 @@
 
 use nalgebra::{Isometry3, Quaternion, Unit, UnitQuaternion, Vector3};
 
+use crate::error::{LayoutError, ObjectError};
+
 /// Second moment of area of a solid circular section of diameter `d` (m): pi d^4 / 64 (m^4).
 pub fn circle_second_moment(d: f64) -> f64 {
     std::f64::consts::PI * d.powi(4) / 64.0
@@ -83,19 +85,14 @@ pub struct Beam {
 }
 
 /// Why a contact layout is not one the beam model covers.
-pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, String> {
+pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, LayoutError> {
     if x0_oc.len() != 3 {
-        return Err(format!(
-            "the beam model needs exactly three contacts (two supports on one side, one load between them on the other), got {}",
-            x0_oc.len()
-        ));
+        return Err(LayoutError::ContactCount { got: x0_oc.len() });
     }
     let n: Vec<Vector3<f64>> = x0_oc.iter().map(|x| x.rotation * Vector3::z()).collect();
     for (i, ni) in n.iter().enumerate() {
         if ni.x.abs() > 1e-9 {
-            return Err(format!(
-                "contact {i}'s normal is not perpendicular to the beam axis (x of O)"
-            ));
+            return Err(LayoutError::NormalAlongAxis { contact: i });
         }
     }
     // The load is the contact whose normal opposes the other two.
@@ -104,9 +101,7 @@ pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, String> {
             let (a, b) = ((i + 1) % 3, (i + 2) % 3);
             n[a].dot(&n[b]) > 1.0 - 1e-9 && n[i].dot(&n[a]) < -1.0 + 1e-9
         })
-        .ok_or_else(|| {
-            "the beam model covers two contacts on one side and one on the opposite side (normals +n, +n, -n); this layout is not that".to_string()
-        })?;
+        .ok_or(LayoutError::NotTwoAgainstOne)?;
     let (mut s2, mut s3) = ((load + 1) % 3, (load + 2) % 3);
     let xs = |i: usize| x0_oc[i].translation.vector.x;
     if xs(s2) > xs(s3) {
@@ -114,9 +109,10 @@ pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, String> {
     }
     let (x1, x2, x3) = (xs(load), xs(s2), xs(s3));
     if !(x2 < x1 && x1 < x3) {
-        return Err(format!(
-            "the load contact (x = {x1} m) must lie strictly between the two supports (x = {x2} m and {x3} m)"
-        ));
+        return Err(LayoutError::LoadNotBetween {
+            x_load: x1,
+            x_supports: [x2, x3],
+        });
     }
     Ok(BeamLayout {
         load,
@@ -129,7 +125,13 @@ pub fn classify_layout(x0_oc: &[Isometry3<f64>]) -> Result<BeamLayout, String> {
 impl Beam {
     /// A beam of Young modulus `young_modulus` (Pa) and second moment of area `j_z`
     /// (m^4) on the contacts `x0_oc` (undeformed frames in O).
-    pub fn new(young_modulus: f64, j_z: f64, x0_oc: &[Isometry3<f64>]) -> Result<Self, String> {
+    /// Errors: a layout the model does not cover, or compliances that are not finite
+    /// (E J_z too small; [`ObjectError::BendingStiffness`]).
+    pub fn new(
+        young_modulus: f64,
+        j_z: f64,
+        x0_oc: &[Isometry3<f64>],
+    ) -> Result<Self, ObjectError> {
         let layout = classify_layout(x0_oc)?;
         let [x1, x2, x3] = layout.x;
         let (a, l) = (x1 - x2, x3 - x2);
@@ -149,6 +151,16 @@ impl Beam {
             // The push acts against e_d at x_1; the external force along e_d at O's origin.
             slope_per_push[c] = deflection(ej, x2, x3, &[(x1, -1.0)], x).1;
             slope_per_external[c] = deflection(ej, x2, x3, &[(0.0, 1.0)], x).1;
+        }
+        // A product E J_z that underflows (or is subnormal) makes the compliances
+        // infinite: refuse it here rather than let a non-finite C_obj through.
+        if k_inv
+            .iter()
+            .chain(&slope_per_push)
+            .chain(&slope_per_external)
+            .any(|v| !v.is_finite())
+        {
+            return Err(ObjectError::BendingStiffness { young_modulus, j_z });
         }
         let e_a = Unit::new_normalize(Vector3::x().cross(&layout.e_d));
         Ok(Beam {

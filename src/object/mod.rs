@@ -12,6 +12,8 @@ use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Vector3};
 
 pub use beam::{Beam, BeamLayout, circle_second_moment};
 
+use crate::error::ObjectError;
+
 /// Named materials and their Young modulus (Pa).
 pub const MATERIALS: [(&str, f64); 3] =
     [("wood", 15.0e9), ("aluminium", 69.0e9), ("steel", 200.0e9)];
@@ -63,28 +65,28 @@ impl ObjectModel {
 
     /// An object with a user-given symmetric positive semi-definite compliance
     /// `c_obj` (3n x 3n, contact frames, m/N). Errors say what is wrong.
-    pub fn matrix(x0_oc: Vec<Isometry3<f64>>, c_obj: DMatrix<f64>) -> Result<Self, String> {
+    pub fn matrix(x0_oc: Vec<Isometry3<f64>>, c_obj: DMatrix<f64>) -> Result<Self, ObjectError> {
         let m = 3 * x0_oc.len();
         if c_obj.shape() != (m, m) {
-            return Err(format!(
-                "compliance must be {m} x {m} for {} contacts, got {:?}",
-                x0_oc.len(),
-                c_obj.shape()
-            ));
+            return Err(ObjectError::MatrixShape {
+                expected: m,
+                rows: c_obj.nrows(),
+                cols: c_obj.ncols(),
+            });
         }
         if c_obj.iter().any(|v| !v.is_finite()) {
-            return Err("compliance has a non-finite entry".into());
+            return Err(ObjectError::MatrixNonFinite);
         }
         let scale = c_obj.abs().max().max(f64::MIN_POSITIVE);
-        if (&c_obj - c_obj.transpose()).abs().max() > 1e-9 * scale {
-            return Err("compliance is not symmetric".into());
+        let asymmetry = (&c_obj - c_obj.transpose()).abs().max();
+        if asymmetry > 1e-9 * scale {
+            return Err(ObjectError::MatrixNotSymmetric { asymmetry });
         }
         let eig = c_obj.clone().symmetric_eigen();
         if eig.eigenvalues.min() < -1e-9 * scale {
-            return Err(format!(
-                "compliance is not positive semi-definite (smallest eigenvalue {:.3e} m/N)",
-                eig.eigenvalues.min()
-            ));
+            return Err(ObjectError::MatrixNotPositiveSemiDefinite {
+                min_eigenvalue: eig.eigenvalues.min(),
+            });
         }
         Ok(ObjectModel {
             kind: ObjectKind::Matrix,
@@ -100,13 +102,12 @@ impl ObjectModel {
     pub fn from_contact_stiffness(
         x0_oc: Vec<Isometry3<f64>>,
         k: &[Matrix3<f64>],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ObjectError> {
         if k.len() != x0_oc.len() {
-            return Err(format!(
-                "expected one stiffness per contact ({}), got {}",
-                x0_oc.len(),
-                k.len()
-            ));
+            return Err(ObjectError::StiffnessCount {
+                expected: x0_oc.len(),
+                got: k.len(),
+            });
         }
         let m = 3 * k.len();
         let mut c = DMatrix::zeros(m, m);
@@ -116,14 +117,15 @@ impl ObjectModel {
                 for s in 0..3 {
                     let v = ki[(r, s)];
                     if r != s && !(finite.contains(&r) && finite.contains(&s)) && v != 0.0 {
-                        return Err(format!(
-                            "contact {i}: a rigid (infinite) direction must have zero coupling terms"
-                        ));
+                        return Err(ObjectError::RigidCoupling { contact: i });
                     }
                     if r != s && !v.is_finite() || v.is_nan() {
-                        return Err(format!(
-                            "contact {i}: entry ({r}, {s}) = {v} is not allowed"
-                        ));
+                        return Err(ObjectError::StiffnessEntry {
+                            contact: i,
+                            row: r,
+                            col: s,
+                            value: v,
+                        });
                     }
                 }
             }
@@ -134,9 +136,7 @@ impl ObjectModel {
             let sub = DMatrix::from_fn(nf, nf, |a, b| ki[(finite[a], finite[b])]);
             let inv = sub
                 .cholesky()
-                .ok_or_else(|| {
-                    format!("contact {i}: stiffness is not symmetric positive definite")
-                })?
+                .ok_or(ObjectError::StiffnessNotPositiveDefinite { contact: i })?
                 .inverse();
             for a in 0..nf {
                 for b in 0..nf {
@@ -148,17 +148,26 @@ impl ObjectModel {
     }
 
     /// The paper's beam of Young modulus `young_modulus` (Pa) and second moment of
-    /// area `j_z` (m^4) on `x0_oc`; errors for a layout the beam model does not cover.
-    pub fn beam(x0_oc: Vec<Isometry3<f64>>, young_modulus: f64, j_z: f64) -> Result<Self, String> {
-        if !(young_modulus.is_finite() && young_modulus > 0.0) {
-            return Err(format!(
-                "Young modulus {young_modulus} Pa must be finite and > 0"
-            ));
+    /// area `j_z` (m^4) on `x0_oc`; errors for a layout the beam model does not cover,
+    /// and for E or J_z that are not finite normal numbers > 0 or whose product is so
+    /// small that the compliances overflow. The scenario loader calls this for every
+    /// variant, so a file is checked by these same rules.
+    pub fn beam(
+        x0_oc: Vec<Isometry3<f64>>,
+        young_modulus: f64,
+        j_z: f64,
+    ) -> Result<Self, ObjectError> {
+        if let Some(problem) = crate::analysis::validate::normal_positive_problem(young_modulus) {
+            return Err(ObjectError::YoungModulus {
+                value: young_modulus,
+                problem,
+            });
         }
-        if !(j_z.is_finite() && j_z > 0.0) {
-            return Err(format!(
-                "second moment of area {j_z} m^4 must be finite and > 0"
-            ));
+        if let Some(problem) = crate::analysis::validate::normal_positive_problem(j_z) {
+            return Err(ObjectError::SecondMoment {
+                value: j_z,
+                problem,
+            });
         }
         let beam = Beam::new(young_modulus, j_z, &x0_oc)?;
         let mut c = DMatrix::zeros(9, 9);

@@ -10,7 +10,7 @@ use crate::analysis::{
     Binding, ConstraintKind, Grasp, Preloaded, Squeeze, TaskDirection, Workspace, alpha_max,
     alpha_max_linear, label, preload,
 };
-use crate::error::{Error, Result, Source};
+use crate::error::{Error, ObjectError, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
 use crate::object::ObjectModel;
 
@@ -142,15 +142,12 @@ impl Design {
         let x0 = self.contact_frames(scenario);
         let mut object = match &scenario.object {
             ObjectSpec::Rigid => ObjectModel::rigid(x0),
-            ObjectSpec::Matrix(c) => {
-                ObjectModel::matrix(x0, c.clone()).map_err(Error::Numerical)?
-            }
+            ObjectSpec::Matrix(c) => ObjectModel::matrix(x0, c.clone())?,
             ObjectSpec::Beam { j_z, .. } => {
                 let e = scenario.variants[0].young_modulus.ok_or_else(|| {
                     Error::Internal("a beam scenario without a Young modulus".into())
                 })?;
-                ObjectModel::beam(x0, e, *j_z)
-                    .map_err(|m| Error::Numerical(format!("layout: {m}")))?
+                ObjectModel::beam(x0, e, *j_z)?
             }
         };
         object.e_max = scenario.e_max;
@@ -198,26 +195,44 @@ impl Reason {
         Reason::Other,
     ];
 
-    /// The reason of an evaluation error.
+    /// The reason of an evaluation error: an exhaustive match on the typed causes, so
+    /// that a new error variant must be given its reason here (nothing falls through
+    /// to a catch-all, and no message text is read).
     pub fn of(e: &Error) -> Reason {
         match e {
-            Error::Unreachable { .. } => Reason::Unreachable,
-            Error::Numerical(m) => {
-                if m.starts_with("layout: ") {
-                    Reason::Layout
-                } else if m.contains("cannot follow the object") || m.contains("unreachable") {
-                    Reason::Unreachable
-                } else if m.contains("singular configuration") {
-                    Reason::Singular
-                } else if m.contains("no squeezing grasp") || m.contains("not internal") {
-                    Reason::NoSqueeze
-                } else if m.contains("unstable") || m.contains("not positive definite") {
-                    Reason::Unstable
-                } else {
-                    Reason::Other
-                }
-            }
-            _ => Reason::Other,
+            Error::Unreachable { .. }
+            | Error::ContactsUnreachable { .. }
+            | Error::CannotFollow { .. } => Reason::Unreachable,
+            Error::SingularFinger { .. } => Reason::Singular,
+            Error::PreloadEnergy { .. } => Reason::Energy,
+            Error::Object(o) => match o {
+                ObjectError::Layout(_) => Reason::Layout,
+                ObjectError::YoungModulus { .. }
+                | ObjectError::SecondMoment { .. }
+                | ObjectError::BendingStiffness { .. }
+                | ObjectError::MatrixShape { .. }
+                | ObjectError::MatrixNonFinite
+                | ObjectError::MatrixNotSymmetric { .. }
+                | ObjectError::MatrixNotPositiveSemiDefinite { .. }
+                | ObjectError::StiffnessCount { .. }
+                | ObjectError::RigidCoupling { .. }
+                | ObjectError::StiffnessEntry { .. }
+                | ObjectError::StiffnessNotPositiveDefinite { .. } => Reason::Other,
+            },
+            Error::PatternNotInternal { .. }
+            | Error::PatternPulls { .. }
+            | Error::PatternOutsideCone { .. }
+            | Error::NoPush => Reason::NoSqueeze,
+            Error::ComplianceNotPositiveDefinite { .. }
+            | Error::GraspStiffnessNotPositiveDefinite
+            | Error::GeometricStiffnessCancels => Reason::Unstable,
+            Error::SqueezeUnbounded { .. }
+            | Error::FramesUnsettled { .. }
+            | Error::Stalled { .. }
+            | Error::RankChanged { .. }
+            | Error::Io { .. }
+            | Error::Input { .. }
+            | Error::Internal(_) => Reason::Other,
         }
     }
 
@@ -492,13 +507,11 @@ fn prepare<'s>(
         .object
         .energy(&DVector::from_column_slice(&preloaded.f_c));
     if energy > grasp.object.e_max {
-        return Err((
-            Reason::Energy,
-            Error::Numerical(format!(
-                "the preload stores {energy:.6e} J in the object, above E_max = {:.6e} J",
-                grasp.object.e_max
-            )),
-        ));
+        let e = Error::PreloadEnergy {
+            energy,
+            e_max: grasp.object.e_max,
+        };
+        return Err((Reason::of(&e), e));
     }
     Ok(PreparedGrasp {
         scenario,

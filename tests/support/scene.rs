@@ -160,20 +160,20 @@ pub struct Invalid(pub String);
 /// a squeeze pattern without push or outside a cone, a compliance that is not positive
 /// definite, an unstable grasp.
 pub fn is_named_refusal(e: &Error) -> bool {
-    match e {
-        Error::Unreachable { .. } => true,
-        Error::Numerical(m) => [
-            "cannot follow",
-            "singular configuration",
-            "deforms too much",
-            "no squeezing grasp",
-            "not positive definite",
-            "unstable",
-        ]
-        .iter()
-        .any(|k| m.contains(k)),
-        _ => false,
-    }
+    matches!(
+        e,
+        Error::Unreachable { .. }
+            | Error::ContactsUnreachable { .. }
+            | Error::CannotFollow { .. }
+            | Error::SingularFinger { .. }
+            | Error::FramesUnsettled { .. }
+            | Error::PatternPulls { .. }
+            | Error::PatternOutsideCone { .. }
+            | Error::NoPush
+            | Error::ComplianceNotPositiveDefinite { .. }
+            | Error::GraspStiffnessNotPositiveDefinite
+            | Error::GeometricStiffnessCancels
+    )
 }
 
 /// Preload a grasp; a named refusal is [`Invalid`], any other error panics (a bug).

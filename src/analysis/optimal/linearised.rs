@@ -98,10 +98,10 @@ pub(super) fn linearise(
     evaluate(grasp, &pre.p_tc, pre.g_rank, &pre.state, ev)?;
     let (basis, rank) = null_space(&ev.grasp.g, RANK_TOL)?;
     if rank != pre.g_rank {
-        return Err(Error::Numerical(format!(
-            "the grasp matrix at the preloaded state has rank {rank}, the preload found {}",
-            pre.g_rank
-        )));
+        return Err(Error::RankChanged {
+            rank,
+            preload_rank: pre.g_rank,
+        });
     }
     let r_ow = pre.state.x_wo.rotation.inverse();
     let mut inc = Increment::new(n, nq);
