@@ -536,7 +536,11 @@ fn compliances_are_half_the_load_deflection_per_reaction() {
 // 4. classify_layout / ObjectModel::beam.
 // ---------------------------------------------------------------------------------
 
-fn expect_err<T: std::fmt::Debug, E: std::fmt::Display>(r: Result<T, E>, needle: &str, what: &str) {
+fn expect_err<T: std::fmt::Debug, E: std::fmt::Display + std::fmt::Debug>(
+    r: Result<T, E>,
+    needle: &str,
+    what: &str,
+) {
     match r {
         Ok(v) => panic!("{what}: expected an error mentioning {needle:?}, got Ok({v:?})"),
         Err(e) => assert!(

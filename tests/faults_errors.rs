@@ -1,0 +1,852 @@
+//! Typed numerical errors and errors that name the right thing (issue 12, "Hardening
+//! II", items of h-errors): each typed cause reached from a real input (edits of the
+//! bundled example and hand files, copied into a scratch folder of their own), the
+//! file and field it names, the planner's reason for each cause, the linear-mode panic
+//! on a rigid object with an energy limit, every unreachable finger named, and the
+//! amounts printed when the squeeze alone stores more than E_max.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use graspwell::analysis::{Settings, Squeeze, alpha_max_linear, preload, result_label};
+use graspwell::error::{Error, LayoutError, Miss, ObjectError, Source};
+use graspwell::io::{Scenario, load_scenario};
+use graspwell::object::{ObjectModel, circle_second_moment};
+use graspwell::planner::{
+    Design, Outcome, Placement, PreparedGrasp, Reason, Side, evaluate_candidate, workspace,
+};
+use graspwell::study::evaluate_table;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+const HAND: &str = "robots/paper_hand.toml";
+const T1: &str = "examples/paper_table1.toml";
+const PLAN: &str = "examples/paper_plan.toml";
+/// tests/fixtures/cli_evaluate/rigid_rod.toml, copied beside the examples.
+const ROD: &str = "examples/rigid_rod.toml";
+
+/// A scratch copy of examples/*.toml, robots/* and the rigid rod fixture, removed on
+/// drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!(
+            "graspwell-faults-errors-{}-{name}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        for sub in ["examples", "robots"] {
+            std::fs::create_dir_all(dir.join(sub)).unwrap();
+            for e in std::fs::read_dir(root().join(sub)).unwrap() {
+                let p = e.unwrap().path();
+                let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+                if matches!(ext, "toml" | "urdf") {
+                    std::fs::copy(&p, dir.join(sub).join(p.file_name().unwrap())).unwrap();
+                }
+            }
+        }
+        let rod =
+            std::fs::read_to_string(root().join("tests/fixtures/cli_evaluate/rigid_rod.toml"))
+                .unwrap()
+                .replace("../../../robots/", "../robots/");
+        std::fs::write(dir.join(ROD), rod).unwrap();
+        Scratch(dir)
+    }
+
+    /// In `file`, replace the first occurrence of `old` (which must occur) by `new`.
+    fn edit(&self, file: &str, old: &str, new: &str) -> &Self {
+        let p = self.0.join(file);
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.contains(old), "{old:?} is not in {file}");
+        std::fs::write(&p, text.replacen(old, new, 1)).unwrap();
+        self
+    }
+
+    fn path(&self, file: &str) -> PathBuf {
+        self.0.join(file)
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        Command::new(env!("CARGO_BIN_EXE_graspwell"))
+            .args(args)
+            .current_dir(&self.0)
+            .output()
+            .expect("cannot start the graspwell binary")
+    }
+
+    fn load(&self, file: &str) -> Result<Scenario, Error> {
+        load_scenario(&self.path(file))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Run, expect exit 2 with one `error:` line naming `file` and `field` (exactly, as the
+/// text between the file and the message) and containing every word of `also`; no
+/// panic and nothing on stdout. Returns stderr.
+fn refused(s: &Scratch, args: &[&str], file: &str, field: &str, also: &[&str]) -> String {
+    let o = s.run(args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "graspwell {args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(o.stdout.is_empty(), "stdout after an error");
+    let head = format!("error: {file}: {field}: ");
+    assert!(err.starts_with(&head), "expected {head:?}, got {err}");
+    assert_eq!(err.lines().count(), 1, "one error line: {err}");
+    for w in also {
+        assert!(err.contains(w), "stderr lacks {w:?}: {err}");
+    }
+    err
+}
+
+/// The field and origin of an input error.
+fn input_field(e: &Error) -> (&str, &Source) {
+    match e {
+        Error::Input { field, origin, .. } => (field.as_str(), origin),
+        other => panic!("expected Error::Input, got {other:?}"),
+    }
+}
+
+fn preload_of(sc: &Scenario) -> Result<graspwell::analysis::Preloaded, Error> {
+    let g = sc.grasp(None)?;
+    preload(&g, &sc.squeeze, &sc.q_start, &sc.settings)
+}
+
+// ---------------------------------------------------------------------------------
+// The linear-mode panic: a rigid object with e_max.
+// ---------------------------------------------------------------------------------
+
+#[test]
+fn linear_mode_on_a_rigid_object_with_e_max_runs_through_the_binary() {
+    let s = Scratch::new("linear-rigid-emax");
+    let plain = s.run(&["evaluate", ROD, "--linear", "--json"]);
+    assert!(plain.status.success());
+    s.edit(
+        ROD,
+        "rpy = [0.0, 0.0, 0.0]",
+        "rpy = [0.0, 0.0, 0.0]\ne_max = 0.05",
+    );
+    let o = s.run(&["evaluate", ROD, "--linear", "--json"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // A rigid object stores no energy: the limit changes nothing.
+    let a: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    let b: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(a["cells"], b["cells"]);
+    assert_ne!(b["cells"][0][0]["binding"]["kind"], "energy");
+}
+
+#[test]
+fn linear_mode_on_a_rigid_object_with_e_max_through_the_library() {
+    let s = Scratch::new("linear-rigid-emax-lib");
+    s.edit(
+        ROD,
+        "rpy = [0.0, 0.0, 0.0]",
+        "rpy = [0.0, 0.0, 0.0]\ne_max = 0.05",
+    );
+    let sc = s.load(ROD).unwrap();
+    assert_eq!(sc.e_max, 0.05);
+    let mut g = sc.grasp(None).unwrap();
+    assert_eq!(g.object.e_max, 0.05);
+    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+    let mut ws = workspace(&sc).unwrap();
+    let d = sc.directions[0].direction;
+    let with = alpha_max_linear(&g, &pre, &d, &sc.settings, &mut ws).unwrap();
+    g.object.e_max = f64::INFINITY;
+    let without = alpha_max_linear(&g, &pre, &d, &sc.settings, &mut ws).unwrap();
+    assert_eq!(with.alpha_max, without.alpha_max);
+    assert_eq!(with.binding, without.binding);
+    assert!(with.alpha_max > 0.0 && with.alpha_max.is_finite());
+}
+
+// ---------------------------------------------------------------------------------
+// Misattribution: subnormal gains, moduli and sections; a huge pattern.
+// ---------------------------------------------------------------------------------
+
+const KP: &str = "kp = [150.0, 150.0, 150.0]";
+
+#[test]
+fn a_subnormal_gain_in_the_hand_file_names_that_file_and_field() {
+    let s = Scratch::new("hand-kp-subnormal");
+    s.edit(HAND, KP, "kp = [5e-324, 150.0, 150.0]");
+    refused(
+        &s,
+        &["evaluate", T1],
+        "examples/../robots/paper_hand.toml",
+        "finger[0].kp[0]",
+        &["5e-324", "f1_j1", "subnormal"],
+    );
+    let e = graspwell::hand::load_hand(&s.path(HAND)).unwrap_err();
+    let (field, origin) = input_field(&e);
+    assert_eq!(field, "finger[0].kp[0]");
+    assert_eq!(origin, &Source::File(s.path(HAND)));
+}
+
+#[test]
+fn a_subnormal_gain_in_a_scenario_names_its_contact_field() {
+    let s = Scratch::new("scn-kp-subnormal");
+    s.edit(
+        T1,
+        "finger = \"f2\"\nx = -0.1\nside = \"-y\"",
+        "finger = \"f2\"\nx = -0.1\nside = \"-y\"\nkp = [150.0, 5e-324, 150.0]",
+    );
+    refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "contact[1].kp[1]",
+        &["5e-324", "subnormal"],
+    );
+    let e = s.load(T1).unwrap_err();
+    assert_eq!(
+        input_field(&e),
+        ("contact[1].kp[1]", &Source::File(s.path(T1)))
+    );
+}
+
+#[test]
+fn a_subnormal_young_modulus_names_its_field() {
+    let s = Scratch::new("scn-e-subnormal");
+    s.edit(
+        T1,
+        "young_modulus = [15.0e9, 69.0e9]",
+        "young_modulus = [15.0e9, 5e-324]",
+    );
+    refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "object.young_modulus[1]",
+        &["5e-324 Pa", "subnormal"],
+    );
+    let e = s.load(T1).unwrap_err();
+    assert_eq!(input_field(&e).0, "object.young_modulus[1]");
+}
+
+#[test]
+fn a_subnormal_j_z_names_its_field() {
+    let s = Scratch::new("scn-jz-subnormal");
+    s.edit(T1, "diameter = 0.01 ", "diameter = 0.01\nj_z = 5e-324 ");
+    refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "object.j_z",
+        &["5e-324 m^4", "subnormal"],
+    );
+    let e = s.load(T1).unwrap_err();
+    assert_eq!(input_field(&e).0, "object.j_z");
+}
+
+#[test]
+fn a_bending_stiffness_that_underflows_names_the_modulus_and_the_section() {
+    // Each is a normal f64, but E J_z = 1e-320 is subnormal: L^3 / (E J_z) overflows.
+    let s = Scratch::new("scn-ej-underflow");
+    s.edit(
+        T1,
+        "young_modulus = [15.0e9, 69.0e9]",
+        "young_modulus = [1e-200]",
+    )
+    .edit(T1, "diameter = 0.01 ", "diameter = 0.01\nj_z = 1e-120 ");
+    refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "object.young_modulus[0] (with object.j_z)",
+        &["bending stiffness", "not finite"],
+    );
+}
+
+#[test]
+fn object_model_errors_are_typed() {
+    let sc = load_scenario(&root().join(T1)).unwrap();
+    let x0 = sc.x0_oc.clone();
+    let j = circle_second_moment(0.01);
+    assert!(matches!(
+        ObjectModel::beam(x0.clone(), 5e-324, j),
+        Err(ObjectError::YoungModulus { value, .. }) if value == 5e-324
+    ));
+    assert!(matches!(
+        ObjectModel::beam(x0.clone(), 15e9, 5e-324),
+        Err(ObjectError::SecondMoment { value, .. }) if value == 5e-324
+    ));
+    assert!(matches!(
+        ObjectModel::beam(x0.clone(), 1e-200, 1e-120),
+        Err(ObjectError::BendingStiffness { .. })
+    ));
+    assert!(matches!(
+        ObjectModel::beam(x0[..2].to_vec(), 15e9, j),
+        Err(ObjectError::Layout(LayoutError::ContactCount { got: 2 }))
+    ));
+    // Load and a support swapped in x: the load (contact 0) at x = -0.1 is not between.
+    let mut swapped = x0.clone();
+    swapped[0].translation.vector.x = -0.1;
+    swapped[1].translation.vector.x = 0.0;
+    assert!(matches!(
+        ObjectModel::beam(swapped, 15e9, j),
+        Err(ObjectError::Layout(LayoutError::LoadNotBetween { x_load, .. })) if x_load == -0.1
+    ));
+    let c = nalgebra::DMatrix::<f64>::identity(6, 6);
+    assert!(matches!(
+        ObjectModel::matrix(x0.clone(), c),
+        Err(ObjectError::MatrixShape {
+            expected: 9,
+            rows: 6,
+            cols: 6
+        })
+    ));
+    let mut c = nalgebra::DMatrix::<f64>::identity(9, 9) * 1e-5;
+    c[(0, 1)] = 1e-5;
+    assert!(matches!(
+        ObjectModel::matrix(x0.clone(), c),
+        Err(ObjectError::MatrixNotSymmetric { asymmetry }) if asymmetry == 1e-5
+    ));
+    let mut c = nalgebra::DMatrix::<f64>::identity(9, 9) * 1e-5;
+    c[(4, 4)] = -1e-5;
+    assert!(matches!(
+        ObjectModel::matrix(x0, c),
+        Err(ObjectError::MatrixNotPositiveSemiDefinite { min_eigenvalue }) if min_eigenvalue == -1e-5
+    ));
+}
+
+/// The paper's squeeze 20 / 10 / 10 N as an explicit pattern: normals only, the
+/// hardest push 1.
+const UNIT_PATTERN: &str = "pattern = [0.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.5]";
+
+#[test]
+fn a_squeeze_pattern_scaled_to_1e308_is_told_its_magnitude() {
+    let s = Scratch::new("pattern-huge");
+    // The same pattern at scale 1 is good input and gives the default pattern's table:
+    // the refusal below is for the magnitude only.
+    s.edit(
+        T1,
+        "lambda = 20.0 ",
+        &format!("lambda = 20.0\n{UNIT_PATTERN} "),
+    );
+    let unit = evaluate_table(&s.load(T1).unwrap()).unwrap();
+    let default = evaluate_table(&load_scenario(&root().join(T1)).unwrap()).unwrap();
+    for (a, b) in unit
+        .cells
+        .iter()
+        .flatten()
+        .zip(default.cells.iter().flatten())
+    {
+        assert!(
+            (a.alpha_max - b.alpha_max).abs() <= 1e-9 * b.alpha_max,
+            "{a:?} {b:?}"
+        );
+    }
+    s.edit(
+        T1,
+        UNIT_PATTERN,
+        "pattern = [0.0, 0.0, 1e308, 0.0, 0.0, 5e307, 0.0, 0.0, 5e307]",
+    );
+    let err = refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "squeeze.pattern",
+        &["1e308", "magnitude"],
+    );
+    assert!(!err.contains("no push"), "{err}");
+    // The library's own check of a squeeze applies the same rule.
+    let sc = load_scenario(&root().join(T1)).unwrap();
+    let g = sc.grasp(None).unwrap();
+    let sq = Squeeze {
+        lambda: 20.0,
+        pattern: Some(vec![0.0, 0.0, 1e308, 0.0, 0.0, 5e307, 0.0, 0.0, 5e307]),
+    };
+    let e = preload(&g, &sq, &sc.q_start, &Settings::default()).unwrap_err();
+    assert_eq!(input_field(&e), ("squeeze.pattern", &Source::Api));
+    assert!(e.to_string().contains("magnitude"), "{e}");
+}
+
+#[test]
+fn a_pattern_with_a_net_wrench_is_typed_and_blames_the_pattern() {
+    // Equal normal pushes on the rod: the internal squeeze is 2 : 1 : 1, so (1, 1, 1)
+    // has (1/3, -1/3, -1/3) outside null(G): |that| / |(1, 1, 1)| = 1/3.
+    let s = Scratch::new("pattern-net-wrench");
+    s.edit(
+        ROD,
+        "lambda = 20.0",
+        "lambda = 20.0\npattern = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]",
+    );
+    let sc = s.load(ROD).unwrap();
+    match preload_of(&sc) {
+        Err(Error::PatternNotInternal { outside }) => {
+            assert!((outside - 1.0 / 3.0).abs() < 1e-9, "{outside}")
+        }
+        other => panic!("expected PatternNotInternal, got {other:?}"),
+    }
+    refused(
+        &s,
+        &["evaluate", ROD],
+        ROD,
+        "squeeze.pattern",
+        &["not internal", "33.3 %"],
+    );
+}
+
+// ---------------------------------------------------------------------------------
+// Unreachable contacts: every one named.
+// ---------------------------------------------------------------------------------
+
+#[test]
+fn evaluate_names_every_unreachable_finger() {
+    // The beam 3 cm higher: no finger reaches its contact.
+    let s = Scratch::new("unreachable-all");
+    s.edit(
+        T1,
+        "position = [0.0, 0.0, 0.09]",
+        "position = [0.0, 0.0, 0.12]",
+    );
+    let sc = s.load(T1).unwrap();
+    let tol = sc.settings.ik.tolerance;
+    match preload_of(&sc) {
+        Err(Error::ContactsUnreachable { misses }) => {
+            let who: Vec<(usize, &str)> = misses
+                .iter()
+                .map(|m| (m.contact, m.finger.as_str()))
+                .collect();
+            assert_eq!(who, [(0, "f1"), (1, "f2"), (2, "f3")]);
+            // Targets: the contact point (surface of the 10 mm beam) moved out by the
+            // pad radius 8 mm along the outward normal, in W.
+            let want = [
+                [0.0, 0.013, 0.12],
+                [-0.1, -0.013, 0.12],
+                [0.1, -0.013, 0.12],
+            ];
+            for (m, w) in misses.iter().zip(want) {
+                for k in 0..3 {
+                    assert!((m.target[k] - w[k]).abs() < 1e-12, "{m:?}");
+                }
+                assert!(m.residual > tol && m.residual.is_finite(), "{m:?}");
+            }
+        }
+        other => panic!("expected ContactsUnreachable, got {other:?}"),
+    }
+    let err = refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        "contact[0], contact[1], contact[2] (or object.position)",
+        &["'f1' (contact 0)", "'f2' (contact 1)", "'f3' (contact 2)"],
+    );
+    assert_eq!(err.matches("residual").count(), 3, "{err}");
+}
+
+#[test]
+fn only_the_unreachable_finger_is_named() {
+    // The rod with f3 moved to the f1 side of the rod: f1 and f2 still reach theirs.
+    let s = Scratch::new("unreachable-one");
+    s.edit(
+        ROD,
+        "point = [0.1, -0.005, 0.0]\nnormal = [0.0, 1.0, 0.0]",
+        "point = [0.1, 0.005, 0.0]\nnormal = [0.0, -1.0, 0.0]",
+    );
+    let sc = s.load(ROD).unwrap();
+    match preload_of(&sc) {
+        Err(Error::ContactsUnreachable { misses }) => {
+            assert_eq!(misses.len(), 1, "{misses:?}");
+            let Miss {
+                contact, finger, ..
+            } = &misses[0];
+            assert_eq!((*contact, finger.as_str()), (2, "f3"));
+        }
+        other => panic!("expected ContactsUnreachable, got {other:?}"),
+    }
+    let err = refused(
+        &s,
+        &["evaluate", ROD],
+        ROD,
+        "contact[2] (or object.position)",
+        &["'f3'"],
+    );
+    assert!(!err.contains("'f1'") && !err.contains("'f2'"), "{err}");
+}
+
+// ---------------------------------------------------------------------------------
+// The squeeze alone above E_max.
+// ---------------------------------------------------------------------------------
+
+/// The number after `key` in `text`.
+fn number_after(text: &str, key: &str) -> f64 {
+    let at = text
+        .find(key)
+        .unwrap_or_else(|| panic!("{key:?} not in {text:?}"))
+        + key.len();
+    let rest = &text[at..];
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | '-' | '+')))
+        .unwrap_or(rest.len());
+    rest[..end]
+        .parse()
+        .unwrap_or_else(|e| panic!("{rest:?}: {e}"))
+}
+
+#[test]
+fn a_squeeze_above_e_max_prints_the_stored_energy_and_the_limit() {
+    let s = Scratch::new("emax-squeeze");
+    s.edit(
+        T1,
+        "rpy = [0.0, 0.0, 0.0]",
+        "rpy = [0.0, 0.0, 0.0]\ne_max = 1e-6",
+    );
+    // Closed form of the preload's energy (eq. 22 at x = 0, -0.1, 0.1 on L = 0.2 m
+    // between the supports, 20 / 10 / 10 N): k_1^-1 = 1e-4 / (1.2 E J),
+    // k_2^-1 = k_3^-1 = 1e-3 / (6 E J), E_obj = 1/2 (20^2 k_1^-1 + 2 10^2 k_2^-1).
+    let j = std::f64::consts::PI * 0.01f64.powi(4) / 64.0;
+    let energy = |e: f64| 0.5 * (400.0 * 1e-4 / (1.2 * e * j) + 200.0 * 1e-3 / (6.0 * e * j));
+    let want = [energy(15e9), energy(69e9)];
+
+    let o = s.run(&["evaluate", T1]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let rows: Vec<&str> = text.lines().skip(3).collect();
+    assert_eq!(rows.len(), 6, "{text}");
+    for row in &rows {
+        let cells: Vec<&str> = row.split("0.000 (object energy: ").skip(1).collect();
+        assert_eq!(cells.len(), 2, "{row}");
+        for (cell, w) in cells.iter().zip(want) {
+            let stored = number_after(cell, "the preload stores ");
+            assert!(
+                (stored - w).abs() <= 1e-3 * w,
+                "{stored} against {w}: {row}"
+            );
+            assert!(cell.contains("above E_max = 1.000e-6 J"), "{row}");
+        }
+    }
+    let o = s.run(&["evaluate", T1, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for row in v["cells"].as_array().unwrap() {
+        for (cell, w) in row.as_array().unwrap().iter().zip(want) {
+            assert_eq!(cell["alpha_max"], 0.0);
+            assert_eq!(cell["binding"]["kind"], "energy");
+            let label = cell["binding_label"].as_str().unwrap();
+            let stored = number_after(label, "the preload stores ");
+            let energy = cell["limit"]["energy"].as_f64().unwrap();
+            assert!((energy - w).abs() <= 1e-3 * w, "{energy} against {w}");
+            assert!((stored - energy).abs() <= 1e-3 * energy, "{label}");
+            assert!(label.contains("above E_max = 1.000e-6 J"), "{label}");
+        }
+    }
+    // Below the limit the label is the plain one.
+    let sc = load_scenario(&root().join(T1)).unwrap();
+    let t = evaluate_table(&sc).unwrap();
+    let c = &t.cells[0][0];
+    assert_eq!(
+        result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+        graspwell::analysis::label(&c.binding, &sc.hand.model, &sc.fingers)
+    );
+}
+
+// ---------------------------------------------------------------------------------
+// The planner's reasons: exhaustive over the typed causes, and from real candidates.
+// ---------------------------------------------------------------------------------
+
+fn miss() -> Vec<Miss> {
+    vec![Miss {
+        contact: 1,
+        finger: "f2".into(),
+        target: [0.0; 3],
+        residual: 1e-3,
+    }]
+}
+
+fn reasons(errors: Vec<Error>, want: Reason) {
+    for e in errors {
+        assert_eq!(Reason::of(&e), want, "{e:?}");
+    }
+}
+
+#[test]
+fn reason_unreachable() {
+    reasons(
+        vec![
+            Error::Unreachable {
+                finger: "f1".into(),
+                target: [0.0; 3],
+                residual: 1e-3,
+            },
+            Error::ContactsUnreachable { misses: miss() },
+            Error::CannotFollow {
+                lambda: 10.0,
+                misses: miss(),
+            },
+        ],
+        Reason::Unreachable,
+    );
+}
+
+#[test]
+fn reason_singular() {
+    reasons(
+        vec![Error::SingularFinger {
+            contact: 0,
+            finger: "f1".into(),
+            expected_rank: 3,
+            sigma_min: 1e-12,
+        }],
+        Reason::Singular,
+    );
+}
+
+#[test]
+fn reason_energy() {
+    reasons(
+        vec![Error::PreloadEnergy {
+            energy: 0.02,
+            e_max: 0.01,
+        }],
+        Reason::Energy,
+    );
+}
+
+#[test]
+fn reason_layout() {
+    reasons(
+        vec![
+            Error::Object(LayoutError::ContactCount { got: 2 }.into()),
+            Error::Object(LayoutError::NormalAlongAxis { contact: 1 }.into()),
+            Error::Object(LayoutError::NotTwoAgainstOne.into()),
+            Error::Object(
+                LayoutError::LoadNotBetween {
+                    x_load: 0.2,
+                    x_supports: [-0.1, 0.1],
+                }
+                .into(),
+            ),
+        ],
+        Reason::Layout,
+    );
+}
+
+#[test]
+fn reason_no_squeeze() {
+    reasons(
+        vec![
+            Error::PatternNotInternal { outside: 0.3 },
+            Error::PatternPulls {
+                contact: 0,
+                finger: "f1".into(),
+                normal: -0.1,
+            },
+            Error::PatternOutsideCone {
+                contact: 0,
+                finger: "f1".into(),
+                tangential: 1.0,
+                normal: 1.0,
+                mu: 0.5,
+            },
+            Error::NoPush,
+        ],
+        Reason::NoSqueeze,
+    );
+}
+
+#[test]
+fn reason_unstable() {
+    reasons(
+        vec![
+            Error::ComplianceNotPositiveDefinite {
+                contact: 0,
+                axis: 2,
+            },
+            Error::GraspStiffnessNotPositiveDefinite,
+            Error::GeometricStiffnessCancels,
+        ],
+        Reason::Unstable,
+    );
+}
+
+#[test]
+fn reason_other() {
+    reasons(
+        vec![
+            Error::SqueezeUnbounded {
+                lambda: 1e300,
+                increment: 1,
+                steps: 10,
+                frames_finite: false,
+            },
+            Error::FramesUnsettled { lambda: 10.0 },
+            Error::Stalled {
+                alpha: 1.0,
+                steps: 100_000,
+            },
+            Error::RankChanged {
+                rank: 5,
+                preload_rank: 6,
+            },
+            Error::Object(ObjectError::MatrixNonFinite),
+            Error::Object(ObjectError::YoungModulus {
+                value: 0.0,
+                problem: "must be finite and > 0",
+            }),
+            Error::input(Source::Api, "x", "bad"),
+            Error::Internal("bug".into()),
+        ],
+        Reason::Other,
+    );
+}
+
+fn plan_design(sc: &Scenario) -> Design {
+    Design::from_scenario(sc)
+}
+
+/// An infeasible outcome's reason and message, and the typed error of the same design.
+fn infeasible(sc: &Scenario, d: &Design) -> (Reason, String, Error) {
+    let mut ws = workspace(sc).unwrap();
+    let dirs: Vec<_> = sc
+        .directions
+        .iter()
+        .map(|n| graspwell::analysis::TaskDirection {
+            name: n.name.clone(),
+            direction: n.direction,
+            required: 1.0,
+        })
+        .collect();
+    let (reason, message) = match evaluate_candidate(sc, d, &dirs, &mut ws).unwrap() {
+        Outcome::Infeasible(i) => (i.reason, i.message),
+        other => panic!("expected an infeasible candidate, got {other:?}"),
+    };
+    let e = PreparedGrasp::new(sc, d)
+        .err()
+        .expect("an infeasible design");
+    assert_eq!(message, e.to_string());
+    (reason, message, e)
+}
+
+#[test]
+fn planner_reasons_of_real_candidates() {
+    let s = Scratch::new("planner-reasons");
+    let sc = s.load(PLAN).unwrap();
+    assert!(!sc.directions.is_empty());
+
+    // f2 on the +z side: no longer two-against-one.
+    let mut d = plan_design(&sc);
+    let Placement::Beam { x, .. } = d.placements[1] else {
+        panic!("a beam scenario")
+    };
+    d.placements[1] = Placement::Beam {
+        x,
+        side: Side::PlusZ,
+    };
+    let (r, m, e) = infeasible(&sc, &d);
+    assert_eq!(r, Reason::Layout);
+    assert!(
+        matches!(
+            e,
+            Error::Object(ObjectError::Layout(LayoutError::NotTwoAgainstOne))
+        ),
+        "{e:?}"
+    );
+    assert!(m.contains("two contacts on one side"), "{m}");
+
+    // The supports at the beam's ends with the hardest squeeze: above E_max = 0.01 J.
+    let mut d = plan_design(&sc);
+    d.lambda = 40.0;
+    d.placements[1] = Placement::Beam {
+        x: -0.14,
+        side: Side::MinusY,
+    };
+    d.placements[2] = Placement::Beam {
+        x: 0.14,
+        side: Side::MinusY,
+    };
+    let (r, _, e) = infeasible(&sc, &d);
+    assert_eq!(r, Reason::Energy);
+    match e {
+        Error::PreloadEnergy { energy, e_max } => {
+            assert_eq!(e_max, sc.e_max);
+            assert!(energy > e_max, "{energy} {e_max}");
+        }
+        other => panic!("expected PreloadEnergy, got {other:?}"),
+    }
+
+    // The object lifted out of reach of every finger.
+    let s2 = Scratch::new("planner-reasons-far");
+    s2.edit(PLAN, "position = [", "position = [0.0, 0.0, 0.2] # was [");
+    let far = s2.load(PLAN).unwrap();
+    let (r, m, e) = infeasible(&far, &plan_design(&far));
+    assert_eq!(r, Reason::Unreachable);
+    assert!(
+        matches!(&e, Error::ContactsUnreachable { misses } if misses.len() == 3),
+        "{e:?}"
+    );
+    assert!(
+        m.contains("'f1'") && m.contains("'f2'") && m.contains("'f3'"),
+        "{m}"
+    );
+
+    // An explicit pattern with a net wrench.
+    let s3 = Scratch::new("planner-reasons-pattern");
+    s3.edit(
+        PLAN,
+        "[squeeze]",
+        "[squeeze]\npattern = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]",
+    );
+    let pat = s3.load(PLAN).unwrap();
+    let (r, _, e) = infeasible(&pat, &plan_design(&pat));
+    assert_eq!(r, Reason::NoSqueeze);
+    assert!(matches!(e, Error::PatternNotInternal { .. }), "{e:?}");
+}
+
+// ---------------------------------------------------------------------------------
+// A stalled continuation, typed, and blamed on the scenario's step tolerance.
+// ---------------------------------------------------------------------------------
+
+#[test]
+fn a_stalled_continuation_is_typed() {
+    // tests/bad_input.rs's scn_stalled_continuation (a fuzzer's find), through the library.
+    let s = Scratch::new("stalled");
+    s.edit(T1, "lambda = 20.0 ", "lambda = 2.2250738585072014e-308 ")
+        .edit(T1, "diameter = 0.01 ", "diameter = 0.01\nj_z = 0.03917484482719132 ")
+        .edit(
+            T1,
+            "finger = \"f1\"\nx = 0.0\nside = \"+y\"",
+            "finger = \"f1\"\nx = 0.0\nside = \"+y\"\nkp = [148.828125, 186.328125, 2.7939677238464355e-07]",
+        )
+        .edit(
+            T1,
+            "finger = \"f2\"\nx = -0.1\nside = \"-y\"",
+            "finger = \"f2\"\nx = -0.1\nside = \"-y\"\nkp = [2.7939677238464355e-07, 150.0, 150.0]\nmu = 0.49609375",
+        )
+        .edit(
+            T1,
+            "finger = \"f3\"\nx = 0.1\nside = \"-y\"",
+            "finger = \"f3\"\nx = 0.1\nside = \"-y\"\nmu = 0.49609375",
+        )
+        .edit(HAND, "normal = 1.0e-5", "normal = 2.2250738585072014e-308");
+    let sc = s.load(T1).unwrap();
+    let g = sc.grasp(None).unwrap();
+    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+    let mut ws = workspace(&sc).unwrap();
+    let e = sc
+        .directions
+        .iter()
+        .find_map(|d| {
+            graspwell::analysis::alpha_max(&g, &pre, &d.direction, &sc.settings, &mut ws).err()
+        })
+        .expect("a direction that stalls");
+    assert!(
+        matches!(e, Error::Stalled { steps, .. } if steps == 100_000),
+        "{e:?}"
+    );
+    let located = sc.locate_error(e);
+    assert_eq!(
+        input_field(&located),
+        (
+            "analysis.step_tolerance (or squeeze.lambda)",
+            &Source::File(s.path(T1))
+        )
+    );
+}
