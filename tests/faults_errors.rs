@@ -850,3 +850,30 @@ fn a_stalled_continuation_is_typed() {
         )
     );
 }
+
+// ---------------------------------------------------------------------------------
+// A grasp built in code whose object lacks the data its kind reads.
+// ---------------------------------------------------------------------------------
+
+#[test]
+fn a_deformable_object_without_its_compliance_is_refused_not_a_panic() {
+    let sc = load_scenario(&root().join(T1)).unwrap();
+    // A matrix object whose compliance was taken away: the path would read it.
+    let mut g = sc.grasp(None).unwrap();
+    g.object.kind = graspwell::object::ObjectKind::Matrix;
+    g.object.c_obj = None;
+    let e = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap_err();
+    assert_eq!(input_field(&e), ("grasp.object.c_obj", &Source::Api));
+    // A compliance of the wrong size.
+    let mut g = sc.grasp(None).unwrap();
+    g.object.c_obj = Some(nalgebra::DMatrix::zeros(6, 6));
+    let e = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap_err();
+    assert_eq!(input_field(&e), ("grasp.object.c_obj", &Source::Api));
+    assert!(e.to_string().contains("must be 9 x 9"), "{e}");
+    // A subnormal gain handed in code is named like the file's.
+    let mut g = sc.grasp(None).unwrap();
+    g.kp[4] = 5e-324;
+    let e = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap_err();
+    assert_eq!(input_field(&e), ("grasp.kp[4]", &Source::Api));
+    assert!(e.to_string().contains("subnormal"), "{e}");
+}

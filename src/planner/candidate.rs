@@ -86,10 +86,10 @@ impl Design {
             ));
         }
         for (j, &k) in self.kp.iter().enumerate() {
-            if !(k.is_finite() && k > 0.0) {
+            if let Some(m) = crate::analysis::validate::gain_problem(k) {
                 return Err(bad(
                     format!("design.kp[{j}]"),
-                    format!("{k} must be finite and > 0"),
+                    format!("{} {m}", crate::analysis::validate::show(k)),
                 ));
             }
         }
