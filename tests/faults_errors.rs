@@ -877,3 +877,40 @@ fn a_deformable_object_without_its_compliance_is_refused_not_a_panic() {
     assert_eq!(input_field(&e), ("grasp.kp[4]", &Source::Api));
     assert!(e.to_string().contains("subnormal"), "{e}");
 }
+
+#[test]
+fn a_finger_that_cannot_follow_the_preload_is_typed_and_blames_its_contacts() {
+    // A beam of 0.1 GPa bends so far under the squeeze that the supports' fingers
+    // cannot keep their pads on it before lambda reaches 20 N.
+    let s = Scratch::new("cannot-follow");
+    s.edit(
+        T1,
+        "young_modulus = [15.0e9, 69.0e9]",
+        "young_modulus = [1e8]",
+    );
+    let sc = s.load(T1).unwrap();
+    let tol = sc.settings.ik.tolerance;
+    let e = preload_of(&sc).unwrap_err();
+    let Error::CannotFollow { lambda, misses } = &e else {
+        panic!("expected CannotFollow, got {e:?}")
+    };
+    assert!(*lambda > 0.0 && *lambda <= 20.0, "{lambda}");
+    assert!(!misses.is_empty());
+    for m in misses {
+        assert!(m.residual > tol, "{m:?}");
+        assert_eq!(sc.hand.model.fingers[sc.fingers[m.contact]].name, m.finger);
+    }
+    assert_eq!(Reason::of(&e), Reason::Unreachable);
+    let field: Vec<String> = misses
+        .iter()
+        .map(|m| format!("contact[{}]", m.contact))
+        .collect();
+    let field = format!("{} (or squeeze.lambda)", field.join(", "));
+    refused(
+        &s,
+        &["evaluate", T1],
+        T1,
+        &field,
+        &["cannot follow the object", "residual"],
+    );
+}
