@@ -914,3 +914,110 @@ fn a_finger_that_cannot_follow_the_preload_is_typed_and_blames_its_contacts() {
         &["cannot follow the object", "residual"],
     );
 }
+
+// ---------------------------------------------------------------------------------
+// The two-finger fixture hand: a singular finger, and a default pattern that pulls.
+// ---------------------------------------------------------------------------------
+
+/// A scenario of tests/fixtures/cli/two_finger.toml on a rigid object, in a scratch
+/// folder: finger a's contact at `ca` with inward normal +z, finger b's at `cb` with
+/// inward normal -y (points in O = W, m).
+fn two_finger(name: &str, ca: [f64; 3], cb: [f64; 3]) -> Scratch {
+    let s = Scratch::new(name);
+    for f in ["two_finger.toml", "two_finger.urdf"] {
+        std::fs::copy(
+            root().join("tests/fixtures/cli").join(f),
+            s.path("robots").join(f),
+        )
+        .unwrap();
+    }
+    let text = format!(
+        "hand = \"../robots/two_finger.toml\"\n\n[object]\nkind = \"rigid\"\n\n\
+         [[contact]]\nfinger = \"a\"\npoint = {ca:?}\nnormal = [0.0, 0.0, 1.0]\n\n\
+         [[contact]]\nfinger = \"b\"\npoint = {cb:?}\nnormal = [0.0, -1.0, 0.0]\n\n\
+         [squeeze]\nlambda = 1.0\n\n[[direction]]\nforce = [1.0, 0.0, 0.0]\n"
+    );
+    std::fs::write(s.path("examples/two.toml"), text).unwrap();
+    s
+}
+
+#[test]
+fn a_singular_finger_is_typed_and_blames_its_contact() {
+    // Finger b (a slide along y, then b_j1 with b_j2 mimicking it) at b_slide = 0.02 m,
+    // b_j1 = -0.11048900738261684 rad, found by bisection on the z component of the
+    // b_j1 column of its pad Jacobian (`graspwell kinematics --json`): there the
+    // rotation moves the pad along y only, as the slide does, and the 3 x 2 Jacobian
+    // has rank 1. The contact is the pad centre moved out by the 10 mm pad radius.
+    // Finger a's contact is its pad at a_j1 = 0.1, a_j2 = 0.5, a_j3 = 0.8 rad.
+    let s = two_finger(
+        "singular",
+        [
+            0.0280975655774265,
+            -0.02135529782754235,
+            0.08803158619336805 + 0.008,
+        ],
+        [0.0, -0.021837738992702613 - 0.01, 0.09998035236417163],
+    );
+    let sc = s.load("examples/two.toml").unwrap();
+    let e = preload_of(&sc).unwrap_err();
+    match &e {
+        Error::SingularFinger {
+            contact,
+            finger,
+            expected_rank,
+            sigma_min,
+        } => {
+            assert_eq!((*contact, finger.as_str(), *expected_rank), (1, "b", 2));
+            // Below the refusal threshold: 1e-6 of the slide's 1 m/m.
+            assert!(*sigma_min < 1e-6, "{sigma_min}");
+        }
+        other => panic!("expected SingularFinger, got {other:?}"),
+    }
+    assert_eq!(Reason::of(&e), Reason::Singular);
+    refused(
+        &s,
+        &["evaluate", "examples/two.toml"],
+        "examples/two.toml",
+        "contact[1]",
+        &["singular configuration", "finger 'b'"],
+    );
+}
+
+#[test]
+fn a_default_pattern_that_pulls_is_typed_and_blames_the_contact() {
+    // Finger a's pad at a_j1 = 0, a_j2 = 0.5, a_j3 = 0; finger b's at mid-range. Two
+    // contacts squeeze only along the line u between them: normal components
+    // proportional to (u . n_a, -u . n_b), scaled so that the larger is 1. With
+    // d = c_b - c_a, that is (1, d_y / d_z) here: b pulls.
+    let ca = [
+        0.016882392490130366,
+        -0.007853486640990047,
+        0.1141156877095245 + 0.008,
+    ];
+    let cb = [0.0, 0.019314703382773236 - 0.01, 0.08581219542201945];
+    let s = two_finger("pulls", ca, cb);
+    let sc = s.load("examples/two.toml").unwrap();
+    let want = (cb[1] - ca[1]) / (cb[2] - ca[2]);
+    assert!(want < 0.0);
+    let e = preload_of(&sc).unwrap_err();
+    match &e {
+        Error::PatternPulls {
+            contact,
+            finger,
+            normal,
+        } => {
+            assert_eq!((*contact, finger.as_str()), (1, "b"));
+            assert!((normal - want).abs() < 1e-9, "{normal} against {want}");
+        }
+        other => panic!("expected PatternPulls, got {other:?}"),
+    }
+    assert_eq!(Reason::of(&e), Reason::NoSqueeze);
+    // No explicit pattern: the contact is to blame, not squeeze.pattern.
+    refused(
+        &s,
+        &["evaluate", "examples/two.toml"],
+        "examples/two.toml",
+        "contact[1]",
+        &["pulls at contact 1", "finger 'b'"],
+    );
+}
