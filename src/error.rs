@@ -158,7 +158,7 @@ pub enum Error {
     /// The contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite
     /// (its Cholesky factorisation fails at a pivot of this contact).
     #[error(
-        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: contact {contact}'s direction {axis} has zero, negative or non-finite compliance"
+        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: its factorisation fails at contact {contact}, direction {axis} (0, 1: tangents, 2: normal), which has no compliance independent of the directions before it (a pad without compliance on a finger with fewer than 3 joints, or a zero, negative or non-finite entry)"
     )]
     ComplianceNotPositiveDefinite {
         contact: usize,

@@ -923,6 +923,12 @@ fn a_finger_that_cannot_follow_the_preload_is_typed_and_blames_its_contacts() {
 /// folder: finger a's contact at `ca` with inward normal +z, finger b's at `cb` with
 /// inward normal -y (points in O = W, m).
 fn two_finger(name: &str, ca: [f64; 3], cb: [f64; 3]) -> Scratch {
+    two_finger_with(name, (ca, [0.0, 0.0, 1.0]), (cb, [0.0, -1.0, 0.0]))
+}
+
+/// [`two_finger`] with the inward normals given too.
+fn two_finger_with(name: &str, a: ([f64; 3], [f64; 3]), b: ([f64; 3], [f64; 3])) -> Scratch {
+    let ((ca, na), (cb, nb)) = (a, b);
     let s = Scratch::new(name);
     for f in ["two_finger.toml", "two_finger.urdf"] {
         std::fs::copy(
@@ -933,8 +939,8 @@ fn two_finger(name: &str, ca: [f64; 3], cb: [f64; 3]) -> Scratch {
     }
     let text = format!(
         "hand = \"../robots/two_finger.toml\"\n\n[object]\nkind = \"rigid\"\n\n\
-         [[contact]]\nfinger = \"a\"\npoint = {ca:?}\nnormal = [0.0, 0.0, 1.0]\n\n\
-         [[contact]]\nfinger = \"b\"\npoint = {cb:?}\nnormal = [0.0, -1.0, 0.0]\n\n\
+         [[contact]]\nfinger = \"a\"\npoint = {ca:?}\nnormal = {na:?}\n\n\
+         [[contact]]\nfinger = \"b\"\npoint = {cb:?}\nnormal = {nb:?}\n\n\
          [squeeze]\nlambda = 1.0\n\n[[direction]]\nforce = [1.0, 0.0, 0.0]\n"
     );
     std::fs::write(s.path("examples/two.toml"), text).unwrap();
@@ -1019,5 +1025,55 @@ fn a_default_pattern_that_pulls_is_typed_and_blames_the_contact() {
         "examples/two.toml",
         "contact[1]",
         &["pulls at contact 1", "finger 'b'"],
+    );
+}
+
+#[test]
+fn a_contact_compliance_that_is_not_positive_definite_is_typed_and_blames_its_contact() {
+    // Finger b has two joint variables, so J C_q J^T has rank 2 at its contact; with a
+    // pad without compliance and a rigid object, C has no compliance along one
+    // direction there. The contacts face each other along the line between the pads
+    // (a at a_j1 = 0.1, a_j2 = 0.5, a_j3 = 0.8 rad; b at mid-range), so that the
+    // squeeze pushes at both and the failure is the compliance's.
+    let pa = [
+        0.0280975655774265,
+        -0.02135529782754235,
+        0.08803158619336805,
+    ];
+    let pb = [0.0, 0.019314703382773236, 0.08581219542201945];
+    let d: Vec<f64> = (0..3).map(|k| pb[k] - pa[k]).collect();
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let n = [d[0] / l, d[1] / l, d[2] / l];
+    let ca = [0, 1, 2].map(|k| pa[k] + 0.008 * n[k]);
+    let cb = [0, 1, 2].map(|k| pb[k] - 0.01 * n[k]);
+    let s = two_finger_with("compliance-pd", (ca, n), (cb, n.map(|v| -v)));
+    s.edit(
+        "robots/two_finger.toml",
+        "pad_compliance = { normal = 3.0e-5, tangential = 1.5e-5 }",
+        "pad_compliance = { normal = 0.0, tangential = 0.0 }",
+    );
+    let sc = s.load("examples/two.toml").unwrap();
+    let g = sc.grasp(None).unwrap();
+    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+    let mut ws = workspace(&sc).unwrap();
+    let e = graspwell::analysis::alpha_max(
+        &g,
+        &pre,
+        &sc.directions[0].direction,
+        &sc.settings,
+        &mut ws,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::ComplianceNotPositiveDefinite { contact: 1, .. }),
+        "{e:?}"
+    );
+    assert_eq!(Reason::of(&e), Reason::Unstable);
+    refused(
+        &s,
+        &["evaluate", "examples/two.toml"],
+        "examples/two.toml",
+        "contact[1]",
+        &["not positive definite", "contact 1"],
     );
 }
