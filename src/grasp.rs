@@ -147,7 +147,7 @@ pub fn misses(
         .filter_map(|(i, (t, p))| {
             let residual = (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm();
             // NaN-safe: a residual that is not a number is a miss too.
-            (!(residual <= tolerance)).then(|| crate::error::Miss {
+            (residual.is_nan() || residual > tolerance).then(|| crate::error::Miss {
                 contact: i,
                 finger: model.fingers[t.finger].name.clone(),
                 target: [t.p_w.x, t.p_w.y, t.p_w.z],

@@ -425,8 +425,8 @@ fn evaluate_names_every_unreachable_finger() {
                 [0.1, -0.013, 0.12],
             ];
             for (m, w) in misses.iter().zip(want) {
-                for k in 0..3 {
-                    assert!((m.target[k] - w[k]).abs() < 1e-12, "{m:?}");
+                for (t, w) in m.target.iter().zip(w) {
+                    assert!((t - w).abs() < 1e-12, "{m:?}");
                 }
                 assert!(m.residual > tol && m.residual.is_finite(), "{m:?}");
             }
@@ -718,9 +718,7 @@ fn infeasible(sc: &Scenario, d: &Design) -> (Reason, String, Error) {
         Outcome::Infeasible(i) => (i.reason, i.message),
         other => panic!("expected an infeasible candidate, got {other:?}"),
     };
-    let e = PreparedGrasp::new(sc, d)
-        .err()
-        .expect("an infeasible design");
+    let e = PreparedGrasp::new(sc, d).expect_err("an infeasible design");
     assert_eq!(message, e.to_string());
     (reason, message, e)
 }

@@ -418,7 +418,7 @@ pub(crate) fn respond_geometric(
         ws.m_lu
             .as_ref()
             .and_then(|lu| lu.solve(&pw))
-            .ok_or_else(|| Error::GeometricStiffnessCancels)?
+            .ok_or(Error::GeometricStiffnessCancels)?
     };
     respond(grasp, ws, &u, out)
 }
