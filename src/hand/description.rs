@@ -330,15 +330,24 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
                 JointKind::Revolute => "N m/rad",
                 JointKind::Prismatic => "N/m",
             };
-            if !kp.is_finite() || kp <= 0.0 || kp > MAX_GAIN {
+            let kind = match model.joints[v].kind {
+                JointKind::Revolute => "revolute",
+                JointKind::Prismatic => "prismatic",
+            };
+            // The analysis's own rule for gains first, so that a gain it would refuse (a
+            // subnormal one, whose compliance 1/k_p is infinite) is refused here, naming
+            // this file and field; then the load-time bound that keeps sums finite.
+            let problem = crate::analysis::validate::gain_problem(kp)
+                .map(str::to_string)
+                .or_else(|| {
+                    (kp > MAX_GAIN).then(|| format!("must be at most {MAX_GAIN:e} {unit}"))
+                });
+            if let Some(m) = problem {
                 return Err(bad(
                     format!("{ff}[{j}]"),
                     format!(
-                        "gain {kp} {unit} of {} joint '{}' must be finite, > 0 and at most {MAX_GAIN:e} {unit}",
-                        match model.joints[v].kind {
-                            JointKind::Revolute => "revolute",
-                            JointKind::Prismatic => "prismatic",
-                        },
+                        "gain {} {unit} of {kind} joint '{}' {m}",
+                        crate::analysis::validate::show(kp),
                         model.joints[v].name
                     ),
                 ));
