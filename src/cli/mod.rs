@@ -185,22 +185,28 @@ where
         }
     };
     match execute(&cli.command) {
-        Ok(out) => match write_stdout(&out) {
-            Ok(()) => 0,
+        Ok((out, code)) => match write_stdout(&out) {
+            Ok(()) => code,
             Err(e) => report(&e),
         },
         Err(e) => report(&e),
     }
 }
 
+/// Exit code of a `plan` that ends without a feasible grasp: the run itself succeeded
+/// (its result is printed and written), but there is no grasp to use, which a script
+/// must be able to tell from a grasp found (0) and from bad input (2).
+pub const EXIT_NO_FEASIBLE: i32 = 3;
+
 fn report(e: &Error) -> i32 {
     eprintln!("error: {e}");
     e.exit_code()
 }
 
-/// Run one command; returns what goes to stdout. Warnings go to stderr as they arise.
-fn execute(cmd: &Command) -> Result<String> {
-    match cmd {
+/// Run one command; returns what goes to stdout and the exit code. Warnings go to
+/// stderr as they arise.
+fn execute(cmd: &Command) -> Result<(String, i32)> {
+    let text = match cmd {
         Command::Hand { hand, json } => {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
             summary::render(&h, *json)
@@ -309,22 +315,25 @@ fn execute(cmd: &Command) -> Result<String> {
             top,
             out,
             json,
-        } => plan::plan(&plan::PlanArgs {
-            scenario,
-            task,
-            budget: *budget,
-            threads: *threads,
-            seed: *seed,
-            top: *top,
-            out: out.as_ref(),
-            json: *json,
-        }),
+        } => {
+            return plan::plan(&plan::PlanArgs {
+                scenario,
+                task,
+                budget: *budget,
+                threads: *threads,
+                seed: *seed,
+                top: *top,
+                out: out.as_ref(),
+                json: *json,
+            });
+        }
         Command::OptimizeSqueeze {
             scenario,
             task,
             json,
         } => plan::optimize_squeeze(scenario, task, *json),
-    }
+    }?;
+    Ok((text, 0))
 }
 
 /// Most values a sweep takes (`--steps`).

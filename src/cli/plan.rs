@@ -42,8 +42,9 @@ struct OutFile<'a> {
 
 const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
 
-/// Run the planner; returns the text for stdout.
-pub fn plan(a: &PlanArgs) -> Result<String> {
+/// Run the planner; returns the text for stdout and the exit code: 0 with a grasp,
+/// [`super::EXIT_NO_FEASIBLE`] without one.
+pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     let cl = |field: &str, msg: String| Error::input(Source::CommandLine, field, msg);
     if a.budget == Some(0) {
         return Err(cl("--budget", "must be at least 1 candidate".into()));
@@ -150,10 +151,15 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
         super::evaluate::write_atomic(path, &super::to_json(&file)?)?;
         eprintln!("wrote {}", path.display());
     }
+    let code = if result.best.is_some() {
+        0
+    } else {
+        super::EXIT_NO_FEASIBLE
+    };
     if a.json {
-        return super::to_json(&result);
+        return Ok((super::to_json(&result)?, code));
     }
-    Ok(summary(&sc, &result))
+    Ok((summary(&sc, &result), code))
 }
 
 /// The task's directions against the scenario's ceiling alpha_cap (the task file alone
@@ -209,7 +215,14 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
         c.alpha_max_evaluations
     );
     let Some(best) = &r.best else {
-        let _ = writeln!(s, "no feasible grasp found");
+        match &r.no_feasible {
+            Some(why) => {
+                let _ = writeln!(s, "no feasible grasp found: {}", why.message);
+            }
+            None => {
+                let _ = writeln!(s, "no feasible grasp found");
+            }
+        }
         return s;
     };
     let _ = writeln!(

@@ -350,8 +350,31 @@ impl<'a> Planner<'a> {
             |c: &Option<Arc<AtomicBool>>| c.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
         let mut interrupted = false;
 
+        // 0. Contacts that the search does not move are placed (inverse kinematics from
+        // q_start) the same way for every candidate, whatever its gains and squeeze: if
+        // that placement fails, every candidate fails with it, so evaluate the first one
+        // (for its counts) and stop instead of repeating it for the whole budget.
+        let mut stop = None;
+        if !resolved.placement_varies() {
+            if let Some(failure) = fixed_placement_failure(sc, &resolved.base) {
+                let mut u = vec![0.0; dim];
+                halton.point(0, &mut u);
+                let job = Job {
+                    design: resolved.design(sc, &u),
+                    prune_at: f64::NEG_INFINITY,
+                    point: u,
+                };
+                st.note_batch(1);
+                let out = evaluate_batch(std::slice::from_ref(&job));
+                for o in out {
+                    st.record(job.point.clone(), o, Phase::Global);
+                }
+                stop = Some(failure);
+            }
+        }
+
         // 1. Global sampling.
-        let mut next = 0;
+        let mut next = if stop.is_some() { n_global } else { 0 };
         while next < n_global {
             if cancelled(&self.cancel) {
                 interrupted = true;
@@ -370,6 +393,7 @@ impl<'a> Planner<'a> {
                     }
                 })
                 .collect();
+            st.note_batch(jobs.len());
             let out = evaluate_batch(&jobs);
             for (job, o) in jobs.into_iter().zip(out) {
                 st.record(job.point, o, Phase::Global);
@@ -389,12 +413,13 @@ impl<'a> Planner<'a> {
         let mut queue: std::collections::VecDeque<(Vec<f64>, f64)> = st
             .ranked
             .iter()
-            .map(|c| (st.points[c.index].clone(), c.score))
+            .zip(&st.ranked_points)
+            .map(|(c, u)| (u.clone(), c.score))
             .collect();
         let mut starts: Vec<Start> = Vec::new();
         let mut round: u64 = 0;
         let stop_at = st.evaluated() + n_refine;
-        while !interrupted && n_refine > 0 && st.evaluated() < stop_at {
+        while stop.is_none() && !interrupted && n_refine > 0 && st.evaluated() < stop_at {
             if cancelled(&self.cancel) {
                 interrupted = true;
                 break;
@@ -466,6 +491,7 @@ impl<'a> Planner<'a> {
             if jobs.is_empty() {
                 break;
             }
+            st.note_batch(jobs.len());
             let out = evaluate_batch(&jobs);
             let mut best_move: Vec<Option<(f64, Vec<f64>)>> = vec![None; starts.len()];
             for ((job, o), &s_idx) in jobs.into_iter().zip(out).zip(&owner) {
@@ -506,8 +532,76 @@ impl<'a> Planner<'a> {
             }
         }
 
-        Ok(st.result(&head, self.top, interrupted, !interrupted))
+        let mut result = st.result(&head, self.top, interrupted, !interrupted);
+        if result.best.is_none() {
+            result.no_feasible = Some(stop.unwrap_or_else(|| st.no_feasible()));
+        }
+        Ok(result)
     }
+}
+
+/// Why the placement of contacts that no candidate moves fails, if it does: the object
+/// model does not cover their layout, or inverse kinematics from q_start cannot reach
+/// them. Both are computed exactly as every candidate's evaluation computes them first
+/// (`Design::grasp`, then the placement of the preload), on inputs that gains and
+/// squeeze do not change, so every candidate would fail the same way.
+fn fixed_placement_failure(sc: &Scenario, design: &Design) -> Option<NoFeasible> {
+    let grasp = match design.grasp(sc) {
+        Ok(g) => g,
+        Err(e) => {
+            return Some(NoFeasible {
+                reason: Reason::of(&e),
+                stopped_early: true,
+                fingers: Vec::new(),
+                message: format!(
+                    "the contacts the search does not move have a layout the object model does not cover ({e}); every candidate has them"
+                ),
+            });
+        }
+    };
+    let hand = grasp.hand;
+    let x0 = &grasp.object.x0_oc;
+    let place = |fingers: &[usize], x_oc: &[nalgebra::Isometry3<f64>]| {
+        let mut data = crate::hand::HandData::new(hand);
+        let mut q = sc.q_start.clone();
+        crate::grasp::place_fingers(
+            hand,
+            &mut data,
+            &grasp.x_wo,
+            fingers,
+            x_oc,
+            &mut q,
+            &sc.settings.ik,
+        )
+    };
+    let e = place(&grasp.fingers, x0).err()?;
+    // The joint placement names the finger that misses most; each finger placed alone
+    // names every finger that cannot reach its contact (fingers that share no joint are
+    // independent problems).
+    let mut fingers: Vec<String> = (0..grasp.fingers.len())
+        .filter(|&i| place(&grasp.fingers[i..=i], &x0[i..=i]).is_err())
+        .map(|i| hand.fingers[grasp.fingers[i]].name.clone())
+        .collect();
+    if fingers.is_empty()
+        && let Error::Unreachable { finger, .. } = &e
+    {
+        fingers.push(finger.clone());
+    }
+    let names = fingers
+        .iter()
+        .map(|f| format!("'{f}'"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    Some(NoFeasible {
+        reason: Reason::of(&e),
+        stopped_early: true,
+        message: format!(
+            "the contacts the search does not move cannot be placed: finger{} {names} cannot reach {} contact within the joint limits ({e}); every candidate has these contacts, whatever its gains and squeeze: move the object or the contacts, or give them a search range",
+            if fingers.len() == 1 { "" } else { "s" },
+            if fingers.len() == 1 { "its" } else { "their" },
+        ),
+        fingers,
+    })
 }
 
 /// A random unit vector in `d` dimensions (normalised Gaussian components, Box-Muller).
@@ -562,8 +656,13 @@ struct State {
     prune: bool,
     /// The best candidates so far, best first (ties: smaller index first).
     ranked: Vec<Candidate>,
-    /// Unit-cube point of every evaluated candidate.
-    points: Vec<Vec<f64>>,
+    /// The unit-cube point of each ranked candidate, in the same order: the refinement
+    /// starts from them. Points of candidates outside the ranking are dropped, so the
+    /// run's memory follows the ranking and the batch, not the budget.
+    ranked_points: Vec<Vec<f64>>,
+    /// Candidates evaluated so far (the next candidate's index).
+    evaluated: usize,
+    retained: Retained,
     feasible: usize,
     pruned: usize,
     global: usize,
@@ -581,7 +680,9 @@ impl State {
             // The list never holds more than the budget: do not reserve a `top` of
             // 10^11 (an allocation failure is an abort, not an error).
             ranked: Vec::with_capacity(k.min(1024) + 1),
-            points: Vec::new(),
+            ranked_points: Vec::with_capacity(k.min(1024) + 1),
+            evaluated: 0,
+            retained: Retained::default(),
             feasible: 0,
             pruned: 0,
             global: 0,
@@ -592,8 +693,12 @@ impl State {
         }
     }
 
+    fn note_batch(&mut self, n: usize) {
+        self.retained.batch = self.retained.batch.max(n);
+    }
+
     fn evaluated(&self) -> usize {
-        self.points.len()
+        self.evaluated
     }
 
     /// The score a candidate must beat to enter the ranking (-inf while it is not full
@@ -607,8 +712,8 @@ impl State {
     }
 
     fn record(&mut self, point: Vec<f64>, (outcome, n_alpha): (Outcome, usize), phase: Phase) {
-        let index = self.points.len();
-        self.points.push(point);
+        let index = self.evaluated;
+        self.evaluated += 1;
         self.alpha_max_evaluations += n_alpha;
         match phase {
             Phase::Refine => self.refine += 1,
@@ -624,6 +729,10 @@ impl State {
                 if at < self.k {
                     self.ranked.insert(at, c);
                     self.ranked.truncate(self.k);
+                    self.ranked_points.insert(at, point);
+                    self.ranked_points.truncate(self.k);
+                    self.retained.points = self.retained.points.max(self.ranked_points.len());
+                    self.retained.ranked = self.retained.ranked.max(self.ranked.len());
                 }
             }
             Outcome::Pruned { .. } => self.pruned += 1,
@@ -657,6 +766,40 @@ impl State {
             infeasible_examples: self.examples.iter().flatten().cloned().collect(),
             interrupted,
             complete,
+            no_feasible: None,
+            retained: self.retained,
+        }
+    }
+
+    /// Why a search that ran to its end found nothing feasible: the most frequent
+    /// reason (ties: in the order of [`Reason::ALL`]).
+    fn no_feasible(&self) -> NoFeasible {
+        let mut reason = None;
+        let mut most = 0;
+        for (r, &n) in Reason::ALL.iter().zip(&self.infeasible) {
+            if n > most {
+                most = n;
+                reason = Some(*r);
+            }
+        }
+        let c = self.counts();
+        let message = match reason {
+            None => format!(
+                "{} candidates evaluated, none infeasible: the run stopped before any was evaluated in full",
+                c.evaluated
+            ),
+            Some(r) => format!(
+                "all {} candidates evaluated are infeasible, {} of them {} (see infeasible_examples)",
+                c.evaluated,
+                most,
+                r.name()
+            ),
+        };
+        NoFeasible {
+            reason: reason.unwrap_or(Reason::Other),
+            stopped_early: false,
+            fingers: Vec::new(),
+            message,
         }
     }
 
@@ -754,6 +897,39 @@ pub struct PlanResult {
     /// Whether this is the result of a finished run (false for an interrupted run and
     /// for the snapshots of [`Planner::on_snapshot`]).
     pub complete: bool,
+    /// Why no grasp is feasible, when `best` is `None` (absent from the JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_feasible: Option<NoFeasible>,
+    /// What the run kept in memory at most (not serialised): a check that memory
+    /// follows the ranking and the batch, not the budget.
+    #[serde(skip)]
+    pub retained: Retained,
+}
+
+/// Why a plan found no feasible grasp.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NoFeasible {
+    /// The reason: the one that stopped the search, or the most frequent one.
+    pub reason: Reason,
+    /// Whether the search stopped after the first candidate because every candidate
+    /// must fail the same way (contacts the search does not move cannot be placed).
+    pub stopped_early: bool,
+    /// The fingers that cannot reach their fixed contacts (when `stopped_early` with
+    /// reason `unreachable`), in contact order.
+    pub fingers: Vec<String>,
+    pub message: String,
+}
+
+/// The largest amounts of per-candidate state a run held at once.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Retained {
+    /// Unit-cube points kept (those of the ranked candidates: at most max(top, 16)).
+    pub points: usize,
+    /// Candidates ranked (at most max(top, 16)).
+    pub ranked: usize,
+    /// Candidates of one batch (at most the batch size in the global phase, 4 (2 d + 2)
+    /// in the refinement, d the number of continuous coordinates).
+    pub batch: usize,
 }
 
 impl PlanResult {

@@ -493,6 +493,15 @@ impl Resolved {
         self.continuous.len() + self.discrete.len()
     }
 
+    /// Whether any coordinate moves a contact (an axial position or a side): if none
+    /// does, every candidate has the contacts of `base`.
+    pub fn placement_varies(&self) -> bool {
+        self.continuous
+            .iter()
+            .chain(&self.discrete)
+            .any(|d| matches!(d, Dim::X { .. } | Dim::Side { .. }))
+    }
+
     /// The design at the unit-cube point `u` (continuous, then discrete coordinates).
     pub fn design(&self, scenario: &Scenario, u: &[f64]) -> Design {
         let mut d = self.base.clone();
