@@ -67,6 +67,15 @@ pub const STANDARD_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 /// are one direction.
 pub const DEDUP_TOLERANCE: f64 = 1e-9;
 
+/// Most `[[direction]]` entries a task file may give. Every direction costs an
+/// alpha_max per candidate of a plan and a block of rows in the cone programme of
+/// `optimize-squeeze`; README.md "Limits" gives the time and memory at this cap.
+pub const MAX_DIRECTIONS: usize = 10_000;
+
+/// Most waypoints a move may give (each interior one becomes a direction, unless it
+/// merges with another): the same bound as [`MAX_DIRECTIONS`].
+pub const MAX_WAYPOINTS: usize = MAX_DIRECTIONS;
+
 /// A loaded, validated task: the directions a grasp must withstand.
 #[derive(Debug, Clone)]
 pub struct Task {
@@ -219,6 +228,15 @@ fn explicit_directions(
     entries: &[DirectionEntry],
     bad: &impl Fn(&str, String) -> Error,
 ) -> Result<Vec<TaskDirection>> {
+    if entries.len() > MAX_DIRECTIONS {
+        return Err(bad(
+            "direction",
+            format!(
+                "{} [[direction]] entries, more than {MAX_DIRECTIONS}: each costs an alpha_max per candidate of a plan (see README.md, Limits)",
+                entries.len()
+            ),
+        ));
+    }
     let mut out = Vec::with_capacity(entries.len());
     for (i, d) in entries.iter().enumerate() {
         let field = |f: &str| format!("direction[{i}].{f}");
@@ -328,6 +346,15 @@ fn check_waypoints(
 ) -> Result<()> {
     check_common(mass, g, prefix, bad)?;
     let field = format!("{prefix}waypoints");
+    if waypoints.len() > MAX_WAYPOINTS {
+        return Err(bad(
+            &field,
+            format!(
+                "{} waypoints, more than {MAX_WAYPOINTS}: each becomes a direction, which costs an alpha_max per candidate of a plan (see README.md, Limits)",
+                waypoints.len()
+            ),
+        ));
+    }
     if waypoints.len() < 3 {
         return Err(bad(
             &field,
@@ -396,9 +423,18 @@ fn check_loads(
 
 /// The loads m (g - a) of named accelerations, as unit force directions with required
 /// magnitudes; zero loads skipped, near-equal directions merged (larger magnitude kept).
+///
+/// A load merges into the first kept direction (in order) within [`DEDUP_TOLERANCE`]
+/// of it. Kept directions are filed in a grid of cells of that size, so that only the
+/// 27 cells around a new direction are searched: linear in the number of loads, where
+/// comparing each with every kept one was quadratic (10^4 waypoints took seconds).
 fn named_loads(mass: f64, g: [f64; 3], accelerations: &[(String, [f64; 3])]) -> Vec<TaskDirection> {
     let g = Vector3::from(g);
     let mut out: Vec<(Vector3<f64>, TaskDirection)> = Vec::new();
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> =
+        std::collections::HashMap::new();
+    // Unit vectors have components in [-1, 1]: cell indices within +-10^9 fit an i64.
+    let cell = |u: &Vector3<f64>| u.map(|c| (c / DEDUP_TOLERANCE).floor() as i64);
     for (name, a) in accelerations {
         let w = mass * (g - Vector3::from(*a));
         let s = w.norm();
@@ -411,16 +447,32 @@ fn named_loads(mass: f64, g: [f64; 3], accelerations: &[(String, [f64; 3])]) -> 
             direction: Direction::force([u.x, u.y, u.z]),
             required: s,
         };
-        match out
-            .iter_mut()
-            .find(|(v, _)| (v - u).norm() < DEDUP_TOLERANCE)
-        {
-            Some((_, kept)) => {
-                if s > kept.required {
-                    *kept = candidate;
+        // Two vectors closer than the tolerance differ by less than one cell in every
+        // component, so a match lies in a neighbouring cell; the first kept one wins.
+        let c = cell(&u);
+        let mut first: Option<usize> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let key = [c.x + dx, c.y + dy, c.z + dz];
+                    for &k in grid.get(&key).into_iter().flatten() {
+                        if (out[k].0 - u).norm() < DEDUP_TOLERANCE && first.is_none_or(|f| k < f) {
+                            first = Some(k);
+                        }
+                    }
                 }
             }
-            None => out.push((u, candidate)),
+        }
+        match first {
+            Some(k) => {
+                if s > out[k].1.required {
+                    out[k].1 = candidate;
+                }
+            }
+            None => {
+                grid.entry([c.x, c.y, c.z]).or_default().push(out.len());
+                out.push((u, candidate));
+            }
         }
     }
     out.into_iter().map(|(_, d)| d).collect()

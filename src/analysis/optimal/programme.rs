@@ -12,39 +12,68 @@ use super::linearised::Linearised;
 
 use crate::error::{Error, Result};
 
-/// An affine expression c + a . x over the programme's variables.
+/// An affine expression c + a . x over the programme's variables, with `a` sparse:
+/// (variable, coefficient) pairs in increasing variable order. A row touches y, one
+/// alpha_j and t at most, so a dense `a` made the programme's size grow as the square
+/// of the number of directions (6 GB for 20,000); sparse, it grows linearly. The
+/// coefficients and their order are those the dense form had (same sums in the same
+/// order), so the programme clarabel receives is the same.
 #[derive(Debug, Clone)]
 pub(super) struct Aff {
     c: f64,
-    a: Vec<f64>,
+    a: Vec<(usize, f64)>,
 }
 
 impl Aff {
-    pub(super) fn zero(nx: usize) -> Self {
+    pub(super) fn zero(_nx: usize) -> Self {
         Aff {
             c: 0.0,
-            a: vec![0.0; nx],
+            a: Vec::new(),
         }
     }
 
     pub(super) fn var(nx: usize, k: usize, coef: f64, c: f64) -> Self {
         let mut e = Aff::zero(nx);
-        e.a[k] = coef;
+        e.set(k, coef);
         e.c = c;
         e
     }
 
+    /// Set the coefficient of variable `k` to `v`.
+    pub(super) fn set(&mut self, k: usize, v: f64) {
+        match self.a.binary_search_by_key(&k, |&(j, _)| j) {
+            Ok(i) => self.a[i].1 = v,
+            Err(i) => self.a.insert(i, (k, v)),
+        }
+    }
+
     pub(super) fn axpy(&mut self, s: f64, o: &Aff) {
         self.c += s * o.c;
-        for (x, y) in self.a.iter_mut().zip(&o.a) {
-            *x += s * y;
+        let mut out = Vec::with_capacity(self.a.len() + o.a.len());
+        let (mut i, mut j) = (0, 0);
+        while i < self.a.len() || j < o.a.len() {
+            let ki = self.a.get(i).map_or(usize::MAX, |e| e.0);
+            let kj = o.a.get(j).map_or(usize::MAX, |e| e.0);
+            if ki < kj {
+                out.push(self.a[i]);
+                i += 1;
+            } else if kj < ki {
+                // As the dense form: 0 + s y.
+                out.push((kj, 0.0 + s * o.a[j].1));
+                j += 1;
+            } else {
+                out.push((ki, self.a[i].1 + s * o.a[j].1));
+                i += 1;
+                j += 1;
+            }
         }
+        self.a = out;
     }
 
     pub(super) fn scaled(&self, s: f64) -> Aff {
         Aff {
             c: self.c * s,
-            a: self.a.iter().map(|v| v * s).collect(),
+            a: self.a.iter().map(|&(k, v)| (k, v * s)).collect(),
         }
     }
 }
@@ -63,7 +92,7 @@ pub(super) struct Rows {
 impl Rows {
     pub(super) fn push(&mut self, e: &Aff, homogeneous: bool) {
         let r = self.b.len();
-        for (j, &v) in e.a.iter().enumerate() {
+        for &(j, v) in &e.a {
             if v != 0.0 {
                 self.ii.push(r);
                 self.jj.push(j);
@@ -154,10 +183,10 @@ impl Problem<'_> {
                     e.c = f[k];
                 }
                 for l in 0..self.ny {
-                    e.a[l] = self.lin.basis[(k, l)];
+                    e.set(l, self.lin.basis[(k, l)]);
                 }
                 if let Some(j) = dir {
-                    e.a[self.ny + j] = self.lin.df[self.dirs[j]][k];
+                    e.set(self.ny + j, self.lin.df[self.dirs[j]][k]);
                 }
                 e
             })
@@ -203,7 +232,7 @@ impl Problem<'_> {
             let nx = self.nx();
             let mut cone = vec![Aff {
                 c: (2.0 * lin.e_max).sqrt(),
-                a: vec![0.0; nx],
+                a: Vec::new(),
             }];
             for r in 0..fac.nrows() {
                 let mut e = Aff::zero(nx);
@@ -277,7 +306,7 @@ impl Problem<'_> {
                 let aj = self.ny + j;
                 // Margin: alpha_j - s_j t >= 0.
                 let mut m = Aff::var(nx, aj, 1.0, 0.0);
-                m.a[ti] = -lin.required[dj];
+                m.set(ti, -lin.required[dj]);
                 lin_rows.push((m, false));
                 // Ceiling and joint limits: alpha_j <= min(alpha_cap, joint bound), the
                 // joint bound being the first alpha at which q_k + alpha dq_1,j,k
