@@ -16,12 +16,15 @@ pub struct Table {
     pub preload_forces: Vec<Vec<[f64; 3]>>,
 }
 
-/// Preload the grasp of one variant and evaluate every direction of the scenario.
+/// Preload the grasp of one variant and evaluate every direction of the scenario, on
+/// `ws` (made for the scenario's grasp on the first call: every variant has the same
+/// contacts and joints, so one workspace serves them all).
 fn column(
     sc: &Scenario,
     young_modulus: Option<f64>,
     lambda: f64,
     mu_scale: f64,
+    ws: &mut Option<Workspace>,
 ) -> Result<(Vec<AlphaMax>, Preloaded)> {
     let mut grasp = sc.grasp(young_modulus)?;
     for m in &mut grasp.mu {
@@ -31,15 +34,15 @@ fn column(
     squeeze.lambda = lambda;
     let pre =
         preload(&grasp, &squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
-    let mut ws = Workspace::new(&grasp);
+    let ws = ws.get_or_insert_with(|| Workspace::new(&grasp));
     let mut out = Vec::with_capacity(sc.directions.len());
     for d in &sc.directions {
         // A path that fails (it stalls on a degenerate grasp) is the scenario's fault,
         // like a preload that fails: name its file and field.
         let r = if sc.linear {
-            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, &mut ws)
+            alpha_max_linear(&grasp, &pre, &d.direction, &sc.settings, ws)
         } else {
-            alpha_max(&grasp, &pre, &d.direction, &sc.settings, &mut ws)
+            alpha_max(&grasp, &pre, &d.direction, &sc.settings, ws)
         }
         .map_err(|e| sc.locate_error(e))?;
         out.push(r);
@@ -51,8 +54,9 @@ fn column(
 pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut cols = Vec::new();
     let mut preload_forces = Vec::new();
+    let mut ws = None;
     for v in &sc.variants {
-        let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0)?;
+        let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
         preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
         cols.push(c);
     }
@@ -117,14 +121,34 @@ pub struct SweepPoint {
 /// alpha_max for every direction of the scenario at each value of `param`.
 pub fn sweep(sc: &Scenario, param: SweepParam, values: &[f64]) -> Result<Vec<SweepPoint>> {
     let mut out = Vec::with_capacity(values.len());
+    sweep_with(sc, param, values, |value, results| {
+        out.push(SweepPoint {
+            value,
+            results: results.to_vec(),
+        })
+    })?;
+    Ok(out)
+}
+
+/// [`sweep`], handing each point to `f` (the value, then alpha_max for every direction)
+/// instead of keeping it: a caller that keeps only what it prints (a CSV row, a plotted
+/// value) needs memory for that, not for every limit state of every point. One
+/// workspace serves the whole sweep. Stops at the first value that fails.
+pub fn sweep_with(
+    sc: &Scenario,
+    param: SweepParam,
+    values: &[f64],
+    mut f: impl FnMut(f64, &[AlphaMax]),
+) -> Result<()> {
+    let mut ws = None;
     for &v in values {
         let (e, lambda, mu) = match param {
             SweepParam::YoungModulus => (Some(v), sc.squeeze.lambda, 1.0),
             SweepParam::Lambda => (None, v, 1.0),
             SweepParam::MuScale => (None, sc.squeeze.lambda, v),
         };
-        let (results, _) = column(sc, e, lambda, mu)?;
-        out.push(SweepPoint { value: v, results });
+        let (results, _) = column(sc, e, lambda, mu, &mut ws)?;
+        f(v, &results);
     }
-    Ok(out)
+    Ok(())
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::analysis::{AlphaMax, label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
-use crate::study::{SweepParam, SweepPoint, Table};
+use crate::study::{SweepParam, Table};
 
 /// One cell: alpha_max (N for unit force directions) and what binds, for people.
 fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
@@ -119,8 +119,9 @@ impl<'a> TableJson<'a> {
     }
 }
 
-/// The sweep as CSV: a row per parameter value, per direction alpha_max and binding.
-pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> String {
+/// The header of the sweep CSV: the parameter with its unit, then per direction its
+/// alpha_max and binding columns.
+pub fn sweep_csv_header(sc: &Scenario, param: SweepParam) -> String {
     let mut out = String::new();
     let _ = write!(out, "{}_{}", param.name(), param.unit());
     for d in &sc.directions {
@@ -128,19 +129,22 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
         let _ = write!(out, ",alpha_max {name},binding {name}");
     }
     out.push('\n');
-    for p in points {
-        let _ = write!(out, "{:e}", p.value);
-        for r in &p.results {
-            let _ = write!(
-                out,
-                ",{:.12e},{}",
-                r.alpha_max,
-                label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
-            );
-        }
-        out.push('\n');
-    }
     out
+}
+
+/// One row of the sweep CSV into `out`: the value, then per direction alpha_max and the
+/// binding constraint.
+pub fn sweep_csv_row(out: &mut String, sc: &Scenario, value: f64, results: &[AlphaMax]) {
+    let _ = write!(out, "{value:e}");
+    for r in results {
+        let _ = write!(
+            out,
+            ",{:.12e},{}",
+            r.alpha_max,
+            label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
+        );
+    }
+    out.push('\n');
 }
 
 /// Write `text` to `path` atomically (a temporary file beside it, then a rename).
@@ -158,27 +162,29 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
 }
 
 /// Plot alpha_max against the parameter, one line per direction, as SVG.
+///
+/// `values` are the parameter's values and `alpha` alpha_max at each, direction by
+/// direction (`alpha[k * n + j]` for value k and direction j of n): only what is drawn
+/// is kept.
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
-    points: &[SweepPoint],
+    values: &[f64],
+    alpha: &[f64],
     path: &Path,
 ) -> Result<()> {
+    let n = sc.directions.len();
     use plotters::prelude::*;
     let fail = |e: String| Error::Io {
         file: path.to_path_buf(),
         message: format!("cannot draw the plot: {e}"),
     };
     let (x0, x1) = (
-        points.first().map_or(0.0, |p| p.value),
-        points.last().map_or(1.0, |p| p.value),
+        values.first().copied().unwrap_or(0.0),
+        values.last().copied().unwrap_or(1.0),
     );
     // Fit the axis to the data: the variation with the parameter is the point.
-    let all = || {
-        points
-            .iter()
-            .flat_map(|p| p.results.iter().map(|r| r.alpha_max))
-    };
+    let all = || alpha.iter().copied();
     let (ymin, ymax) = (
         all().fold(f64::INFINITY, f64::min),
         all().fold(0.0, f64::max),
@@ -212,7 +218,10 @@ pub fn sweep_svg(
             .map_err(|e| fail(e.to_string()))?;
         for (k, d) in sc.directions.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
-            let series = points.iter().map(|p| (p.value, p.results[k].alpha_max));
+            let series = values
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v, alpha[i * n + k]));
             chart
                 .draw_series(LineSeries::new(series, color.stroke_width(2)))
                 .map_err(|e| fail(e.to_string()))?

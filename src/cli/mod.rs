@@ -260,8 +260,8 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
                     format!("{steps}: a sweep needs at least 2 values"),
                 ));
             }
-            // Each value is a preload and an alpha_max per direction; 10^12 of them
-            // would first be a failed allocation (an abort, not an error).
+            // Each value is a preload and an alpha_max per direction: the caps bound
+            // the run's time and memory (README.md, Limits).
             if *steps > MAX_SWEEP_STEPS {
                 return Err(bad(
                     "--steps",
@@ -280,6 +280,17 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             let mut sc = crate::io::load_scenario(scenario)?;
             sc.linear |= *linear;
             require_directions(&sc)?;
+            let n_dir = sc.directions.len();
+            if steps.saturating_mul(n_dir) > MAX_SWEEP_EVALUATIONS {
+                return Err(bad(
+                    "--steps",
+                    format!(
+                        "{steps} values times the {n_dir} directions of {} is more than {MAX_SWEEP_EVALUATIONS} alpha_max evaluations: take at most {} values",
+                        sc.path.display(),
+                        MAX_SWEEP_EVALUATIONS / n_dir
+                    ),
+                ));
+            }
             if p == crate::study::SweepParam::YoungModulus
                 && !matches!(sc.object, crate::io::ObjectSpec::Beam { .. })
             {
@@ -291,10 +302,18 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             let values: Vec<f64> = (0..*steps)
                 .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
                 .collect();
-            let points = crate::study::sweep(&sc, p, &values)?;
-            let text = evaluate::sweep_csv(&sc, p, &points);
+            // Keep the CSV text and, for a plot, the values drawn; each point's limit
+            // states are dropped as soon as its row is written.
+            let mut text = evaluate::sweep_csv_header(&sc, p);
+            let mut alpha = Vec::with_capacity(if plot.is_some() { steps * n_dir } else { 0 });
+            crate::study::sweep_with(&sc, p, &values, |v, results| {
+                evaluate::sweep_csv_row(&mut text, &sc, v, results);
+                if plot.is_some() {
+                    alpha.extend(results.iter().map(|r| r.alpha_max));
+                }
+            })?;
             if let Some(path) = plot {
-                evaluate::sweep_svg(&sc, p, &points, path)?;
+                evaluate::sweep_svg(&sc, p, &values, &alpha, path)?;
                 eprintln!("wrote {}", path.display());
             }
             match csv {
@@ -336,8 +355,13 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
     Ok((text, 0))
 }
 
-/// Most values a sweep takes (`--steps`).
-const MAX_SWEEP_STEPS: usize = 1_000_000;
+/// Most values a sweep takes (`--steps`): far more than a plot resolves, and a
+/// preload each (README.md, Limits: time and memory at the cap).
+pub const MAX_SWEEP_STEPS: usize = 100_000;
+
+/// Most alpha_max evaluations a sweep makes (`--steps` times the scenario's
+/// directions): each is a continuation, about 0.1 to 0.5 ms on the paper's grasp.
+pub const MAX_SWEEP_EVALUATIONS: usize = 1_000_000;
 
 /// A scenario run by `evaluate` or `sweep` needs at least one direction.
 fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
