@@ -65,7 +65,10 @@ fn unreachable_plan(dir: &Path) -> PathBuf {
         dir,
         "unreachable_plan.toml",
         "paper_plan.toml",
-        &[("finger = \"f2\"\nx = -0.1\n", "finger = \"f2\"\nx = -0.15\n")],
+        &[(
+            "finger = \"f2\"\nx = -0.1\n",
+            "finger = \"f2\"\nx = -0.15\n",
+        )],
     );
     let mut s = std::fs::read_to_string(&fixed).unwrap();
     s.truncate(s.find("[[search.contact]]").unwrap());
@@ -154,7 +157,12 @@ fn a_move_at_the_waypoint_cap_loads_and_one_more_is_refused() {
     assert!(!task.directions.is_empty() && task.directions.len() <= MAX_WAYPOINTS);
     let over = waypoints_file(&dir, MAX_WAYPOINTS + 1);
     let e = load_task(&over).unwrap_err();
-    assert_input(&e, &over, "move.waypoints", &["10001 waypoints", "more than 10000"]);
+    assert_input(
+        &e,
+        &over,
+        "move.waypoints",
+        &["10001 waypoints", "more than 10000"],
+    );
     // The library call names its argument.
     let w: Vec<Waypoint> = (0..=MAX_WAYPOINTS)
         .map(|k| Waypoint {
@@ -198,7 +206,10 @@ fn merged_directions_follow_the_pairwise_rule() {
         let w = mass * (nalgebra::Vector3::from(g) - nalgebra::Vector3::from(*a));
         let s = w.norm();
         let u = w / s;
-        match kept.iter_mut().find(|(v, _, _)| (*v - u).norm() < DEDUP_TOLERANCE) {
+        match kept
+            .iter_mut()
+            .find(|(v, _, _)| (*v - u).norm() < DEDUP_TOLERANCE)
+        {
             Some(k) => {
                 if s > k.2 {
                     (k.1, k.2) = (i, s);
@@ -272,7 +283,10 @@ fn sweeps_beyond_the_caps_are_refused_before_computing() {
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--steps") && err.contains(p.to_str().unwrap()), "{err}");
+    assert!(
+        err.contains("--steps") && err.contains(p.to_str().unwrap()),
+        "{err}"
+    );
     assert!(
         err.contains("more than 1000000 alpha_max evaluations")
             && err.contains("at most 90909 values"),
@@ -451,7 +465,12 @@ fn a_feasible_plan_exits_0_without_a_no_feasible_field() {
         "40",
         "--json",
     ]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(j["best"].is_object());
     assert!(j.get("no_feasible").is_none(), "{j}");

@@ -77,6 +77,18 @@
 //! joint limits, its finger configurations are not singular, the object model covers
 //! its layout, the squeeze pattern pushes at every contact, and its preload stores at
 //! most E_max in the object. Infeasible candidates are counted by [`Reason`].
+//!
+//! **Early stop.** When no coordinate moves a contact, every candidate has the same
+//! contacts, and their placement (the object model on them, then inverse kinematics
+//! from q_start) does not depend on gains or squeeze. The planner checks it once before
+//! the search; if it fails, it evaluates the first candidate (for the counts) and
+//! stops, with [`PlanResult::no_feasible`] naming the reason and the fingers that
+//! cannot reach their contacts. Any run that ends without a feasible candidate says
+//! why there too.
+//!
+//! **Memory.** Per candidate, a run keeps only the ranked ones (max(top, 16), with
+//! their unit-cube points, from which the refinement starts) and the current batch:
+//! its memory does not grow with the budget ([`PlanResult::retained`]).
 
 mod candidate;
 mod halton;
@@ -554,7 +566,7 @@ fn fixed_placement_failure(sc: &Scenario, design: &Design) -> Option<NoFeasible>
                 stopped_early: true,
                 fingers: Vec::new(),
                 message: format!(
-                    "the contacts the search does not move have a layout the object model does not cover ({e}); every candidate has them"
+                    "the object model refuses the contacts the search does not move ({e}); every candidate has these contacts: move them, or give them a search range"
                 ),
             });
         }
@@ -575,6 +587,10 @@ fn fixed_placement_failure(sc: &Scenario, design: &Design) -> Option<NoFeasible>
         )
     };
     let e = place(&grasp.fingers, x0).err()?;
+    if !matches!(e, Error::Unreachable { .. }) {
+        // Not a miss of the targets: let the candidates' own evaluation report it.
+        return None;
+    }
     // The joint placement names the finger that misses most; each finger placed alone
     // names every finger that cannot reach its contact (fingers that share no joint are
     // independent problems).
