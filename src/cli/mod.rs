@@ -187,22 +187,28 @@ where
         }
     };
     match execute(&cli.command) {
-        Ok(out) => match output::write_stdout(&out) {
-            Ok(()) => 0,
+        Ok((out, code)) => match output::write_stdout(&out) {
+            Ok(()) => code,
             Err(e) => report(&e),
         },
         Err(e) => report(&e),
     }
 }
 
+/// Exit code of a `plan` that ends without a feasible grasp: the run itself succeeded
+/// (its result is printed and written), but there is no grasp to use, which a script
+/// must be able to tell from a grasp found (0) and from bad input (2).
+pub const EXIT_NO_FEASIBLE: i32 = 3;
+
 fn report(e: &Error) -> i32 {
     output::note(format_args!("error: {e}"));
     e.exit_code()
 }
 
-/// Run one command; returns what goes to stdout. Warnings go to stderr as they arise.
-fn execute(cmd: &Command) -> Result<String> {
-    match cmd {
+/// Run one command; returns what goes to stdout and the exit code. Warnings go to
+/// stderr as they arise.
+fn execute(cmd: &Command) -> Result<(String, i32)> {
+    let text = match cmd {
         Command::Hand { hand, json } => {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
             output::check_finite(&summary::report(&h), &inputs(&[&h.file, &h.urdf]))?;
@@ -258,8 +264,8 @@ fn execute(cmd: &Command) -> Result<String> {
                     format!("{steps}: a sweep needs at least 2 values"),
                 ));
             }
-            // Each value is a preload and an alpha_max per direction; 10^12 of them
-            // would first be a failed allocation (an abort, not an error).
+            // Each value is a preload and an alpha_max per direction: the caps bound
+            // the run's time and memory (README.md, Limits).
             if *steps > MAX_SWEEP_STEPS {
                 return Err(bad(
                     "--steps",
@@ -278,6 +284,17 @@ fn execute(cmd: &Command) -> Result<String> {
             let mut sc = crate::io::load_scenario(scenario)?;
             sc.linear |= *linear;
             require_directions(&sc)?;
+            let n_dir = sc.directions.len();
+            if steps.saturating_mul(n_dir) > MAX_SWEEP_EVALUATIONS {
+                return Err(bad(
+                    "--steps",
+                    format!(
+                        "{steps} values times the {n_dir} directions of {} is more than {MAX_SWEEP_EVALUATIONS} alpha_max evaluations: take at most {} values",
+                        sc.path.display(),
+                        MAX_SWEEP_EVALUATIONS / n_dir
+                    ),
+                ));
+            }
             if p == crate::study::SweepParam::YoungModulus
                 && !matches!(sc.object, crate::io::ObjectSpec::Beam { .. })
             {
@@ -302,11 +319,46 @@ fn execute(cmd: &Command) -> Result<String> {
             let values: Vec<f64> = (0..*steps)
                 .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
                 .collect();
-            let points = crate::study::sweep(&sc, p, &values)?;
-            output::check_finite(&points, &inputs(&[&sc.path]))?;
-            let text = evaluate::sweep_csv(&sc, p, &points);
+            // Keep the CSV text and, for a plot, the values drawn; each point's limit
+            // states are dropped as soon as its row is written (after the non-finite
+            // backstop has seen them).
+            let mut text = evaluate::sweep_csv_header(&sc, p);
+            let mut alpha = Vec::with_capacity(if plot.is_some() { steps * n_dir } else { 0 });
+            let mut not_finite = None;
+            let input = inputs(&[&sc.path]);
+            let mut k = 0;
+            crate::study::sweep_with(&sc, p, &values, |v, results| {
+                if not_finite.is_none() {
+                    let point = crate::study::SweepPoint {
+                        value: v,
+                        results: results.to_vec(),
+                    };
+                    if let Err(e) = output::check_finite(&point, &input) {
+                        not_finite = Some(match e {
+                            Error::NonFinite {
+                                input,
+                                field,
+                                value,
+                            } => Error::NonFinite {
+                                input,
+                                field: format!("[{k}].{field}"),
+                                value,
+                            },
+                            other => other,
+                        });
+                    }
+                }
+                k += 1;
+                evaluate::sweep_csv_row(&mut text, &sc, v, results);
+                if plot.is_some() {
+                    alpha.extend(results.iter().map(|r| r.alpha_max));
+                }
+            })?;
+            if let Some(e) = not_finite {
+                return Err(e);
+            }
             if let Some(out) = &plot {
-                out.write(evaluate::sweep_svg(&sc, p, &points, out.path())?.as_bytes())?;
+                out.write(evaluate::sweep_svg(&sc, p, &values, &alpha, out.path())?.as_bytes())?;
                 output::note(format_args!("wrote {}", out.path().display()));
             }
             match &csv {
@@ -327,26 +379,34 @@ fn execute(cmd: &Command) -> Result<String> {
             top,
             out,
             json,
-        } => plan::plan(&plan::PlanArgs {
-            scenario,
-            task,
-            budget: *budget,
-            threads: *threads,
-            seed: *seed,
-            top: *top,
-            out: out.as_ref(),
-            json: *json,
-        }),
+        } => {
+            return plan::plan(&plan::PlanArgs {
+                scenario,
+                task,
+                budget: *budget,
+                threads: *threads,
+                seed: *seed,
+                top: *top,
+                out: out.as_ref(),
+                json: *json,
+            });
+        }
         Command::OptimizeSqueeze {
             scenario,
             task,
             json,
         } => plan::optimize_squeeze(scenario, task, *json),
-    }
+    }?;
+    Ok((text, 0))
 }
 
-/// Most values a sweep takes (`--steps`).
-const MAX_SWEEP_STEPS: usize = 1_000_000;
+/// Most values a sweep takes (`--steps`): far more than a plot resolves, and a
+/// preload each (README.md, Limits: time and memory at the cap).
+pub const MAX_SWEEP_STEPS: usize = 100_000;
+
+/// Most alpha_max evaluations a sweep makes (`--steps` times the scenario's
+/// directions): each is a continuation, about 0.1 to 0.5 ms on the paper's grasp.
+pub const MAX_SWEEP_EVALUATIONS: usize = 1_000_000;
 
 /// A scenario run by `evaluate` or `sweep` needs at least one direction.
 fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
