@@ -4,21 +4,24 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, label};
+use crate::analysis::{AlphaMax, label, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
-use crate::study::{SweepParam, SweepPoint, Table};
+use crate::study::{SweepParam, Table};
 
 /// One cell: alpha_max (N for unit force directions) and what binds, for people.
 fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
-    let what = label(&r.binding, &sc.hand.model, &sc.fingers);
+    let what = result_label(r, sc.e_max, &sc.hand.model, &sc.fingers);
     format!("{:.3} ({what})", r.alpha_max)
 }
 
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
+    // The table prints the same numbers as the JSON: check them once, on the JSON.
+    let report = TableJson::new(sc, t);
+    super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
-        return super::to_json(&TableJson::new(sc, t));
+        return super::to_json(&report);
     }
     let mut out = String::new();
     let mode = if sc.linear {
@@ -108,7 +111,7 @@ impl<'a> TableJson<'a> {
                 .map(|row| {
                     row.iter()
                         .map(|c| CellJson {
-                            binding_label: label(&c.binding, &sc.hand.model, &sc.fingers),
+                            binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
                             result: c,
                         })
                         .collect()
@@ -119,8 +122,9 @@ impl<'a> TableJson<'a> {
     }
 }
 
-/// The sweep as CSV: a row per parameter value, per direction alpha_max and binding.
-pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> String {
+/// The header of the sweep CSV: the parameter with its unit, then per direction its
+/// alpha_max and binding columns.
+pub fn sweep_csv_header(sc: &Scenario, param: SweepParam) -> String {
     let mut out = String::new();
     let _ = write!(out, "{}_{}", param.name(), param.unit());
     for d in &sc.directions {
@@ -128,33 +132,22 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
         let _ = write!(out, ",alpha_max {name},binding {name}");
     }
     out.push('\n');
-    for p in points {
-        let _ = write!(out, "{:e}", p.value);
-        for r in &p.results {
-            let _ = write!(
-                out,
-                ",{:.12e},{}",
-                r.alpha_max,
-                label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
-            );
-        }
-        out.push('\n');
-    }
     out
 }
 
-/// Write `text` to `path` atomically (a temporary file beside it, then a rename).
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| Error::Io {
-            file: path.to_path_buf(),
-            message: format!("cannot write: {e}"),
-        })
+/// One row of the sweep CSV into `out`: the value, then per direction alpha_max and the
+/// binding constraint.
+pub fn sweep_csv_row(out: &mut String, sc: &Scenario, value: f64, results: &[AlphaMax]) {
+    let _ = write!(out, "{value:e}");
+    for r in results {
+        let _ = write!(
+            out,
+            ",{:.12e},{}",
+            r.alpha_max,
+            result_label(r, sc.e_max, &sc.hand.model, &sc.fingers).replace(',', ";")
+        );
+    }
+    out.push('\n');
 }
 
 /// A unit prefix for an axis whose values reach `max_abs`: the factor to divide by and
@@ -196,47 +189,83 @@ pub fn tick_label(v: f64) -> String {
     if t == "-0" { "0".into() } else { t }
 }
 
-/// Where the binding constraint changes along a sweep, per direction: (index of the
-/// first point with the new binding, its label).
-pub fn binding_changes(sc: &Scenario, points: &[SweepPoint]) -> Vec<Vec<(usize, String)>> {
-    (0..sc.directions.len())
-        .map(|k| {
-            let labels: Vec<String> = points
-                .iter()
-                .map(|p| label(&p.results[k].binding, &sc.hand.model, &sc.fingers))
-                .collect();
-            (1..labels.len())
-                .filter(|&i| labels[i] != labels[i - 1])
-                .map(|i| (i, labels[i].clone()))
-                .collect()
-        })
-        .collect()
+/// Where the binding constraint changes along a sweep, per direction, kept as the sweep
+/// streams its points (memory: one label per direction, plus one per change).
+///
+/// Labels are [`crate::analysis::label`] of each point's binding constraint: the CSV's
+/// labels without the stored-energy amounts [`result_label`] adds when the preload
+/// alone exceeds E_max (those amounts change from point to point while the constraint
+/// does not).
+#[derive(Debug, Clone, Default)]
+pub struct BindingChanges {
+    /// Points seen so far.
+    points: usize,
+    /// Per direction: the label at the last point seen.
+    last: Vec<String>,
+    /// Per direction: (index of the first point with the new binding, its label).
+    changes: Vec<Vec<(usize, String)>>,
 }
 
-/// Plot alpha_max against the parameter, one line per direction, as SVG: engineering
-/// units on the axis, a ring (and the new label) where the binding constraint changes,
-/// and the legend beside the plot, where it cannot cover a curve.
+impl BindingChanges {
+    /// Take the next point's limit states (one per direction of `sc`, in order).
+    pub fn push(&mut self, sc: &Scenario, results: &[AlphaMax]) {
+        if self.points == 0 {
+            self.last = vec![String::new(); results.len()];
+            self.changes = vec![Vec::new(); results.len()];
+        }
+        for (k, r) in results.iter().enumerate() {
+            let l = label(&r.binding, &sc.hand.model, &sc.fingers);
+            if self.points > 0 && l != self.last[k] {
+                self.changes[k].push((self.points, l.clone()));
+            }
+            self.last[k] = l;
+        }
+        self.points += 1;
+    }
+
+    /// Per direction: (index of the first point with the new binding, its label).
+    pub fn changes(&self) -> &[Vec<(usize, String)>] {
+        &self.changes
+    }
+
+    /// The label of direction `k` at the last point (empty before any point).
+    pub fn last(&self, k: usize) -> &str {
+        self.last.get(k).map_or("", String::as_str)
+    }
+}
+
+/// Plot alpha_max against the parameter, one line per direction, as SVG (the text;
+/// `path`, the `--plot` file, names drawing errors): engineering units on the axis, a
+/// ring (and the new label) where the binding constraint changes, and the legend beside
+/// the plot, where it cannot cover a curve.
+///
+/// `values` are the parameter's values and `alpha` alpha_max (N for a unit force
+/// direction) at each, direction by direction (`alpha[k * n + j]` for value k and
+/// direction j of n), and `bindings` where the binding constraint changes: only what is
+/// drawn is kept.
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
-    points: &[SweepPoint],
+    values: &[f64],
+    alpha: &[f64],
+    bindings: &BindingChanges,
     path: &Path,
-) -> Result<()> {
+) -> Result<String> {
+    let n = sc.directions.len();
     use plotters::prelude::*;
-    let fail = |e: String| Error::Io {
-        file: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
+    // Drawing into a string has no environment to fail on: a failure is a bug.
+    let fail = |e: String| {
+        Error::Internal(format!(
+            "--plot {}: cannot draw the plot: {e}",
+            path.display()
+        ))
     };
     let (x0, x1) = (
-        points.first().map_or(0.0, |p| p.value),
-        points.last().map_or(1.0, |p| p.value),
+        values.first().copied().unwrap_or(0.0),
+        values.last().copied().unwrap_or(1.0),
     );
     // Fit the axis to the data: the variation with the parameter is the point.
-    let all = || {
-        points
-            .iter()
-            .flat_map(|p| p.results.iter().map(|r| r.alpha_max))
-    };
+    let all = || alpha.iter().copied();
     let (ymin, ymax) = (
         all().fold(f64::INFINITY, f64::min),
         all().fold(0.0, f64::max),
@@ -249,7 +278,7 @@ pub fn sweep_svg(
         (x0 - 0.5, x0 + 0.5)
     };
     let (xf, xunit) = engineering_unit(x0.abs().max(x1.abs()), param.unit());
-    let changes = binding_changes(sc, points);
+    let changes = bindings.changes();
     let n_changes: usize = changes.iter().map(|c| c.len()).sum();
     let mut svg = String::new();
     {
@@ -278,14 +307,17 @@ pub fn sweep_svg(
             .draw()
             .map_err(|e| fail(e.to_string()))?;
         let color = |k: usize| Palette99::pick(k).to_rgba();
-        for k in 0..sc.directions.len() {
+        for k in 0..n {
             let c = color(k);
-            let series = points.iter().map(|p| (p.value, p.results[k].alpha_max));
+            let series = values
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v, alpha[i * n + k]));
             chart
                 .draw_series(LineSeries::new(series, c.stroke_width(2)))
                 .map_err(|e| fail(e.to_string()))?;
-            for (i, what) in &changes[k] {
-                let pt = (points[*i].value, points[*i].results[k].alpha_max);
+            for (i, what) in changes.get(k).into_iter().flatten() {
+                let pt = (values[*i], alpha[*i * n + k]);
                 chart
                     .draw_series(std::iter::once(Circle::new(pt, 5, c.stroke_width(2))))
                     .map_err(|e| fail(e.to_string()))?;
@@ -305,10 +337,7 @@ pub fn sweep_svg(
             let c = color(k);
             side.draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(2)))
                 .map_err(|e| fail(e.to_string()))?;
-            let binding = points
-                .last()
-                .map(|p| label(&p.results[k].binding, &sc.hand.model, &sc.fingers))
-                .unwrap_or_default();
+            let binding = bindings.last(k);
             side.draw(&Text::new(d.name.clone(), (36, y - 7), font.clone()))
                 .map_err(|e| fail(e.to_string()))?;
             side.draw(&Text::new(
@@ -333,12 +362,41 @@ pub fn sweep_svg(
         }
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    write_atomic(path, &svg)
+    Ok(svg)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{engineering_unit, tick_label};
+    use super::*;
+
+    /// The paper's Table 1 with one alpha_max made NaN, as a broken evaluator would
+    /// leave it: neither the table nor the JSON may print it.
+    #[test]
+    fn a_nan_in_a_rendered_table_is_refused_naming_the_cell_and_the_scenario() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
+        let sc = crate::io::load_scenario(&path).unwrap();
+        let mut t = crate::study::evaluate_table(&sc).unwrap();
+        assert!(render_table(&sc, &t, false).is_ok());
+        t.cells[2][1].alpha_max = f64::NAN;
+        for json in [false, true] {
+            match render_table(&sc, &t, json) {
+                Err(Error::NonFinite {
+                    input,
+                    field,
+                    value,
+                }) => {
+                    assert_eq!(input, path.display().to_string());
+                    assert_eq!(field, "cells[2][1].alpha_max");
+                    assert!(value.is_nan());
+                }
+                other => panic!("json {json}: {other:?}"),
+            }
+        }
+        t.cells[2][1].alpha_max = 1.0;
+        t.cells[0][0].limit.energy = f64::INFINITY;
+        let e = render_table(&sc, &t, true).unwrap_err();
+        assert!(e.to_string().contains("cells[0][0].limit.energy"), "{e}");
+    }
 
     #[test]
     fn engineering_units_and_ticks_read_like_a_person_writes_them() {

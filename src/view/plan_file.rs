@@ -72,7 +72,7 @@ struct GainPart {
 /// Read the plan file `path` and check that it belongs to `sc`. Errors name the plan
 /// file and the field, and say what does not match.
 pub fn load_plan(path: &Path, sc: &Scenario) -> Result<PlanChoice> {
-    let text = crate::hand::description::read_text(path)?;
+    let text = crate::fsio::read_text(path)?;
     parse_plan(&text, path, sc)
 }
 
