@@ -538,6 +538,155 @@ fn a_plan_of_another_contact_count_or_hand_is_refused_with_the_reason() {
 }
 
 #[test]
+fn output_files_are_checked_before_the_scene_and_never_written_over_an_input() {
+    let dir = Scratch::new("outputs");
+    let copy = dir.path("grasp.toml");
+    let scen = std::fs::read_to_string(table1()).unwrap().replace(
+        "../robots/",
+        &format!("{}/", root().join("robots").display()),
+    );
+    std::fs::write(&copy, &scen).unwrap();
+    // The page over the scenario itself.
+    run_bad(
+        &["show", s(&copy), "--out", s(&copy)],
+        &["--out", "grasp.toml", "is an input of this run"],
+    );
+    assert_eq!(std::fs::read_to_string(&copy).unwrap(), scen);
+    // The picture over the hand file or its URDF.
+    let html = dir.path("g.html");
+    for input in ["robots/paper_hand.toml", "robots/paper_hand.urdf"] {
+        let before = std::fs::read(root().join(input)).unwrap();
+        run_bad(
+            &[
+                "show",
+                s(&copy),
+                "--out",
+                s(&html),
+                "--svg",
+                s(&root().join(input)),
+            ],
+            &["--svg", input, "is an input of this run"],
+        );
+        assert_eq!(std::fs::read(root().join(input)).unwrap(), before);
+    }
+    // The PNG over the plan file it reads.
+    let plan = plan_file(&dir);
+    let before = std::fs::read(&plan).unwrap();
+    run_bad(
+        &[
+            "show",
+            s(&root().join("examples/paper_plan.toml")),
+            "--plan",
+            s(&plan),
+            "--out",
+            s(&html),
+            "--png",
+            s(&plan),
+        ],
+        &["--png", "best.json", "is an input of this run"],
+    );
+    assert_eq!(std::fs::read(&plan).unwrap(), before);
+    // Two options naming one file, a missing folder, a folder.
+    run_bad(
+        &["show", s(&copy), "--out", s(&html), "--svg", s(&html)],
+        &["--svg", "is the same file as --out"],
+    );
+    let nowhere = dir.path("absent/g.html");
+    run_bad(
+        &["show", s(&copy), "--out", s(&nowhere)],
+        &["--out", "absent/g.html"],
+    );
+    run_bad(
+        &["show", s(&copy), "--out", s(&dir.path(""))],
+        &["--out", "directory"],
+    );
+    assert!(!html.exists());
+    // What is written is named on stderr; stdout holds the result only.
+    let o = run(&[
+        "show",
+        s(&copy),
+        "--out",
+        s(&html),
+        "--svg",
+        s(&dir.path("g.svg")),
+    ]);
+    assert!(o.status.success());
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(err.contains(&format!("wrote {}", html.display())), "{err}");
+    assert!(err.contains("g.svg"), "{err}");
+    assert!(!out.contains("wrote"), "{out}");
+    assert!(out.contains("alpha_max = "), "{out}");
+    // No temporary file is left beside the outputs.
+    let mut names: Vec<String> = std::fs::read_dir(&dir.0)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["best.json", "g.html", "g.svg", "grasp.toml"]);
+}
+
+/// Whether `tool` runs here (found on PATH).
+fn has_tool(tool: &str) -> bool {
+    Command::new(tool)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn png_is_the_svg_rasterised_at_its_own_size_or_refused_without_a_converter() {
+    let dir = Scratch::new("png");
+    let (html, svg, png) = (dir.path("g.html"), dir.path("g.svg"), dir.path("g.png"));
+    let scenario = table1();
+    let args = [
+        "show",
+        s(&scenario),
+        "--out",
+        s(&html),
+        "--svg",
+        s(&svg),
+        "--png",
+        s(&png),
+    ];
+    // Without any converter on PATH: refused, naming both, and nothing written.
+    let o = Command::new(env!("CARGO_BIN_EXE_graspwell"))
+        .args(args)
+        .env("PATH", dir.path("no-tools"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for e in ["g.png", "rsvg-convert", "magick", "--svg"] {
+        assert!(err.contains(e), "{e}: {err}");
+    }
+    assert!(!html.exists() && !svg.exists() && !png.exists());
+    if !has_tool("rsvg-convert") && !has_tool("magick") {
+        eprintln!(
+            "SKIPPED the PNG itself: neither rsvg-convert (Debian's librsvg2-bin) nor magick is installed"
+        );
+        return;
+    }
+    run_ok(&args);
+    // The picture's size is the SVG's (its width and height, rounded up to pixels).
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let attr = |name: &str| -> f64 {
+        let head = &text[..text.find('>').unwrap()];
+        let at = head.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        head[at..at + head[at..].find('"').unwrap()]
+            .parse()
+            .unwrap()
+    };
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+    let reader = decoder.read_info().unwrap();
+    let info = reader.info();
+    assert_eq!(f64::from(info.width), attr("width").ceil());
+    assert!((f64::from(info.height) - attr("height")).abs() < 1.0);
+}
+
+#[test]
 fn bad_exaggeration_is_refused() {
     let dir = Scratch::new("exaggerate");
     for bad in ["0.5", "nan", "inf", "-3"] {
@@ -803,4 +952,20 @@ fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
     run_ok(&["show", s(&dir.path("grasp.toml")), "--out", s(&out)]);
     let html = std::fs::read_to_string(&out).unwrap();
     assert!(html.contains(r#""triangles":[["#), "the mesh is embedded");
+    // The mesh read is an input of the run: not to be written over.
+    run_bad(
+        &[
+            "show",
+            s(&dir.path("grasp.toml")),
+            "--out",
+            s(&out),
+            "--svg",
+            s(&dir.path("meshes/palm.stl")),
+        ],
+        &["--svg", "palm.stl", "is an input of this run"],
+    );
+    assert_eq!(
+        std::fs::read(dir.path("meshes/palm.stl")).unwrap(),
+        TETRA_STL.as_bytes()
+    );
 }
