@@ -110,14 +110,14 @@ fn page_forces_and_limit_are_evaluate_json_bit_for_bit() {
     let eval = exact_json(&run_ok(&["evaluate", s(&table1()), "--json"]));
     let cells = eval["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 6);
-    for k in 0..cells.len() {
+    for (k, row) in cells.iter().enumerate() {
         let out = dir.path(&format!("k{k}.html"));
         let ks = k.to_string();
         run_ok(&["show", s(&table1()), "--direction", &ks, "--out", s(&out)]);
         let html = std::fs::read_to_string(&out).unwrap();
         let sc = embedded_scene(&html);
         // The first column (E = 15 GPa) is the one shown.
-        let cell = &cells[k][0];
+        let cell = &row[0];
         let d = &sc["direction"];
         assert_eq!(num(&d["index"]) as usize, k);
         assert_eq!(

@@ -9,6 +9,11 @@
 //! [`alpha_max`] and its [`LimitState`]), only re-expressed in W; so the HTML page
 //! ([`html`]) and the static SVG ([`svg`]) draw exactly what `graspwell evaluate`
 //! reports. Units SI (m, N, rad), every position and vector in W unless named otherwise.
+//!
+//! What is drawn, in docs/model.md's terms: the contact frames X_WC and pads (sections
+//! 1.1 and 1.4), the forces at the end of the preload (section 4.3) and at the limit
+//! state (section 5.3), the friction cones of the friction constraint (section 5.1), the
+//! binding constraint (section 5.3) and a beam's deflected axis (section 3.3).
 
 pub mod html;
 pub mod plan_file;
@@ -31,7 +36,9 @@ use crate::object::ObjectKind;
 /// A pose X_WA: p_WA (m) and R_WA, row-major (`rotation[i][j]` = row i, column j).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Pose {
+    /// p_WA (m).
     pub translation: [f64; 3],
+    /// R_WA, row-major.
     pub rotation: [[f64; 3]; 3],
 }
 
@@ -57,18 +64,28 @@ impl Pose {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "shape", rename_all = "snake_case")]
 pub enum Geometry {
+    /// A box centred on V.
     Box {
+        /// Edge lengths along V's x, y, z (m).
         size: [f64; 3],
     },
+    /// A cylinder along V's z, centred on V.
     Cylinder {
+        /// Radius (m).
         radius: f64,
+        /// Length along V's z (m).
         length: f64,
     },
+    /// A capsule (a cylinder with hemispherical ends) along V's z, centred on V.
     Capsule {
+        /// Radius of the cylinder and its end caps (m).
         radius: f64,
+        /// Length of the cylindrical part along V's z (m).
         length: f64,
     },
+    /// A sphere centred on V.
     Sphere {
+        /// Radius (m).
         radius: f64,
     },
     /// A mesh file, named as in the URDF (`package://` paths are looked for below the
@@ -76,10 +93,15 @@ pub enum Geometry {
     /// in V, scaled; a file that is absent, unreadable or of another format is not
     /// drawn (`drawn` false, `reason` says why, and so does the legend).
     Mesh {
+        /// The filename as the URDF gives it.
         filename: String,
+        /// The URDF's scale factors along V's x, y, z (dimensionless).
         scale: [f64; 3],
+        /// Whether the mesh was read and is drawn.
         drawn: bool,
+        /// The triangles in V (m, scaled), when read.
         mesh: Option<TriMesh>,
+        /// Why the mesh is not drawn, when it is not.
         reason: Option<String>,
     },
 }
@@ -87,24 +109,29 @@ pub enum Geometry {
 /// One visual element of a link: its pose X_WV and its geometry.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Visual {
+    /// X_WV, the visual frame in W.
     pub x_wv: Pose,
+    /// The geometry, in V.
     pub geometry: Geometry,
 }
 
 /// A URDF link that has visual geometry, at the preloaded posture.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinkView {
+    /// The URDF link's name.
     pub name: String,
     /// The finger whose chain the link lies on (None for the palm and other links).
     pub finger: Option<String>,
     /// X_WL, the link frame in W.
     pub x_wl: Pose,
+    /// The link's visual elements.
     pub visuals: Vec<Visual>,
 }
 
 /// A finger's pad in contact: a sphere fixed in its tip link.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PadView {
+    /// The finger's name (as in the hand file).
     pub finger: String,
     /// Pad centre p_W at the preloaded posture (m).
     pub centre: [f64; 3],
@@ -116,7 +143,9 @@ pub struct PadView {
 /// seen from outside). For objects whose shape is given as a triangulation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TriMesh {
+    /// Vertex positions (m).
     pub vertices: Vec<[f64; 3]>,
+    /// Triangles: three indices into `vertices` each.
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -148,15 +177,20 @@ pub struct ObjectView {
 /// A beam's cylinder.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BeamShape {
+    /// Length along O's x (m).
     pub length: f64,
+    /// Radius of the cross-section (m).
     pub radius: f64,
 }
 
 /// A contact, its friction cone and forces.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactView {
+    /// Index of the contact (its row block in G and J).
     pub index: usize,
+    /// The finger that makes it.
     pub finger: String,
+    /// Friction coefficient (dimensionless).
     pub mu: f64,
     /// X_WC at the preload: origin on the object's surface, z the inward normal.
     pub x_wc: Pose,
@@ -166,9 +200,11 @@ pub struct ContactView {
     /// Force of the finger on the object at the end of the preload: components in C
     /// (N, exactly `preload_forces` of `graspwell evaluate --json`) and in W.
     pub f_c_preload: [f64; 3],
+    /// The preload force in W (N).
     pub f_w_preload: [f64; 3],
     /// The same at the limit state (exactly the limit's `f_c`), None without a direction.
     pub f_c_limit: Option<[f64; 3]>,
+    /// The limit force in W (N).
     pub f_w_limit: Option<[f64; 3]>,
     /// Contact point p_WC at the limit state (m).
     pub p_w_limit: Option<[f64; 3]>,
@@ -179,8 +215,11 @@ pub struct ContactView {
 /// The binding constraint of the shown direction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BindingView {
+    /// What binds.
     pub kind: ConstraintKind,
+    /// The label `graspwell evaluate` prints for it.
     pub label: String,
+    /// The contact, for friction or contact loss.
     pub contact: Option<usize>,
     /// The joint variable's name, for a joint limit or effort limit.
     pub joint: Option<String>,
@@ -189,7 +228,9 @@ pub struct BindingView {
 /// The disturbance direction shown, and its result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirectionView {
+    /// Index of the direction among the scenario's (or the plan task's).
     pub index: usize,
+    /// The direction's name.
     pub name: String,
     /// d_W: force (N) and moment about O's origin (N m) per unit alpha, in W.
     pub wrench: [f64; 6],
@@ -197,6 +238,7 @@ pub struct DirectionView {
     pub required: f64,
     /// alpha_max along it (N for a unit force direction).
     pub alpha_max: f64,
+    /// The constraint that binds at alpha_max.
     pub binding: BindingView,
     /// The library's limit state, as `graspwell evaluate --json` reports it.
     pub limit: LimitState,
@@ -205,10 +247,15 @@ pub struct DirectionView {
 /// One line of the table of every direction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DirectionSummary {
+    /// Index of the direction.
     pub index: usize,
+    /// The direction's name.
     pub name: String,
+    /// alpha_max along it (N for a unit force direction).
     pub alpha_max: f64,
+    /// Required magnitude s_j (units of alpha; 1 for a scenario's own directions).
     pub required: f64,
+    /// What binds at alpha_max, as `graspwell evaluate` labels it.
     pub binding_label: String,
 }
 
@@ -230,35 +277,51 @@ pub struct Counts {
     pub links: usize,
     /// Visual elements drawn (meshes not read are not counted).
     pub visuals: usize,
+    /// Contacts drawn.
     pub contacts: usize,
+    /// Friction cones drawn (one per contact).
     pub cones: usize,
 }
 
 /// Everything `graspwell show` draws, in W. Serialised as JSON into the HTML page.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Scene {
+    /// The page's title: the scenario and, for a plan, the plan file.
     pub title: String,
+    /// The scenario file.
     pub scenario: String,
     /// The plan file whose best grasp is shown, if any.
     pub plan: Option<String>,
+    /// The hand description file.
     pub hand: String,
     /// The object variant (a beam's Young modulus): the scenario's first column.
     pub variant: String,
+    /// "continuation" or "linear": how alpha_max was computed (docs/model.md sections
+    /// 2.6 and 2.8).
     pub mode: &'static str,
     /// Squeeze lambda (N).
     pub lambda: f64,
+    /// The units of every number in the scene, for the legend.
     pub units: &'static str,
     /// Names of the joint variables, the order of `q`.
     pub joint_order: Vec<String>,
     /// The preloaded posture the links are drawn at (rad or m).
     pub q: Vec<f64>,
+    /// The URDF's links with visual geometry, at the preloaded posture.
     pub links: Vec<LinkView>,
+    /// The fingers' pads.
     pub pads: Vec<PadView>,
+    /// The object.
     pub object: ObjectView,
+    /// The contacts, their cones and forces.
     pub contacts: Vec<ContactView>,
+    /// The direction whose limit state is shown, if the scenario has any.
     pub direction: Option<DirectionView>,
+    /// Every direction's result, for the legend's table.
     pub directions: Vec<DirectionSummary>,
+    /// Drawing scales.
     pub scales: Scales,
+    /// Element counts.
     pub counts: Counts,
     /// Things the legend must say (what is not drawn, and why).
     pub notes: Vec<String>,
@@ -278,8 +341,11 @@ pub struct ShowOptions {
 /// A direction to evaluate: from the scenario, or from the plan's task.
 #[derive(Debug, Clone)]
 pub struct ShowDirection {
+    /// The direction's name.
     pub name: String,
+    /// The wrench d (force N, moment N m, per unit alpha, in W).
     pub direction: Direction,
+    /// Required magnitude s_j (units of alpha).
     pub required: f64,
 }
 

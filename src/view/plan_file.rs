@@ -18,8 +18,11 @@ use crate::planner::{Design, Placement, Side};
 /// was made for (empty for a plan still running: then the scenario's are used).
 #[derive(Debug, Clone)]
 pub struct PlanChoice {
+    /// The plan file read.
     pub path: PathBuf,
+    /// The chosen grasp, as a design of the scenario.
     pub design: Design,
+    /// The task's directions, with their required magnitudes.
     pub directions: Vec<ShowDirection>,
 }
 

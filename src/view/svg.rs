@@ -10,11 +10,15 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::{Geometry, Pose, Scene};
 
-/// Colours, shared in meaning with the HTML page.
+/// Colours, shared in meaning with the HTML page: forces at the end of the preload.
 pub const PRELOAD: &str = "#1f5fbf";
+/// Forces at the limit state.
 pub const LIMIT: &str = "#d62728";
+/// The disturbance direction.
 pub const DIRECTION: &str = "#2a9d2a";
+/// The binding contact.
 pub const BINDING: &str = "#ff7f0e";
+/// A flexible object's deflected axis (exaggerated).
 pub const DEFORMED: &str = "#8e44ad";
 
 const PANEL: f64 = 400.0;
