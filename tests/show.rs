@@ -687,6 +687,33 @@ fn png_is_the_svg_rasterised_at_its_own_size_or_refused_without_a_converter() {
 }
 
 #[test]
+fn the_readme_picture_is_what_its_command_writes() {
+    // README.md: `graspwell show examples/paper_table1.toml --svg docs/img/paper_grasp.svg`,
+    // run from the repository's root (the picture names the scenario as given).
+    let dir = Scratch::new("readme");
+    let svg = dir.path("paper_grasp.svg");
+    let o = Command::new(env!("CARGO_BIN_EXE_graspwell"))
+        .current_dir(root())
+        .args([
+            "show",
+            "examples/paper_table1.toml",
+            "--out",
+            s(&dir.path("grasp.html")),
+            "--svg",
+            s(&svg),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let made = std::fs::read_to_string(&svg).unwrap();
+    let committed = std::fs::read_to_string(root().join("docs/img/paper_grasp.svg")).unwrap();
+    assert!(
+        made == committed,
+        "docs/img/paper_grasp.svg is not what its command writes now: rerun the command of README.md's show section"
+    );
+}
+
+#[test]
 fn bad_exaggeration_is_refused() {
     let dir = Scratch::new("exaggerate");
     for bad in ["0.5", "nan", "inf", "-3"] {
