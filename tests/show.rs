@@ -449,6 +449,30 @@ fn direction_out_of_range_names_the_range() {
             "6 directions",
         ],
     );
+    // With a plan, the range is that of the plan's task (the six directions of eq. 26).
+    let plan = plan_file(&dir);
+    let task = std::fs::read_to_string(root().join("examples/paper_task.toml")).unwrap();
+    let n_task = task.matches("\n[[direction]]").count();
+    assert_eq!(n_task, 6);
+    run_bad(
+        &[
+            "show",
+            s(&root().join("examples/paper_plan.toml")),
+            "--plan",
+            s(&plan),
+            "--direction",
+            "99",
+            "--out",
+            s(&dir.path("x.html")),
+        ],
+        &[
+            "--direction",
+            "99 is out of range",
+            "0 to 5",
+            "6 directions",
+            "0 '(-s, 0, -s)'",
+        ],
+    );
     assert!(!dir.path("x.html").exists());
 }
 
