@@ -11,7 +11,9 @@ use std::path::PathBuf;
 /// Where an input came from: a file, or the command line.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Source {
+    /// A file (scenario, task, hand description, URDF, plan result).
     File(PathBuf),
+    /// A command-line argument.
     CommandLine,
     /// Input built in code by a library user (no file behind it).
     Api,
@@ -33,17 +35,29 @@ impl From<&std::path::Path> for Source {
     }
 }
 
+/// Every failure of the library: bad input (naming its source and field), a typed
+/// physical or numerical cause of an analysis that cannot proceed, an output or
+/// environment failure, or a bug. Each variant carries what a message or a caller needs
+/// (the contact, the finger, the amounts, in SI units).
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read.
     #[error("{}: cannot read file: {message}", file.display())]
-    Io { file: PathBuf, message: String },
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// What the operating system or the reader said.
+        message: String,
+    },
 
     /// A value in a file or on the command line is malformed or out of range.
     #[error("{origin}: {field}: {message}")]
     Input {
+        /// Where the value came from.
         origin: Source,
+        /// The field (`contact[2].kp`, `--steps`, ...).
         field: String,
+        /// What is wrong with it.
         message: String,
     },
 
@@ -53,15 +67,21 @@ pub enum Error {
         target[0], target[1], target[2]
     )]
     Unreachable {
+        /// The finger's name.
         finger: String,
+        /// Where the pad centre had to go, in W (m).
         target: [f64; 3],
+        /// Distance left between the pad centre and the target (m).
         residual: f64,
     },
 
     /// Placement: inverse kinematics could not put one or more pads on their contacts
     /// within the joint limits. Every contact was tried; each one missed is listed.
     #[error("{}", misses_text(misses))]
-    ContactsUnreachable { misses: Vec<Miss> },
+    ContactsUnreachable {
+        /// Each contact missed, in contact order.
+        misses: Vec<Miss>,
+    },
 
     /// Preload: a finger cannot follow the object as the squeeze deforms it (the pads'
     /// material points could not be kept on the deformed contacts).
@@ -69,7 +89,12 @@ pub enum Error {
         "cannot follow the object during the preload (lambda = {lambda:.3} N): {}",
         misses_text(misses)
     )]
-    CannotFollow { lambda: f64, misses: Vec<Miss> },
+    CannotFollow {
+        /// The squeeze intensity at which following failed (N).
+        lambda: f64,
+        /// Each contact that could not be followed.
+        misses: Vec<Miss>,
+    },
 
     /// A finger's pad Jacobian has lost rank at its contact: it cannot hold the contact
     /// stiffly in every direction its joints should cover.
@@ -77,7 +102,9 @@ pub enum Error {
         "singular configuration: finger '{finger}' (contact {contact}) has a pad Jacobian of rank < {expected_rank} at its contact (smallest singular value {sigma_min:.3e} m/rad)"
     )]
     SingularFinger {
+        /// Contact index (in the grasp's contact order).
         contact: usize,
+        /// The finger touching it.
         finger: String,
         /// The rank its joints should give: min(3, number of joint variables).
         expected_rank: usize,
@@ -100,7 +127,9 @@ pub enum Error {
         "no squeezing grasp on these contacts: the squeeze pattern pulls at contact {contact} (finger '{finger}'), normal component {normal:.3e}"
     )]
     PatternPulls {
+        /// Contact index (in the grasp's contact order).
         contact: usize,
+        /// The finger touching it.
         finger: String,
         /// Normal component of the unit pattern (largest push 1).
         normal: f64,
@@ -111,10 +140,15 @@ pub enum Error {
         "no squeezing grasp on these contacts: the squeeze pattern leaves the friction cone at contact {contact} (finger '{finger}'): tangential {tangential:.3e} > mu {mu} x normal {normal:.3e}"
     )]
     PatternOutsideCone {
+        /// Contact index (in the grasp's contact order).
         contact: usize,
+        /// The finger touching it.
         finger: String,
+        /// Tangential magnitude of the unit pattern at the contact.
         tangential: f64,
+        /// Normal component of the unit pattern at the contact.
         normal: f64,
+        /// The contact's friction coefficient.
         mu: f64,
     },
 
@@ -132,8 +166,11 @@ pub enum Error {
         if *frames_finite { "the deformed contacts admit no squeezing pattern" } else { "the contact frames are no longer finite" }
     )]
     SqueezeUnbounded {
+        /// The squeeze intensity reached (N).
         lambda: f64,
+        /// The preload increment at which it failed (1-based).
         increment: usize,
+        /// The preload's number of increments.
         steps: usize,
         /// Whether the deformed frames were still finite.
         frames_finite: bool,
@@ -144,11 +181,19 @@ pub enum Error {
     #[error(
         "the object deforms too much under the squeeze: its contact frames do not settle at lambda = {lambda:.3} N (the deformation changes the forces that cause it by as much as they are)"
     )]
-    FramesUnsettled { lambda: f64 },
+    FramesUnsettled {
+        /// The squeeze intensity (N).
+        lambda: f64,
+    },
 
     /// The preload alone stores more elastic energy in the object than E_max.
     #[error("the preload stores {energy:.6e} J in the object, above E_max = {e_max:.6e} J")]
-    PreloadEnergy { energy: f64, e_max: f64 },
+    PreloadEnergy {
+        /// Energy stored by the preload (J).
+        energy: f64,
+        /// The object's limit (J).
+        e_max: f64,
+    },
 
     /// The object model cannot be built from its data (a beam layout the model does not
     /// cover, a compliance that is not symmetric PSD, ...).
@@ -161,6 +206,7 @@ pub enum Error {
         "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: its factorisation fails at contact {contact}, direction {axis} (0, 1: tangents, 2: normal), which has no compliance independent of the directions before it (a pad without compliance on a finger with fewer than 3 joints, or a zero, negative or non-finite entry)"
     )]
     ComplianceNotPositiveDefinite {
+        /// Contact index at whose pivot the factorisation fails.
         contact: usize,
         /// 0, 1 (tangents x, y) or 2 (normal z) of the contact frame.
         axis: usize,
@@ -179,13 +225,23 @@ pub enum Error {
     #[error(
         "the continuation stalls at alpha = {alpha:e} after {steps} steps: step control cannot meet step_tolerance (a grasp without squeeze or stiffness, or forces beyond the range of f64)"
     )]
-    Stalled { alpha: f64, steps: usize },
+    Stalled {
+        /// The load factor reached (N for a unit force direction).
+        alpha: f64,
+        /// Steps taken.
+        steps: usize,
+    },
 
     /// The grasp matrix at the preloaded state has another rank than the preload found.
     #[error(
         "the grasp matrix at the preloaded state has rank {rank}, the preload found {preload_rank}"
     )]
-    RankChanged { rank: usize, preload_rank: usize },
+    RankChanged {
+        /// Rank of G at the preloaded state.
+        rank: usize,
+        /// Rank the preload found.
+        preload_rank: usize,
+    },
 
     /// An output file named on the command line (`--out`, `--csv`, `--plot`) cannot be
     /// written there: checked before any computation, so a bad path costs nothing.
@@ -193,7 +249,9 @@ pub enum Error {
     Output {
         /// The command-line option that names the file.
         option: String,
+        /// The file as given.
         file: PathBuf,
+        /// Why it cannot be written.
         message: String,
     },
 
@@ -214,6 +272,7 @@ pub enum Error {
         input: String,
         /// Where in the output, e.g. `cells[0][1].alpha_max`.
         field: String,
+        /// The value computed (NaN or an infinity).
         value: f64,
     },
 
@@ -260,21 +319,36 @@ fn misses_text(misses: &[Miss]) -> String {
 /// side, the load between them on the other).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LayoutError {
+    /// Not exactly three contacts.
     #[error(
         "the beam model needs exactly three contacts (two supports on one side, one load between them on the other), got {got}"
     )]
-    ContactCount { got: usize },
+    ContactCount {
+        /// The number of contacts given.
+        got: usize,
+    },
+    /// A normal with a component along the beam axis.
     #[error("contact {contact}'s normal is not perpendicular to the beam axis (x of O)")]
-    NormalAlongAxis { contact: usize },
+    NormalAlongAxis {
+        /// The contact.
+        contact: usize,
+    },
+    /// Normals that are not +n, +n, -n.
     #[error(
         "the beam model covers two contacts on one side and one on the opposite side (normals +n, +n, -n); this layout is not that"
     )]
     NotTwoAgainstOne,
+    /// The load contact outside the supports' span.
     #[error(
         "the load contact (x = {x_load} m) must lie strictly between the two supports (x = {} m and {} m)",
         x_supports[0], x_supports[1]
     )]
-    LoadNotBetween { x_load: f64, x_supports: [f64; 2] },
+    LoadNotBetween {
+        /// Axial position of the load contact in O (m).
+        x_load: f64,
+        /// Axial positions of the supports in O (m).
+        x_supports: [f64; 2],
+    },
 }
 
 /// Why an object model cannot be built from its data.
@@ -285,42 +359,89 @@ pub enum ObjectError {
     Layout(#[from] LayoutError),
     /// A beam's Young modulus (Pa) is not finite, not > 0, or subnormal.
     #[error("Young modulus {} Pa {problem}", crate::analysis::validate::show(*value))]
-    YoungModulus { value: f64, problem: &'static str },
+    YoungModulus {
+        /// The value given (Pa).
+        value: f64,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// A beam's second moment of area (m^4) is not finite, not > 0, or subnormal.
     #[error("second moment of area {} m^4 {problem}", crate::analysis::validate::show(*value))]
-    SecondMoment { value: f64, problem: &'static str },
+    SecondMoment {
+        /// The value given (m^4).
+        value: f64,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// E J_z is so small that the beam's compliances L^3 / (E J_z) overflow.
     #[error(
         "bending stiffness E J_z = {young_modulus:e} Pa x {j_z:e} m^4 is too small: the beam's compliances are not finite"
     )]
-    BendingStiffness { young_modulus: f64, j_z: f64 },
+    BendingStiffness {
+        /// E (Pa).
+        young_modulus: f64,
+        /// J_z (m^4).
+        j_z: f64,
+    },
+    /// A compliance matrix of the wrong size for the contacts.
     #[error("compliance must be {expected} x {expected} for {} contacts, got {rows} x {cols}", expected / 3)]
     MatrixShape {
+        /// 3 n for n contacts.
         expected: usize,
+        /// Rows given.
         rows: usize,
+        /// Columns given.
         cols: usize,
     },
+    /// A compliance matrix with a NaN or an infinity.
     #[error("compliance has a non-finite entry")]
     MatrixNonFinite,
+    /// A compliance matrix that is not symmetric.
     #[error("compliance is not symmetric (largest |C - C^T| {asymmetry:.3e} m/N)")]
-    MatrixNotSymmetric { asymmetry: f64 },
+    MatrixNotSymmetric {
+        /// Largest |C - C^T| entry (m/N).
+        asymmetry: f64,
+    },
+    /// A compliance matrix with a negative eigenvalue.
     #[error(
         "compliance is not positive semi-definite (smallest eigenvalue {min_eigenvalue:.3e} m/N)"
     )]
-    MatrixNotPositiveSemiDefinite { min_eigenvalue: f64 },
+    MatrixNotPositiveSemiDefinite {
+        /// Its smallest eigenvalue (m/N).
+        min_eigenvalue: f64,
+    },
+    /// Contact stiffnesses given for another number of contacts.
     #[error("expected one stiffness per contact ({expected}), got {got}")]
-    StiffnessCount { expected: usize, got: usize },
+    StiffnessCount {
+        /// One per contact.
+        expected: usize,
+        /// Given.
+        got: usize,
+    },
+    /// A rigid direction of a contact stiffness coupled to another.
     #[error("contact {contact}: a rigid (infinite) direction must have zero coupling terms")]
-    RigidCoupling { contact: usize },
+    RigidCoupling {
+        /// The contact.
+        contact: usize,
+    },
+    /// A contact stiffness entry that is negative, NaN, or infinite off the diagonal.
     #[error("contact {contact}: entry ({row}, {col}) = {value} is not allowed")]
     StiffnessEntry {
+        /// The contact.
         contact: usize,
+        /// Row in the contact frame (0, 1 tangents, 2 normal).
         row: usize,
+        /// Column in the contact frame.
         col: usize,
+        /// The entry (N/m).
         value: f64,
     },
+    /// A contact stiffness that is not symmetric positive definite.
     #[error("contact {contact}: stiffness is not symmetric positive definite")]
-    StiffnessNotPositiveDefinite { contact: usize },
+    StiffnessNotPositiveDefinite {
+        /// The contact.
+        contact: usize,
+    },
 }
 
 impl Error {
@@ -348,4 +469,5 @@ impl Error {
     }
 }
 
+/// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;

@@ -92,6 +92,7 @@
 
 // Numerical kernels index several arrays with one index (contact i's rows of J, its
 // frame, its force); iterator chains would hide the algebra they implement.
+#![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;

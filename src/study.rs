@@ -8,7 +8,9 @@ use crate::io::Scenario;
 /// alpha_max for every direction (rows) and object variant (columns).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Table {
+    /// Row labels.
     pub directions: Vec<String>,
+    /// Column labels.
     pub variants: Vec<String>,
     /// `cells[row][col]`.
     pub cells: Vec<Vec<AlphaMax>>,
@@ -84,6 +86,8 @@ pub enum SweepParam {
 }
 
 impl SweepParam {
+    /// The parameter named on the command line (`young_modulus` or `E`, `lambda`,
+    /// `mu_scale`).
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "young_modulus" | "E" => Some(SweepParam::YoungModulus),
@@ -93,6 +97,7 @@ impl SweepParam {
         }
     }
 
+    /// Its name in CSV headers and messages.
     pub fn name(self) -> &'static str {
         match self {
             SweepParam::YoungModulus => "young_modulus",
@@ -114,7 +119,9 @@ impl SweepParam {
 /// One point of a sweep: the parameter value and alpha_max for every direction.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SweepPoint {
+    /// The parameter's value (its unit: [`SweepParam::unit`]).
     pub value: f64,
+    /// alpha_max per direction, in the scenario's order.
     pub results: Vec<AlphaMax>,
 }
 

@@ -357,8 +357,9 @@ fn a_bad_output_path_is_refused_before_the_search() {
             "1.5e10",
             "--to",
             "5e10",
+            // The most values a sweep takes (minutes of work): refused at once all the same.
             "--steps",
-            "1000000",
+            "100000",
             opt,
             "no/such/directory/fig4",
         ]);

@@ -48,6 +48,7 @@ impl ConstraintKind {
 /// One constraint: its kind and the contact or joint it concerns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct Binding {
+    /// Which constraint.
     pub kind: ConstraintKind,
     /// Contact index (contact, friction).
     pub contact: Option<usize>,

@@ -47,9 +47,11 @@ pub struct AlphaMax {
     pub binding: Binding,
     /// Every constraint at (or within tolerance of) its bound at the limit.
     pub active: Vec<Binding>,
+    /// The deformed state at alpha_max.
     pub limit: LimitState,
-    /// Accepted steps, and state evaluations in all.
+    /// Accepted steps.
     pub steps: usize,
+    /// State evaluations in all (accepted and rejected steps, crossing search).
     pub evaluations: usize,
 }
 

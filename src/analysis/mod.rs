@@ -34,6 +34,7 @@ use crate::object::ObjectModel;
 /// The constant data of one grasp.
 #[derive(Debug, Clone)]
 pub struct Grasp<'h> {
+    /// The hand holding the object.
     pub hand: &'h HandModel,
     /// The object model on this grasp's contact layout (holds the undeformed contact
     /// frames X0_OC, C_obj and E_max).
@@ -59,6 +60,7 @@ impl Grasp<'_> {
 /// used as given (not normalised). alpha scales it: w_ext,W = alpha d_W.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Direction {
+    /// (force N; moment N m about O's origin) in W per unit alpha.
     pub wrench_w: Vector6<f64>,
 }
 
@@ -81,6 +83,7 @@ impl Direction {
 /// A direction of a task with the magnitude the grasp must withstand along it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskDirection {
+    /// Name for reports.
     pub name: String,
     /// Unit (or as given) direction, wrench in W.
     pub direction: Direction,

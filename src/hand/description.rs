@@ -72,6 +72,7 @@ struct PadCompliance {
 /// A loaded hand: the model, and where it came from.
 #[derive(Debug, Clone)]
 pub struct LoadedHand {
+    /// The hand model built from the file and its URDF.
     pub model: HandModel,
     /// The hand description file.
     pub path: PathBuf,

@@ -265,7 +265,9 @@ impl Default for IkSettings {
 /// One target of [`inverse_kinematics`]: put the pad centre of `finger` at `p_w` (m, W).
 #[derive(Debug, Clone, Copy)]
 pub struct IkTarget {
+    /// Finger index in the hand.
     pub finger: usize,
+    /// Target of the pad centre in W (m).
     pub p_w: Point3<f64>,
 }
 

@@ -23,10 +23,12 @@ pub enum JointKind {
 pub struct JointVar {
     /// URDF name of the (source) joint.
     pub name: String,
+    /// Revolute (rad) or prismatic (m).
     pub kind: JointKind,
-    /// Lower and upper limit (rad or m); infinite for a continuous joint. Where mimic
-    /// joints follow this variable, their own limits are intersected in.
+    /// Lower limit (rad or m); -infinity for a continuous joint. Where mimic joints
+    /// follow this variable, their own limits are intersected in.
     pub lower: f64,
+    /// Upper limit (rad or m); +infinity for a continuous joint, intersected likewise.
     pub upper: f64,
     /// URDF effort limit (N m or N); infinite when the URDF gives none.
     pub effort: f64,
@@ -52,11 +54,13 @@ pub struct ChainJoint {
     pub x_prev_j: Isometry3<f64>,
     /// Unit joint axis in the joint frame.
     pub axis_j: Unit<Vector3<f64>>,
+    /// Revolute (rad) or prismatic (m).
     pub kind: JointKind,
     /// Index of the variable in q that drives this joint.
     pub var: usize,
     /// Joint value = `multiplier * q[var] + offset` (1 and 0 unless the joint is a mimic).
     pub multiplier: f64,
+    /// Offset of a mimic joint (rad or m).
     pub offset: f64,
 }
 
@@ -90,6 +94,7 @@ impl Default for Pad {
 /// A finger: the serial chain from W to its tip link, and its pad.
 #[derive(Debug, Clone)]
 pub struct Finger {
+    /// Finger name, unique in the hand.
     pub name: String,
     /// URDF link the finger is mounted on (S_k).
     pub base_link: String,
@@ -103,13 +108,16 @@ pub struct Finger {
     /// Variables whose source joint lies on this finger's chain below the base, in chain
     /// order: the joints this finger's servo gains belong to.
     pub own_vars: Vec<usize>,
+    /// The pad at its tip.
     pub pad: Pad,
 }
 
 /// A hand: fingers and joint variables. Frame W is the URDF root link.
 #[derive(Debug, Clone)]
 pub struct HandModel {
+    /// The URDF's robot name.
     pub name: String,
+    /// Fingers in the hand file's order.
     pub fingers: Vec<Finger>,
     /// The independent joint variables, in the order of q: finger by finger in the
     /// hand's finger order, each finger's joints from base to tip, each variable at its

@@ -21,9 +21,13 @@ use crate::error::{Error, Result, Source};
 /// What the caller says about one finger before the URDF is read.
 #[derive(Debug, Clone)]
 pub struct FingerSpec {
+    /// Finger name, unique in the hand.
     pub name: String,
+    /// URDF link the finger is mounted on (S_k).
     pub base_link: String,
+    /// URDF link the pad is fixed in (T_k).
     pub tip_link: String,
+    /// The pad.
     pub pad: Pad,
 }
 

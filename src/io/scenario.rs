@@ -134,12 +134,15 @@ struct DirectionEntry {
 /// How the object deforms, as the scenario gives it.
 #[derive(Debug, Clone)]
 pub enum ObjectSpec {
+    /// A rigid object (C_obj = 0).
     Rigid,
     /// Compliance in contact frames, 3n x 3n (m/N).
     Matrix(DMatrix<f64>),
     /// The paper's beam: second moment of area (m^4), length (m).
     Beam {
+        /// Second moment of area J_z (m^4).
         j_z: f64,
+        /// Length (m).
         length: f64,
     },
 }
@@ -156,20 +159,26 @@ pub struct Variant {
 /// A disturbance direction and its label.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedDirection {
+    /// Row label (the scenario's `name`, or one made from the vector).
     pub name: String,
+    /// The direction, wrench in W.
     pub direction: Direction,
 }
 
 /// A loaded, validated scenario.
 #[derive(Debug, Clone)]
 pub struct Scenario {
+    /// The scenario file.
     pub path: PathBuf,
+    /// The hand it names.
     pub hand: LoadedHand,
+    /// How the object deforms.
     pub object: ObjectSpec,
     /// X_WO before any load.
     pub x_wo: Isometry3<f64>,
     /// E_max (J), infinite when not given.
     pub e_max: f64,
+    /// Object variants (table columns); one when the scenario gives none.
     pub variants: Vec<Variant>,
     /// Finger index of each contact.
     pub fingers: Vec<usize>,
@@ -179,12 +188,15 @@ pub struct Scenario {
     pub mu: Vec<f64>,
     /// Servo gains of every joint variable after the scenario's overrides.
     pub kp: Vec<f64>,
+    /// The squeeze (intensity lambda, N, and pattern).
     pub squeeze: Squeeze,
+    /// Analysis settings (tolerances, caps, preload steps).
     pub settings: Settings,
     /// Analyse in linear mode (closed form) instead of the continuation.
     pub linear: bool,
     /// Where inverse kinematics starts (rad or m).
     pub q_start: Vec<f64>,
+    /// The disturbance directions (table rows).
     pub directions: Vec<NamedDirection>,
     /// The `[search]` table, raw: the planner's search space (see `crate::planner`).
     pub search: Option<toml::Value>,

@@ -69,8 +69,11 @@ pub struct BeamLayout {
 /// A beam object: stiffness data and its three-contact layout.
 #[derive(Debug, Clone)]
 pub struct Beam {
+    /// Young modulus E (Pa).
     pub young_modulus: f64,
+    /// Second moment of area J_z (m^4).
     pub j_z: f64,
+    /// The two-against-one layout of its contacts.
     pub layout: BeamLayout,
     /// Local compliance along each contact's normal, k_i^-1 of eq. 22, indexed by
     /// contact (m/N).

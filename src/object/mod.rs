@@ -43,6 +43,7 @@ pub enum ObjectKind {
 /// An object model on a fixed contact layout.
 #[derive(Debug, Clone)]
 pub struct ObjectModel {
+    /// How it deforms.
     pub kind: ObjectKind,
     /// Undeformed contact frames X0_OC, in O (z = inward normal).
     pub x0_oc: Vec<Isometry3<f64>>,

@@ -19,7 +19,12 @@ use crate::object::ObjectModel;
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Placement {
     /// On a beam: axial position `x` in O (m) and the side touched.
-    Beam { x: f64, side: Side },
+    Beam {
+        /// Axial position in O (m).
+        x: f64,
+        /// The side touched.
+        side: Side,
+    },
     /// Where the scenario's `[[contact]]` puts it (objects other than a beam).
     Given,
 }
@@ -185,6 +190,7 @@ pub enum Reason {
 }
 
 impl Reason {
+    /// Every reason, in the order of reports.
     pub const ALL: [Reason; 7] = [
         Reason::Unreachable,
         Reason::Singular,
@@ -239,6 +245,7 @@ impl Reason {
         }
     }
 
+    /// Its name in reports and JSON.
     pub fn name(self) -> &'static str {
         match self {
             Reason::Unreachable => "unreachable",
@@ -255,7 +262,9 @@ impl Reason {
 /// An infeasible candidate: the reason and the evaluator's message.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Infeasible {
+    /// Why.
     pub reason: Reason,
+    /// The evaluator's message.
     pub message: String,
 }
 
@@ -288,6 +297,7 @@ pub struct DirectionResult {
 /// A contact of a candidate, in O.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactReport {
+    /// The finger touching it.
     pub finger: String,
     /// Beam: the axial position (m, in O).
     pub x: Option<f64>,
@@ -302,6 +312,7 @@ pub struct ContactReport {
 /// The gain of one joint variable.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JointGain {
+    /// The joint variable's URDF name.
     pub joint: String,
     /// Servo gain (N m/rad, or N/m for prismatic joints).
     pub kp: f64,
@@ -327,6 +338,7 @@ pub struct Candidate {
     /// Position in the planner's evaluation order (0 for a single evaluation); ties in
     /// score are broken by it, the earlier first.
     pub index: usize,
+    /// Global sampling, refinement, or a single evaluation.
     pub phase: Phase,
     /// The worst-case margin min_j alpha_max(d_j) / s_j.
     pub score: f64,
@@ -336,6 +348,7 @@ pub struct Candidate {
     pub lambda: f64,
     /// Elastic energy stored in the object at the end of the preload (J).
     pub energy: f64,
+    /// Its contacts, in contact order.
     pub contacts: Vec<ContactReport>,
     /// Gains of every joint variable of the hand, in q order.
     pub gains: Vec<JointGain>,
@@ -354,12 +367,15 @@ pub struct Candidate {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "status", rename_all = "snake_case")]
 pub enum Outcome {
+    /// Feasible and evaluated along every direction.
     Feasible(Candidate),
+    /// Placement, preload or an evaluation failed.
     Infeasible(Infeasible),
     /// Feasible, but its evaluation stopped early: its margin along some direction
     /// (`bound`, an upper bound of its score) was already no better than the planner's
     /// ranking needs. Only the planner prunes.
     Pruned {
+        /// An upper bound of its score (dimensionless).
         bound: f64,
     },
 }
@@ -371,6 +387,7 @@ pub struct Check {
     pub score: f64,
     /// Whether every direction's alpha_max reaches its required magnitude (score >= 1).
     pub holds: bool,
+    /// One result per direction, in the order given.
     pub directions: Vec<DirectionResult>,
 }
 
@@ -378,8 +395,11 @@ pub struct Check {
 #[derive(Debug, Clone)]
 pub struct PreparedGrasp<'s> {
     scenario: &'s Scenario,
+    /// The design checked.
     pub design: Design,
+    /// Its grasp (contacts placed by inverse kinematics).
     pub grasp: Grasp<'s>,
+    /// The preloaded state.
     pub preloaded: Preloaded,
     /// Elastic energy stored in the object by the preload (J).
     pub energy: f64,

@@ -845,6 +845,7 @@ impl State {
 /// A task direction as the result reports it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TaskReport {
+    /// The direction's name.
     pub name: String,
     /// Direction wrench in W: force (N per unit alpha), moment about O's origin (N m).
     pub wrench: [f64; 6],
@@ -855,12 +856,19 @@ pub struct TaskReport {
 /// Infeasible candidates by reason.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct InfeasibleCounts {
+    /// [`Reason::Unreachable`].
     pub unreachable: usize,
+    /// [`Reason::Singular`].
     pub singular: usize,
+    /// [`Reason::Energy`].
     pub energy: usize,
+    /// [`Reason::Layout`].
     pub layout: usize,
+    /// [`Reason::NoSqueeze`].
     pub no_squeeze: usize,
+    /// [`Reason::Unstable`].
     pub unstable: usize,
+    /// [`Reason::Other`].
     pub other: usize,
 }
 
@@ -869,13 +877,17 @@ pub struct InfeasibleCounts {
 pub struct Counts {
     /// Candidates evaluated: global + refine = feasible + pruned + infeasible.
     pub evaluated: usize,
+    /// Of these, from the global sampling.
     pub global: usize,
+    /// Of these, from the local refinement.
     pub refine: usize,
     /// Feasible and evaluated along every direction.
     pub feasible: usize,
     /// Feasible so far, stopped early as dominated (see the module docs).
     pub pruned: usize,
+    /// Infeasible (placement, preload or evaluation failed).
     pub infeasible: usize,
+    /// The infeasible ones by reason.
     pub by_reason: InfeasibleCounts,
     /// alpha_max evaluations made in all.
     pub alpha_max_evaluations: usize,
@@ -884,9 +896,11 @@ pub struct Counts {
 /// The first infeasible candidate of a reason, for diagnostics.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InfeasibleExample {
+    /// Its reason.
     pub reason: Reason,
     /// The candidate's index.
     pub index: usize,
+    /// The evaluator's message.
     pub message: String,
 }
 
@@ -896,15 +910,19 @@ pub struct InfeasibleExample {
 pub struct PlanResult {
     /// The scenario file.
     pub scenario: PathBuf,
+    /// Seed of the quasi-random sequence.
     pub seed: u64,
+    /// Candidates the run was allowed.
     pub budget: usize,
     /// The space searched (budget and seed as run).
     pub space: SearchSpace,
+    /// The task's directions.
     pub directions: Vec<TaskReport>,
     /// The best candidate (`None` when none was feasible).
     pub best: Option<Candidate>,
     /// The ranked list, best first (ties: earlier candidate first).
     pub top: Vec<Candidate>,
+    /// What the search evaluated.
     pub counts: Counts,
     /// The first infeasible candidate of each reason met.
     pub infeasible_examples: Vec<InfeasibleExample>,
@@ -933,6 +951,7 @@ pub struct NoFeasible {
     /// The fingers that cannot reach their fixed contacts (when `stopped_early` with
     /// reason `unreachable`), in contact order.
     pub fingers: Vec<String>,
+    /// For people: what failed and what to change.
     pub message: String,
 }
 

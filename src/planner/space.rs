@@ -34,17 +34,22 @@ use crate::io::{ObjectSpec, Scenario};
 /// in O (the finger pushes along the opposite direction, the contact frame's z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Side {
+    /// The surface whose outward normal is +y of O.
     #[serde(rename = "+y")]
     PlusY,
+    /// Outward normal -y of O.
     #[serde(rename = "-y")]
     MinusY,
+    /// Outward normal +z of O.
     #[serde(rename = "+z")]
     PlusZ,
+    /// Outward normal -z of O.
     #[serde(rename = "-z")]
     MinusZ,
 }
 
 impl Side {
+    /// The four sides.
     pub const ALL: [Side; 4] = [Side::PlusY, Side::MinusY, Side::PlusZ, Side::MinusZ];
 
     /// Parse `"+y"`, `"-y"`, `"+z"` or `"-z"`.
@@ -52,6 +57,7 @@ impl Side {
         Side::ALL.into_iter().find(|side| side.name() == s)
     }
 
+    /// `"+y"`, `"-y"`, `"+z"` or `"-z"`.
     pub fn name(self) -> &'static str {
         match self {
             Side::PlusY => "+y",
@@ -101,11 +107,14 @@ pub fn beam_contact_frame(x: f64, side: Side, radius: f64) -> nalgebra::Isometry
 /// A closed interval [min, max].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Interval {
+    /// Lower end.
     pub min: f64,
+    /// Upper end (>= min).
     pub max: f64,
 }
 
 impl Interval {
+    /// [min, max].
     pub fn new(min: f64, max: f64) -> Self {
         Interval { min, max }
     }
@@ -155,6 +164,7 @@ pub struct SearchSpace {
     pub lambda: Interval,
     /// Factor on the scenario's servo gains (dimensionless, > 0), sampled log-uniformly.
     pub gain_scale: Interval,
+    /// One factor per finger, or one per joint.
     pub gains: GainMode,
     /// Fraction of the budget spent on local refinement of the best candidates, in
     /// [0, 1).

@@ -91,7 +91,9 @@ pub struct SqueezeOptions {
 /// A task direction named in a report: its index in the list given and its name.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct DirectionRef {
+    /// Index in the list of directions given.
     pub index: usize,
+    /// The direction's name.
     pub name: String,
 }
 
@@ -102,17 +104,25 @@ pub enum Infeasibility {
     /// No internal force satisfies the constraints at alpha = 0 (the floor `min_push`,
     /// the ceiling, the friction cones, the energy or effort limits); `reason` says
     /// which limits conflict.
-    NoSqueeze { reason: String },
+    NoSqueeze {
+        /// Which limits conflict.
+        reason: String,
+    },
     /// The optimal margin is zero: no internal force resists these directions, each
     /// even alone; or, with `jointly`, each alone has a positive margin but no single
     /// internal force gives all of them one (then every direction is listed).
     NoMargin {
+        /// The directions without a margin.
         directions: Vec<DirectionRef>,
+        /// Whether each alone has a margin and only the set has none.
         jointly: bool,
     },
     /// These directions have a component outside range(G) (MODEL.md section 5,
     /// item 4): no contact force resists it, alpha_max = 0.
-    Uncontrollable { directions: Vec<DirectionRef> },
+    Uncontrollable {
+        /// The uncontrollable directions.
+        directions: Vec<DirectionRef>,
+    },
 }
 
 impl std::fmt::Display for Infeasibility {
@@ -205,6 +215,7 @@ pub struct SolverReport {
 /// lengths) and `binding` is empty.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OptimalSqueeze {
+    /// How the solve ended.
     pub status: SqueezeStatus,
     /// The optimal margin t = min_j alpha_j / s_j (dimensionless).
     pub margin: f64,
