@@ -38,7 +38,7 @@ pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot> {
 }
 
 /// Parse the URDF `text` of the file `path` (named in errors). A malformed document's
-/// error adds the line to blame where [`super::urdf_hint`] finds one, since urdf-rs
+/// error adds the line to blame where the crate's URDF diagnosis finds one, since urdf-rs
 /// reports most XML and number errors without a position. A document nested deeper
 /// than [`MAX_XML_DEPTH`] is refused before the XML parser sees it: that parser
 /// recurses once per level and would overflow the stack.

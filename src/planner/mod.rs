@@ -587,22 +587,22 @@ fn fixed_placement_failure(sc: &Scenario, design: &Design) -> Option<NoFeasible>
         )
     };
     let e = place(&grasp.fingers, x0).err()?;
-    if !matches!(e, Error::Unreachable { .. }) {
-        // Not a miss of the targets: let the candidates' own evaluation report it.
-        return None;
-    }
-    // The joint placement names the finger that misses most; each finger placed alone
-    // names every finger that cannot reach its contact (fingers that share no joint are
-    // independent problems).
-    let mut fingers: Vec<String> = (0..grasp.fingers.len())
-        .filter(|&i| place(&grasp.fingers[i..=i], &x0[i..=i]).is_err())
-        .map(|i| hand.fingers[grasp.fingers[i]].name.clone())
-        .collect();
-    if fingers.is_empty()
-        && let Error::Unreachable { finger, .. } = &e
-    {
-        fingers.push(finger.clone());
-    }
+    // Placement names every contact it misses (ContactsUnreachable) or the one finger
+    // of a single target (Unreachable); anything else is not a miss of the targets: let
+    // the candidates' own evaluation report it.
+    let fingers: Vec<String> = match &e {
+        Error::ContactsUnreachable { misses } => {
+            let mut f: Vec<String> = Vec::with_capacity(misses.len());
+            for m in misses {
+                if !f.contains(&m.finger) {
+                    f.push(m.finger.clone());
+                }
+            }
+            f
+        }
+        Error::Unreachable { finger, .. } => vec![finger.clone()],
+        _ => return None,
+    };
     let names = fingers
         .iter()
         .map(|f| format!("'{f}'"))
