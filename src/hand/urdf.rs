@@ -21,9 +21,13 @@ use crate::error::{Error, Result, Source};
 /// What the caller says about one finger before the URDF is read.
 #[derive(Debug, Clone)]
 pub struct FingerSpec {
+    /// Finger name, unique in the hand.
     pub name: String,
+    /// URDF link the finger is mounted on (S_k).
     pub base_link: String,
+    /// URDF link the pad is fixed in (T_k).
     pub tip_link: String,
+    /// The pad.
     pub pad: Pad,
 }
 
@@ -34,7 +38,7 @@ pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot> {
 }
 
 /// Parse the URDF `text` of the file `path` (named in errors). A malformed document's
-/// error adds the line to blame where [`super::urdf_hint`] finds one, since urdf-rs
+/// error adds the line to blame where the crate's URDF diagnosis finds one, since urdf-rs
 /// reports most XML and number errors without a position. A document nested deeper
 /// than [`MAX_XML_DEPTH`] is refused before the XML parser sees it: that parser
 /// recurses once per level and would overflow the stack.
