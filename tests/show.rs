@@ -936,9 +936,19 @@ fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
             knuckle,
             r#"<geometry><mesh filename="meshes/absent.stl"/></geometry>"#,
             1,
+        )
+        .replacen(
+            knuckle,
+            r#"<geometry><mesh filename="meshes/huge.stl"/></geometry>"#,
+            1,
         );
     std::fs::create_dir_all(dir.path("meshes")).unwrap();
     std::fs::write(dir.path("meshes/palm.stl"), TETRA_STL).unwrap();
+    // One byte over the 16 MiB cap of every input file (sparse: costs no disk).
+    std::fs::File::create(dir.path("meshes/huge.stl"))
+        .unwrap()
+        .set_len(graspwell::fsio::MAX_FILE_BYTES + 1)
+        .unwrap();
     std::fs::write(dir.path("paper_hand.urdf"), urdf).unwrap();
     std::fs::copy(
         root().join("robots/paper_hand.toml"),
@@ -986,18 +996,34 @@ fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
         } => assert_eq!(r, "file not found"),
         other => panic!("f1_knuckle: {other:?}"),
     }
+    let k = scene.links.iter().find(|l| l.name == "f2_knuckle").unwrap();
+    match &k.visuals[0].geometry {
+        Geometry::Mesh {
+            drawn: false,
+            mesh: None,
+            reason: Some(r),
+            ..
+        } => assert_eq!(
+            r,
+            &format!(
+                "{} bytes, more than the 16 MiB read from any input file",
+                16 * 1024 * 1024 + 1
+            )
+        ),
+        other => panic!("f2_knuckle: {other:?}"),
+    }
     assert!(
         scene
             .notes
             .iter()
-            .any(|n| n.contains("1 mesh visual(s)") && n.contains("meshes/absent.stl")),
+            .any(|n| n.contains("2 mesh visual(s)") && n.contains("meshes/absent.stl")),
         "{:?}",
         scene.notes
     );
-    // The drawn visuals: all of the URDF's but the missing mesh.
+    // The drawn visuals: all of the URDF's but the missing and the oversized mesh.
     let robot = graspwell::hand::read_urdf(&dir.path("paper_hand.urdf")).unwrap();
     let all: usize = robot.links.iter().map(|l| l.visual.len()).sum();
-    assert_eq!(scene.counts.visuals, all - 1);
+    assert_eq!(scene.counts.visuals, all - 2);
     // And the page holds the triangles.
     let out = dir.path("mesh.html");
     run_ok(&["show", s(&dir.path("grasp.toml")), "--out", s(&out)]);

@@ -837,6 +837,17 @@ fn read_mesh(
             ext.unwrap_or_else(|| "extension-less".into())
         ));
     }
+    // The cap of every input file: a mesh larger than that would make a page no
+    // browser opens comfortably.
+    let len = std::fs::metadata(&path)
+        .map_err(|e| format!("cannot inspect: {e}"))?
+        .len();
+    if len > crate::fsio::MAX_FILE_BYTES {
+        return Err(format!(
+            "{len} bytes, more than the {} MiB read from any input file",
+            crate::fsio::MAX_FILE_BYTES >> 20
+        ));
+    }
     let mut f = std::fs::File::open(&path).map_err(|e| format!("cannot open: {e}"))?;
     let m = stl_io::read_stl(&mut f).map_err(|e| format!("not a readable STL file: {e}"))?;
     let n = m.vertices.len();
