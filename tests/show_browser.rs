@@ -222,3 +222,114 @@ fn the_page_renders_the_paper_grasp_in_headless_chromium() {
         100.0 * share
     );
 }
+
+/// A binary STL of a flat grid in the x-y plane of its frame: `n` by `n` vertices over
+/// [-a, a] by [-b, b] (m), two triangles per cell, 2 (n - 1)^2 in all.
+fn grid_stl(n: usize, a: f32, b: f32) -> Vec<u8> {
+    let tris = 2 * (n - 1) * (n - 1);
+    let mut out = vec![0u8; 80];
+    out.extend_from_slice(&(tris as u32).to_le_bytes());
+    let p = |i: usize, j: usize| {
+        [
+            -a + 2.0 * a * i as f32 / (n - 1) as f32,
+            -b + 2.0 * b * j as f32 / (n - 1) as f32,
+            0.0f32,
+        ]
+    };
+    let mut put = |v: [[f32; 3]; 3]| {
+        for x in [0.0f32, 0.0, 1.0] {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        for c in v.iter().flatten() {
+            out.extend_from_slice(&c.to_le_bytes());
+        }
+        out.extend_from_slice(&[0, 0]);
+    };
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            put([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
+            put([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
+        }
+    }
+    out
+}
+
+#[test]
+fn a_page_with_a_mesh_of_133_000_triangles_renders_in_headless_chromium() {
+    let Some(chrome) = chromium() else {
+        eprintln!(
+            "SKIPPED a_page_with_a_mesh_of_133_000_triangles_renders_in_headless_chromium: no \
+             chromium on PATH (apt-get install chromium, as .ci/run does, or set GRASPWELL_CHROMIUM)"
+        );
+        return;
+    };
+    // The paper hand with its palm as an STL grid: more triangles than a JavaScript
+    // call takes arguments (about 120,000 in Chromium), as a robot's meshes often have.
+    let dir = Scratch::new("mesh");
+    let n = 259;
+    let stl = grid_stl(n, 0.12, 0.085);
+    let tris = 2 * (n - 1) * (n - 1);
+    assert_eq!(tris, 133_128);
+    std::fs::write(dir.0.join("palm.stl"), &stl).unwrap();
+    let urdf = std::fs::read_to_string(root().join("robots/paper_hand.urdf")).unwrap();
+    let palm_box = r#"<geometry><box size="0.24 0.17 0.02"/></geometry>"#;
+    assert_eq!(urdf.matches(palm_box).count(), 1);
+    let urdf = urdf.replacen(
+        palm_box,
+        r#"<geometry><mesh filename="palm.stl"/></geometry>"#,
+        1,
+    );
+    std::fs::write(dir.0.join("paper_hand.urdf"), urdf).unwrap();
+    std::fs::copy(
+        root().join("robots/paper_hand.toml"),
+        dir.0.join("paper_hand.toml"),
+    )
+    .unwrap();
+    let scen = std::fs::read_to_string(root().join("examples/paper_table1.toml"))
+        .unwrap()
+        .replace("../robots/paper_hand.toml", "paper_hand.toml");
+    std::fs::write(dir.0.join("grasp.toml"), scen).unwrap();
+    let page = dir.0.join("mesh.html");
+    let o = Command::new(env!("CARGO_BIN_EXE_graspwell"))
+        .arg("show")
+        .arg(dir.0.join("grasp.toml"))
+        .arg("--out")
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The scene holds every triangle of the file.
+    let sc = graspwell::io::load_scenario(&dir.0.join("grasp.toml")).unwrap();
+    let scene =
+        graspwell::view::build_scene(&sc, None, &graspwell::view::ShowOptions::default()).unwrap();
+    let palm = scene.links.iter().find(|l| l.name == "palm").unwrap();
+    match &palm.visuals[0].geometry {
+        graspwell::view::Geometry::Mesh { mesh: Some(m), .. } => {
+            assert_eq!(m.triangles.len(), tris);
+            assert_eq!(m.vertices.len(), n * n);
+        }
+        other => panic!("palm: {other:?}"),
+    }
+
+    let (dom, log) = browse(&chrome, &dir.0, &page, &["--dump-dom".into()]);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    let bad: Vec<&&str> = console
+        .iter()
+        .filter(|l| l.to_ascii_lowercase().contains("error") || l.contains("Uncaught"))
+        .collect();
+    assert!(bad.is_empty(), "errors on the console: {bad:#?}");
+    assert_eq!(status_attr(&dom, "state"), "ready", "console: {console:#?}");
+    assert_eq!(
+        status_attr(&dom, "errors"),
+        "0",
+        "{}",
+        status_attr(&dom, "error-text")
+    );
+    // Every visual drawn, the mesh among them.
+    assert_eq!(
+        status_attr(&dom, "visuals"),
+        scene.counts.visuals.to_string()
+    );
+    assert_eq!(status_attr(&dom, "links"), scene.counts.links.to_string());
+    assert_eq!(status_attr(&dom, "contacts"), "3");
+}

@@ -40,6 +40,18 @@
       transparent: opacity < 1, opacity: opacity, depthWrite: opacity >= 1
     });
   }
+  // Rows of three numbers (vertices, triangles) into one typed array, by a loop: a
+  // spread or `concat.apply` passes every row as an argument, and Chromium throws a
+  // RangeError beyond about 120,000 of them (a mesh of that many triangles).
+  function flat3(rows, Typed) {
+    var out = new Typed(3 * rows.length);
+    for (var i = 0; i < rows.length; i++) {
+      out[3 * i] = rows[i][0];
+      out[3 * i + 1] = rows[i][1];
+      out[3 * i + 2] = rows[i][2];
+    }
+    return out;
+  }
   // three.js cylinders run along y; URDF cylinders along z: turn them.
   var Y_TO_Z = new THREE.Matrix4().makeRotationX(Math.PI / 2);
   var Y_TO_X = new THREE.Matrix4().makeRotationZ(-Math.PI / 2);
@@ -60,8 +72,8 @@
       else if (g.shape === 'sphere') geo = new THREE.SphereGeometry(g.radius, 32, 16);
       else if (g.shape === 'mesh' && g.mesh) {
         geo = new THREE.BufferGeometry();
-        geo.setAttribute('position', new THREE.Float32BufferAttribute([].concat.apply([], g.mesh.vertices), 3));
-        geo.setIndex([].concat.apply([], g.mesh.triangles));
+        geo.setAttribute('position', new THREE.BufferAttribute(flat3(g.mesh.vertices, Float32Array), 3));
+        geo.setIndex(new THREE.BufferAttribute(flat3(g.mesh.triangles, Uint32Array), 1));
         geo.computeVertexNormals();
       }
       if (!geo) return; // a mesh file that could not be read (the legend says so)
@@ -94,8 +106,8 @@
   }
   if (obj.mesh) {
     var mg = new THREE.BufferGeometry();
-    mg.setAttribute('position', new THREE.Float32BufferAttribute([].concat.apply([], obj.mesh.vertices), 3));
-    mg.setIndex([].concat.apply([], obj.mesh.triangles));
+    mg.setAttribute('position', new THREE.BufferAttribute(flat3(obj.mesh.vertices, Float32Array), 3));
+    mg.setIndex(new THREE.BufferAttribute(flat3(obj.mesh.triangles, Uint32Array), 1));
     mg.computeVertexNormals();
     root.add(place(new THREE.Mesh(mg, material(COLORS.beam, 0.8)), obj.x_wo));
   }
