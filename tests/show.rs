@@ -851,6 +851,101 @@ fn sweep_plot_marks_every_change_of_binding_that_the_csv_records() {
 }
 
 #[test]
+fn sweep_plot_legend_names_the_curves_that_mirror_symmetry_lays_on_one_another() {
+    // The paper's hand and beam are symmetric under x -> -x (f2 and f3 swap places), so
+    // (s, 0, s) and (-s, 0, s), (-s, 0, -s) and (s, 0, -s), (-1, 0, 0) and (1, 0, 0) give
+    // the same alpha_max: the later-drawn curve hides the earlier, and the legend says so.
+    let dir = Scratch::new("sweep-under");
+    let (csv, svg) = sweep(
+        &table1(),
+        &[
+            "--param", "lambda", "--from", "2", "--to", "80", "--steps", "40",
+        ],
+        &dir,
+    );
+    // Fields: the value, then alpha_max and the binding of each direction in turn.
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let col = |k: usize| {
+        rows.iter()
+            .map(move |r| r[1 + 2 * k].parse::<f64>().unwrap())
+    };
+    for (a, b) in [(0, 5), (1, 4), (2, 3)] {
+        let worst = col(a)
+            .zip(col(b))
+            .map(|(x, y)| (x - y).abs() / y.abs().max(1.0))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-6, "directions {a} and {b}: {worst}");
+    }
+    let texts: Vec<String> = svg_texts(&svg).into_iter().map(|(_, t)| t).collect();
+    let line = |name: &str| {
+        let i = texts.iter().position(|t| t == name).unwrap();
+        texts[i + 1].clone()
+    };
+    assert!(
+        line("(-s, 0, -s)").ends_with("; under (s, 0, -s)"),
+        "{texts:?}"
+    );
+    assert!(
+        line("(s, 0, s)").ends_with("; under (-s, 0, s)"),
+        "{texts:?}"
+    );
+    assert!(
+        line("(-1, 0, 0)").ends_with("; under (1, 0, 0)"),
+        "{texts:?}"
+    );
+    for visible in ["(1, 0, 0)", "(-s, 0, s)", "(s, 0, -s)"] {
+        assert!(!line(visible).contains("under"), "{visible}: {texts:?}");
+    }
+}
+
+#[test]
+fn sweep_plot_legend_lists_what_fits_and_counts_the_rest() {
+    // Table 1 with 14 directions (the six and eight more in the x-y plane).
+    let dir = Scratch::new("sweep-many");
+    let mut text = std::fs::read_to_string(table1()).unwrap().replace(
+        "../robots/",
+        &format!("{}/", root().join("robots").display()),
+    );
+    for i in 0..8 {
+        let t = std::f64::consts::PI * f64::from(i) / 8.0;
+        text.push_str(&format!(
+            "\n[[direction]]\nname = \"xy {i}\"\nforce = [{:?}, {:?}, 0.0]\n",
+            t.cos(),
+            t.sin()
+        ));
+    }
+    let scen = dir.path("many.toml");
+    std::fs::write(&scen, text).unwrap();
+    let (csv, svg) = sweep(
+        &scen,
+        &[
+            "--param", "lambda", "--from", "10", "--to", "20", "--steps", "2",
+        ],
+        &dir,
+    );
+    assert_eq!(
+        csv.lines().next().unwrap().matches("alpha_max ").count(),
+        14
+    );
+    let texts: Vec<String> = svg_texts(&svg).into_iter().map(|(_, t)| t).collect();
+    // 11 named, then the count of the other 3.
+    for name in ["(-s, 0, -s)", "xy 0", "xy 4"] {
+        assert!(texts.iter().any(|t| t == name), "{name}: {texts:?}");
+    }
+    for name in ["xy 5", "xy 6", "xy 7"] {
+        assert!(!texts.iter().any(|t| t == name), "{name}: {texts:?}");
+    }
+    assert!(
+        texts.iter().any(|t| t == "and 3 more directions"),
+        "{texts:?}"
+    );
+}
+
+#[test]
 fn sweep_plot_ticks_read_in_gpa_and_the_legend_stays_off_the_curves() {
     let dir = Scratch::new("sweep-gpa");
     let (_, svg) = sweep(

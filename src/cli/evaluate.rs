@@ -234,6 +234,36 @@ impl BindingChanges {
     }
 }
 
+/// Line colours of the sweep plot, one per direction in turn: Tableau 10, whose colours
+/// stay apart on white and for most colour-blind readers (plotters' Palette99 starts
+/// with a yellow that hardly shows on white).
+const LINE_COLOURS: [(u8, u8, u8); 10] = [
+    (0x1f, 0x77, 0xb4),
+    (0xff, 0x7f, 0x0e),
+    (0x2c, 0xa0, 0x2c),
+    (0xd6, 0x27, 0x28),
+    (0x94, 0x67, 0xbd),
+    (0x8c, 0x56, 0x4b),
+    (0xe3, 0x77, 0xc2),
+    (0x7f, 0x7f, 0x7f),
+    (0xbc, 0xbd, 0x22),
+    (0x17, 0xbe, 0xcf),
+];
+
+/// Directions the sweep plot's legend lists one by one (36 px each beside a 520 px
+/// plot); beyond, the last row says how many more there are.
+const LEGEND_ROWS: usize = 12;
+
+/// The last-drawn direction j > k whose curve lies within `tol` (N) of direction k's at
+/// every value, so that it hides k's (`alpha[i * n + k]`: value i, direction k of n).
+pub fn hidden_under(alpha: &[f64], n: usize, k: usize, tol: f64) -> Option<usize> {
+    (k + 1..n).rev().find(|&j| {
+        alpha
+            .chunks_exact(n)
+            .all(|row| (row[k] - row[j]).abs() <= tol)
+    })
+}
+
 /// Plot alpha_max against the parameter, one line per direction, as SVG (the text;
 /// `path`, the `--plot` file, names drawing errors): engineering units on the axis, a
 /// ring (and the new label) where the binding constraint changes, and the legend beside
@@ -279,6 +309,9 @@ pub fn sweep_svg(
     };
     let (xf, xunit) = engineering_unit(x0.abs().max(x1.abs()), param.unit());
     let changes = bindings.changes();
+    // Two curves closer than half a pixel everywhere (of the about 400 px of the plot's
+    // height) draw as one: the legend says which one hides which.
+    let coincide = 0.5 * (yhi - ylo) / 400.0;
     let n_changes: usize = changes.iter().map(|c| c.len()).sum();
     let mut svg = String::new();
     {
@@ -306,7 +339,10 @@ pub fn sweep_svg(
             .y_label_formatter(&|v| tick_label(*v))
             .draw()
             .map_err(|e| fail(e.to_string()))?;
-        let color = |k: usize| Palette99::pick(k).to_rgba();
+        let color = |k: usize| {
+            let (r, g, b) = LINE_COLOURS[k % LINE_COLOURS.len()];
+            RGBColor(r, g, b).to_rgba()
+        };
         for k in 0..n {
             let c = color(k);
             let series = values
@@ -330,20 +366,40 @@ pub fn sweep_svg(
                     .map_err(|e| fail(e.to_string()))?;
             }
         }
-        // The legend, beside the plot.
+        // The legend, beside the plot: as many directions as fit, then how many more.
         let font = ("sans-serif", 13).into_font();
+        let small = ("sans-serif", 10).into_font().color(&BLACK.mix(0.7));
+        let shown = if n <= LEGEND_ROWS { n } else { LEGEND_ROWS - 1 };
         let mut y = 60;
-        for (k, d) in sc.directions.iter().enumerate() {
+        for (k, d) in sc.directions.iter().enumerate().take(shown) {
             let c = color(k);
             side.draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(2)))
                 .map_err(|e| fail(e.to_string()))?;
             let binding = bindings.last(k);
             side.draw(&Text::new(d.name.clone(), (36, y - 7), font.clone()))
                 .map_err(|e| fail(e.to_string()))?;
+            let under = hidden_under(alpha, n, k, coincide)
+                .map(|j| format!("; under {}", sc.directions[j].name))
+                .unwrap_or_default();
             side.draw(&Text::new(
-                format!("at the end: {binding}"),
+                format!("at the end: {binding}{under}"),
                 (36, y + 8),
-                ("sans-serif", 10).into_font().color(&BLACK.mix(0.7)),
+                small.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+            y += 36;
+        }
+        if shown < n {
+            side.draw(&Text::new(
+                format!("and {} more directions", n - shown),
+                (36, y - 7),
+                font.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new(
+                format!("(colours repeat every {})", LINE_COLOURS.len()),
+                (36, y + 8),
+                small.clone(),
             ))
             .map_err(|e| fail(e.to_string()))?;
             y += 36;
