@@ -738,6 +738,46 @@ fn the_readme_picture_is_what_its_command_writes() {
 }
 
 #[test]
+fn a_scenario_without_directions_shows_the_preload_and_refuses_any_direction_index() {
+    let dir = Scratch::new("no-direction");
+    let text = std::fs::read_to_string(table1()).unwrap();
+    let text = text[..text.find("[[direction]]").unwrap()].replace(
+        "../robots/",
+        &format!("{}/", root().join("robots").display()),
+    );
+    let scen = dir.path("preload.toml");
+    std::fs::write(&scen, text).unwrap();
+    let out = dir.path("p.html");
+    let stdout = run_ok(&["show", s(&scen), "--out", s(&out)]);
+    assert_eq!(stdout, "no disturbance direction: the preload only\n");
+    let sc = embedded_scene(&std::fs::read_to_string(&out).unwrap());
+    assert!(sc["direction"].is_null());
+    assert_eq!(sc["directions"].as_array().unwrap().len(), 0);
+    // The preload's forces, and nothing at a limit that was not computed.
+    let eval = load_scenario(&scen).unwrap();
+    let scene = build_scene(&eval, None, &ShowOptions::default()).unwrap();
+    assert_eq!(scene.contacts.len(), 3);
+    for c in &scene.contacts {
+        assert!(c.f_c_limit.is_none() && c.f_w_limit.is_none() && c.p_w_limit.is_none());
+        assert!(!c.binding);
+        // The finger pushes: a positive normal component (z of C is the inward normal).
+        assert!(c.f_c_preload[2] > 0.0, "{:?}", c.f_c_preload);
+    }
+    assert!(scene.object.x_wo_limit.is_none());
+    run_bad(
+        &[
+            "show",
+            s(&scen),
+            "--direction",
+            "0",
+            "--out",
+            s(&dir.path("q.html")),
+        ],
+        &["--direction", "0 is out of range", "there are none"],
+    );
+}
+
+#[test]
 fn bad_exaggeration_is_refused() {
     let dir = Scratch::new("exaggerate");
     for bad in ["0.5", "nan", "inf", "-3"] {
