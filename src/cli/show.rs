@@ -190,3 +190,31 @@ fn to_png(svg_text: &str, png: &Output) -> Result<Vec<u8>> {
         "cannot make a PNG: no SVG converter found (rsvg-convert, from Debian's librsvg2-bin, or ImageMagick's magick); write the SVG with --svg instead".into(),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The backstop sees every number of the scene: the alpha_max printed on stdout and
+    /// those the page and the picture draw, nested in options and arrays.
+    #[test]
+    fn a_non_finite_number_in_the_scene_is_refused_naming_its_field() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
+        let sc = crate::io::load_scenario(&path).unwrap();
+        let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+        assert!(output::check_finite(&scene, "t").is_ok());
+        let refused = |s: &crate::view::Scene| match output::check_finite(s, "t") {
+            Err(Error::NonFinite { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        let mut s = scene.clone();
+        s.direction.as_mut().unwrap().alpha_max = f64::NAN;
+        assert_eq!(refused(&s), "direction.alpha_max");
+        let mut s = scene.clone();
+        s.contacts[1].f_w_limit.as_mut().unwrap()[2] = f64::INFINITY;
+        assert_eq!(refused(&s), "contacts[1].f_w_limit[2]");
+        let mut s = scene;
+        s.object.deformed_axis[3][0] = f64::NEG_INFINITY;
+        assert_eq!(refused(&s), "object.deformed_axis[3][0]");
+    }
+}
