@@ -333,3 +333,58 @@ fn a_page_with_a_mesh_of_133_000_triangles_renders_in_headless_chromium() {
     assert_eq!(status_attr(&dom, "links"), scene.counts.links.to_string());
     assert_eq!(status_attr(&dom, "contacts"), "3");
 }
+
+#[test]
+fn names_that_look_like_markup_are_shown_as_text_in_headless_chromium() {
+    let Some(chrome) = chromium() else {
+        eprintln!(
+            "SKIPPED names_that_look_like_markup_are_shown_as_text_in_headless_chromium: no \
+             chromium on PATH (apt-get install chromium, as .ci/run does, or set GRASPWELL_CHROMIUM)"
+        );
+        return;
+    };
+    // A direction's name is the user's text, embedded in the page's JSON and legend.
+    let dir = Scratch::new("markup");
+    let hostile = "</script><!--<script>window.graspwellErrors.push('injected')</script>";
+    let text = std::fs::read_to_string(root().join("examples/paper_table1.toml"))
+        .unwrap()
+        .replace(
+            "../robots/",
+            &format!("{}/", root().join("robots").display()),
+        )
+        .replacen("name = \"(-s, 0, s)\"", &format!("name = \"{hostile}\""), 1);
+    assert!(text.contains(hostile));
+    let scen = dir.0.join("markup.toml");
+    std::fs::write(&scen, text).unwrap();
+    let page = dir.0.join("markup.html");
+    let svg = dir.0.join("markup.svg");
+    let o = Command::new(env!("CARGO_BIN_EXE_graspwell"))
+        .arg("show")
+        .arg(&scen)
+        .arg("--out")
+        .arg(&page)
+        .arg("--svg")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (dom, log) = browse(&chrome, &dir.0, &page, &["--dump-dom".into()]);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert_eq!(status_attr(&dom, "state"), "ready", "console: {console:#?}");
+    assert_eq!(
+        status_attr(&dom, "errors"),
+        "0",
+        "{}",
+        status_attr(&dom, "error-text")
+    );
+    // The name is text in the legend (the shown direction, the weakest, is that one).
+    let shown = "&lt;/script&gt;&lt;!--&lt;script&gt;window.graspwellErrors.push('injected')&lt;/script&gt;";
+    assert!(
+        dom.contains(shown),
+        "the legend does not show the name as text"
+    );
+    // And in the SVG, which stays well-formed: the name is escaped there too.
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(!svg.contains(hostile));
+    assert!(svg.contains("&lt;/script&gt;&lt;!--&lt;script&gt;"));
+}

@@ -31,10 +31,12 @@ pub fn sig(v: f64, digits: usize) -> String {
     }
 }
 
-/// Text inside a `<script>` element must not close it: `</` becomes `<\/` (the same
-/// string in JSON and in JavaScript).
-fn script_safe(s: &str) -> String {
-    s.replace("</", "<\\/")
+/// JSON inside a `<script>` element must neither close it (`</script`) nor open an
+/// HTML comment (`<!--`, which changes how the browser looks for the end): every `<`
+/// becomes `\u003c`, the same character to JSON.parse (a `<` in JSON is always
+/// inside a string, where that escape is valid).
+fn script_safe(json: &str) -> String {
+    json.replace('<', "\\u003c")
 }
 
 fn esc(s: &str) -> String {
@@ -108,7 +110,7 @@ window.addEventListener('error', function (e) {{ window.graspwellErrors.push(Str
 
 #[cfg(test)]
 mod tests {
-    use super::{THREE, VIEWER, sig};
+    use super::{THREE, VIEWER, script_safe, sig};
 
     #[test]
     fn embedded_scripts_cannot_close_their_script_element() {
@@ -116,6 +118,16 @@ mod tests {
         for s in [THREE, VIEWER] {
             assert!(!s.to_ascii_lowercase().contains("</script"));
         }
+    }
+
+    #[test]
+    fn json_in_the_page_holds_no_angle_bracket_and_parses_back_to_the_same_text() {
+        let name = "a </script><!--<script> b";
+        let json = serde_json::to_string(&serde_json::json!({ "name": name })).unwrap();
+        let safe = script_safe(&json);
+        assert!(!safe.contains('<'), "{safe}");
+        let back: serde_json::Value = serde_json::from_str(&safe).unwrap();
+        assert_eq!(back["name"], name);
     }
 
     #[test]
