@@ -47,7 +47,7 @@ for budget in 2000 20000; do
     measure "plan --budget $budget (paper task, 6 directions)" \
         $bin plan examples/paper_plan.toml --task examples/paper_task.toml --budget $budget
 done
-for steps in 1000 10000; do
+for steps in 1000 100000; do
     measure "sweep --steps $steps (paper_fig4, 1 direction)" \
         $bin sweep examples/paper_fig4.toml --param young_modulus --from 1.5e10 --to 5e10 --steps $steps
 done
