@@ -1,4 +1,4 @@
-//! The cone programme of MODEL.md section 6 on the paper case
+//! The cone programme of docs/model.md section 6 on the paper case
 //! (examples/paper_table1.toml, E = 15 GPa): the optimal squeeze against the six
 //! directions of eq. 26 (target: <= 2 ms), the same with the preload's squeeze fixed,
 //! and the closed-form linear margin of a fixed squeeze for comparison.

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   paper_hand: idealised three-finger hand for the cylindrical beam grasp of the paper's case study
-  (graspwell MODEL.md section 8). Original model written for graspwell; see robots/README.md.
+  (graspwell docs/model.md section 8). Original model written for graspwell; see robots/README.md.
 
   Units: SI (m, rad, kg, N m, rad/s). Root link: palm (frame W, fixed in the world).
   W: origin at the centre of the palm's top face, z up (out of the palm), x along the beam.

@@ -1,4 +1,4 @@
-//! Grasp quantities of MODEL.md section 1: contact frames, the grasp matrix G and its
+//! Grasp quantities of docs/model.md section 1: contact frames, the grasp matrix G and its
 //! null space, the hand Jacobian J in contact frames, the contact compliance
 //! C = C_obj + C_tip + J C_q J^T, K = C^-1 and the object stiffness K_O = G K G^T.
 //!
@@ -45,7 +45,7 @@ pub fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// Grasp matrix G (6 x 3n) of contacts with frames `x_oc` in O: block i is
-/// `G_i = [R_OCi ; [p_OCi]x R_OCi]` (MODEL.md section 1), so that G f is the wrench of the
+/// `G_i = [R_OCi ; [p_OCi]x R_OCi]` (docs/model.md section 1), so that G f is the wrench of the
 /// contact forces on the object about O's origin, in O.
 pub fn grasp_matrix(x_oc: &[Isometry3<f64>], g: &mut DMatrix<f64>) {
     debug_assert_eq!(g.shape(), (6, 3 * x_oc.len()));
@@ -75,7 +75,7 @@ pub fn null_space(g: &DMatrix<f64>, rel_tol: f64) -> Result<(DMatrix<f64>, usize
     Ok((basis, rank))
 }
 
-/// The material point of the pad that touches the contact (MODEL.md section 1), in the
+/// The material point of the pad that touches the contact (docs/model.md section 1), in the
 /// tip link T: p_TC = tip_offset + rho R_TW z_WC, with z_WC the contact's inward normal
 /// in W and the tip pose of the current `data` (the placement configuration).
 pub fn pad_contact_point(
@@ -247,7 +247,7 @@ pub fn hand_jacobian(
     }
 }
 
-/// Contact compliance C = C_obj + C_tip + J C_q J^T (MODEL.md section 1) into `gd.c`.
+/// Contact compliance C = C_obj + C_tip + J C_q J^T (docs/model.md section 1) into `gd.c`.
 ///
 /// `kp` holds the servo gain of every joint variable (C_q = diag(1/kp)); C_tip is
 /// diag(c_t, c_t, c_n) per contact from each finger's pad; `c_obj` (3n x 3n, m/N) is the

@@ -547,7 +547,7 @@ const X: [(&str, f64); 3] = [("f1", 0.0), ("f2", -0.1), ("f3", 0.1)];
 const DIAMETER: f64 = 0.01;
 
 /// The beam's local compliances along the contact normals, per contact index (m/N),
-/// written out from eq. 22 (MODEL.md section 3) with a = x_1 - x_2, L = x_3 - x_2 and
+/// written out from eq. 22 (docs/model.md section 3) with a = x_1 - x_2, L = x_3 - x_2 and
 /// J_z = pi d^4 / 64:
 ///   k_1^-1 = a^2 (L-a)^2 / (6 L E J_z),  k_2^-1 = a^2 (L-a) / (6 E J_z),
 ///   k_3^-1 = a (L-a)^2 / (6 E J_z).

@@ -1,4 +1,4 @@
-//! The Euler-Bernoulli beam object model (MODEL.md section 3) against independent
+//! The Euler-Bernoulli beam object model (docs/model.md section 3) against independent
 //! textbook results, finite differences and symmetry, never against the paper's printed
 //! eq. 19 (which has sign errors).
 //!

@@ -1,4 +1,4 @@
-//! Grasp quantities of MODEL.md section 1: contact frames, G and null(G) against wrenches
+//! Grasp quantities of docs/model.md section 1: contact frames, G and null(G) against wrenches
 //! summed directly, J against finite differences of the material contact point, the
 //! assembly of C, K and K_O against plain matrix algebra, a two-finger case worked by
 //! hand, and K_O of the paper grasp.
@@ -594,7 +594,7 @@ struct Reference {
     q: Vec<f64>,
 }
 
-/// robots/README.md section 1, "Reference grasp": the paper's beam (MODEL.md section 8),
+/// robots/README.md section 1, "Reference grasp": the paper's beam (docs/model.md section 8),
 /// 10 mm diameter, contacts at x = -0.1 (C_2), 0 (C_1, opposite side), +0.1 (C_3).
 // The angles are copied verbatim from robots/README.md (17 significant digits).
 #[allow(clippy::excessive_precision)]

@@ -1,4 +1,4 @@
-//! The cone programme of MODEL.md section 6 (`optimal_squeeze`) against checks it does
+//! The cone programme of docs/model.md section 6 (`optimal_squeeze`) against checks it does
 //! not compute itself:
 //!
 //! * with the internal force fixed to the preload's own, the programme's alpha along
@@ -368,7 +368,7 @@ fn a_squeeze_floor_the_energy_limit_cannot_store_is_infeasible() {
     let pre = preload(&g, &sc.squeeze, &sc.q_start, &settings).unwrap();
     let mut ws = Workspace::new(&g);
     let c = g.object.c_obj.clone().unwrap();
-    // The beam's compliance is diagonal, along the normals (MODEL.md section 3): any
+    // The beam's compliance is diagonal, along the normals (docs/model.md section 3): any
     // squeeze with f_z,i >= p at every contact stores at least 1/2 p^2 sum_i c_ii.
     let p = 5.0;
     let e_least: f64 = (0..3)

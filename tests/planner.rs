@@ -1,4 +1,4 @@
-//! The planner (MODEL.md section 7, issue 4): search space input, candidate evaluation
+//! The planner (docs/model.md section 7, issue 4): search space input, candidate evaluation
 //! against the study path, the search against an exhaustive grid, determinism across
 //! thread counts and seeds, infeasible candidates by reason, cancellation, and checking
 //! a chosen grasp against new directions.

@@ -769,7 +769,7 @@ fn squeeze_scaling_fails_only_at_first_order_in_the_preload_deformation() {
 // 4. The forces at the limit satisfy every constraint, and the binding one is active.
 // ---------------------------------------------------------------------------------
 
-/// Every constraint of MODEL.md section 5 as a margin (>= 0 while it holds), in its own
+/// Every constraint of docs/model.md section 5 as a margin (>= 0 while it holds), in its own
 /// unit (N for forces, J, rad, N m), from contact forces in contact frames `f_c`, joint
 /// values `q` and joint torques `tau`, computed here from its definition.
 fn margins(g: &Grasp, f_c: &[[f64; 3]], q: &[f64], tau: &[f64]) -> Vec<(Binding, f64)> {
@@ -927,7 +927,7 @@ fn the_forces_at_the_limit_satisfy_every_constraint_and_the_binding_one_is_activ
                     let m = margins(&g, &r.limit.f_c, &r.limit.q, &r.limit.torques);
                     if r.alpha_max == 0.0 {
                         // Only when the preload itself already violates the binding
-                        // constraint (MODEL.md section 5: e.g. motors too weak for the
+                        // constraint (docs/model.md section 5: e.g. motors too weak for the
                         // squeeze); the limit state is then the preload.
                         let v = m.iter().find(|(b, _)| *b == r.binding).map(|(_, v)| *v);
                         prop_assert!(
@@ -1013,7 +1013,7 @@ fn the_forces_at_the_limit_satisfy_every_constraint_and_the_binding_one_is_activ
 /// Tolerance: 1e-12 of the sum of the magnitudes of the terms summed (forces, their
 /// moments and the load). The preload's pattern is projected onto null(G) at the
 /// deformed geometry, and the frames' fixed point is iterated until it no longer changes;
-/// the path is corrected onto the equilibrium manifold at every step (MODEL.md section
+/// the path is corrected onto the equilibrium manifold at every step (docs/model.md section
 /// 2), which leaves the residual at round-off (~1e-16 per term) times the few-hundred
 /// steps' accumulation, far below 1e-12; a discretisation error of the correction would
 /// show at the step tolerance, 1e-5, instead.

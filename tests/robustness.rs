@@ -108,7 +108,7 @@ fn evaluate_with(
                     Err(e) => panic!("{case}: an error that names no physical cause: {e}"),
                 }
             }
-            // The oracle that holds for every grasp (MODEL.md section 2): with the
+            // The oracle that holds for every grasp (docs/model.md section 2): with the
             // geometry frozen, the continuation follows the closed form of linear mode,
             // and its feasible bracket end lies within alpha_tolerance of it. Plus
             // round-off: the continuation accumulates every contact's force over its
@@ -789,7 +789,7 @@ force = [0.7071067811865476, 0.0, -0.7071067811865476]
 
 /// Supports at the very ends of a 0.2 m beam (x = +-0.1 m = +-length / 2, the reference
 /// grasp's supports), 1e-9 m inside them, and 1e-9 m beyond them. The beam model of
-/// MODEL.md section 3 is the span between the supports (it has no overhang beyond them,
+/// docs/model.md section 3 is the span between the supports (it has no overhang beyond them,
 /// so its length only says where contacts may go): contacts exactly at the ends are
 /// accepted, their results finite and continuous with those 1e-9 m inside (alpha_max
 /// changes at most by its slope in x, ~alpha / 0.1 m, times 1e-9 m, plus the bracket:

@@ -1,4 +1,4 @@
-//! The constraints of MODEL.md section 5 as margins: each is >= 0 while it holds, is
+//! The constraints of docs/model.md section 5 as margins: each is >= 0 while it holds, is
 //! dimensionless, and is continuous along the path, so the first crossing of any of
 //! them is the root of their minimum.
 

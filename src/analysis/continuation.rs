@@ -1,4 +1,4 @@
-//! alpha_max by continuation (MODEL.md sections 2 and 5, the paper's Algorithm 2):
+//! alpha_max by continuation (docs/model.md sections 2 and 5, the paper's Algorithm 2):
 //! the quasi-static path from the preloaded state under a growing world-fixed load,
 //! integrated by Heun's method under step control, with the equilibrium residual fed
 //! back at every step and the first constraint crossing located by safeguarded
@@ -287,7 +287,7 @@ fn step_factor(err: f64, tol: f64) -> f64 {
     }
 }
 
-/// alpha_max along `dir` from the preloaded state (MODEL.md section 5).
+/// alpha_max along `dir` from the preloaded state (docs/model.md section 5).
 ///
 /// Integrates the quasi-static path with geometry updates (unless
 /// `settings.update_geometry` is false) by Heun's method, step size controlled to

@@ -1,4 +1,4 @@
-//! The state along the disturbance path and everything derived from it (MODEL.md
+//! The state along the disturbance path and everything derived from it (docs/model.md
 //! section 2), on a preallocated [`Workspace`]: contact frames, G, J, C, K, K_O and
 //! the tangent of the quasi-static path.
 
@@ -19,7 +19,7 @@ pub struct State {
     /// Joint values q (rad or m).
     pub q: Vec<f64>,
     /// Contact forces of the fingers on the object, as vectors in O (N). Tracked as
-    /// vectors because the contact frames themselves depend on them (MODEL.md section 3).
+    /// vectors because the contact frames themselves depend on them (docs/model.md section 3).
     pub f_o: Vec<Vector3<f64>>,
 }
 
@@ -359,7 +359,7 @@ pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vect
     r
 }
 
-/// The response to a load increment `u` (in O) at the evaluated state (MODEL.md
+/// The response to a load increment `u` (in O) at the evaluated state (docs/model.md
 /// section 2): dX_O = K_O^-1 u on range(G), df = -K G^T dX_O, dq = -C_q J^T df.
 /// Errors if K_O could not be factored (unstable grasp).
 pub(crate) fn respond(

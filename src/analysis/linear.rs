@@ -1,4 +1,4 @@
-//! Linear mode in closed form (MODEL.md section 2): G, J, K frozen at the preloaded
+//! Linear mode in closed form (docs/model.md section 2): G, J, K frozen at the preloaded
 //! state, f(alpha) = f_0 + alpha df_1 with df_1 = -K G^T K_O^-1 d_O, and every
 //! constraint a linear or quadratic inequality in alpha.
 

@@ -1,4 +1,4 @@
-//! Stability analysis (MODEL.md sections 2, 4 and 5): the preload, the quasi-static
+//! Stability analysis (docs/model.md sections 2, 4 and 5): the preload, the quasi-static
 //! response to a disturbance ramp, and alpha_max.
 //!
 //! The constant problem is a [`Grasp`] (hand, object, which finger touches which
@@ -95,7 +95,7 @@ pub struct TaskDirection {
 /// Settings of the analysis.
 #[derive(Debug, Clone, Copy)]
 pub struct Settings {
-    /// Geometry updated along the path (MODEL.md section 2). `false` freezes G, J, K
+    /// Geometry updated along the path (docs/model.md section 2). `false` freezes G, J, K
     /// and the load's frame at the preloaded state: the continuation then follows
     /// linear mode exactly.
     pub update_geometry: bool,
@@ -111,7 +111,7 @@ pub struct Settings {
     /// default 3e-5 keeps that integration error (<= 5e-7 relative) below the
     /// bracket `alpha_tolerance`.
     pub step_tolerance: f64,
-    /// Number of preload increments (MODEL.md section 4).
+    /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
     /// Inverse kinematics used for placement and preload.
     pub ik: IkSettings,

@@ -1,4 +1,4 @@
-//! Placement and preload (MODEL.md section 4, the paper's Algorithm 1).
+//! Placement and preload (docs/model.md section 4, the paper's Algorithm 1).
 
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
 

@@ -139,7 +139,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The cone programme alone (MODEL.md section 6): the internal forces that
+    /// The cone programme alone (docs/model.md section 6): the internal forces that
     /// maximise the worst-case linear margin over a task, for the scenario's grasp.
     OptimizeSqueeze {
         /// Scenario file (.toml).

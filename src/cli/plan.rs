@@ -1,5 +1,5 @@
 //! `graspwell plan` (the parallel grasp search) and `graspwell optimize-squeeze` (the
-//! cone programme of MODEL.md section 6 alone).
+//! cone programme of docs/model.md section 6 alone).
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -335,7 +335,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: optimal internal forces (linear mode at the preloaded geometry, MODEL.md section 6): {:?}",
+        "{}: optimal internal forces (linear mode at the preloaded geometry, docs/model.md section 6): {:?}",
         sc.path.display(),
         r.status
     );

@@ -1,5 +1,5 @@
 //! Task files: the disturbances a pick-and-place move will cause, as the directions the
-//! planner scores a grasp on (MODEL.md sections 6 and 7). TOML, SI units (m, s, kg, N,
+//! planner scores a grasp on (docs/model.md sections 6 and 7). TOML, SI units (m, s, kg, N,
 //! N m). Every field is described below.
 //!
 //! **Frame.** A task is expressed in the hand's frame W (the palm, the URDF root), like

@@ -1,4 +1,4 @@
-//! The Euler-Bernoulli beam of the paper (MODEL.md section 3): local compliances of
+//! The Euler-Bernoulli beam of the paper (docs/model.md section 3): local compliances of
 //! eq. 22 and frame rotations from the slope of the deflection line.
 //!
 //! The beam's axis is O's x. Three contacts: two supports on one side (C_2 at x_2 <

@@ -1,4 +1,4 @@
-//! Object models (MODEL.md section 3): the local compliance C_obj at the contacts and
+//! Object models (docs/model.md section 3): the local compliance C_obj at the contacts and
 //! how the contact frames move as the object deforms.
 //!
 //! An [`ObjectModel`] is built for one contact layout (its undeformed contact frames

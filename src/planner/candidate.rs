@@ -604,7 +604,7 @@ pub fn workspace(scenario: &Scenario) -> Result<Workspace> {
     Ok(Workspace::new(&scenario.grasp(None)?))
 }
 
-/// Evaluate one grasp design against `directions` (MODEL.md section 7): feasible when
+/// Evaluate one grasp design against `directions` (docs/model.md section 7): feasible when
 /// inverse kinematics places every contact within the joint limits and the preload
 /// stores at most E_max; then the score is min_j alpha_max(d_j) / s_j.
 ///

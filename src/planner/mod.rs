@@ -1,4 +1,4 @@
-//! The grasp planner (MODEL.md section 7): an outer search over contact placement on
+//! The grasp planner (docs/model.md section 7): an outer search over contact placement on
 //! the object (for a beam: each contact's axial position and side), joint-gain scales
 //! and the squeeze intensity lambda, for the grasp with the best worst-case margin
 //! min_j alpha_max(d_j) / s_j over a task's directions.

@@ -1,4 +1,4 @@
-//! The search space of the planner (MODEL.md section 7): contact placement on a beam,
+//! The search space of the planner (docs/model.md section 7): contact placement on a beam,
 //! joint-gain scales and the squeeze intensity, each within a user-given range, read
 //! from a scenario's `[search]` table (TOML, SI units):
 //!

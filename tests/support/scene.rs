@@ -1,7 +1,7 @@
 //! Random grasps of the paper's layout for the property and robustness tests: the
 //! bundled three-finger `robots/paper_hand` holding an object at three contacts, one
 //! load contact on O's +y side between two supports on the -y side (the layout the
-//! beam model covers, MODEL.md section 3), so that the same contacts can be given to a
+//! beam model covers, docs/model.md section 3), so that the same contacts can be given to a
 //! rigid, a compliance-matrix or a beam object.
 //!
 //! Everything is built in code (no scenario file), so that each property can change one
@@ -199,7 +199,7 @@ pub fn try_preload_with(
 /// here from scratch: the contact points from the object model at the state's forces
 /// and load (the beam bends under both), the wrench of each force summed contact by
 /// contact, plus the world-fixed load alpha d rotated into the state's O. For a state
-/// in equilibrium it is zero (MODEL.md section 2: G f + w_ext,O = 0).
+/// in equilibrium it is zero (docs/model.md section 2: G f + w_ext,O = 0).
 pub fn equilibrium_residual(g: &Grasp, dir: &Direction, s: &State) -> (Vector6<f64>, f64) {
     let r_ow = s.x_wo.rotation.inverse();
     let d = dir.wrench_w;

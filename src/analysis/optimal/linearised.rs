@@ -357,9 +357,9 @@ impl Linearised {
 
 /// The linear margin of a FIXED internal force `f_int` (3n, contact i in C_i at `pre`,
 /// N; used as given): per direction, the largest alpha in linear mode (geometry of
-/// `pre` frozen, MODEL.md section 2) with f(alpha) = f_int + alpha df_1,j satisfying
+/// `pre` frozen, docs/model.md section 2) with f(alpha) = f_int + alpha df_1,j satisfying
 /// the programme's constraints all the way from alpha = 0 (friction, f_z >= 0, energy,
-/// joint limits, effort; MODEL.md section 5), capped at alpha_cap, in closed form (a
+/// joint limits, effort; docs/model.md section 5), capped at alpha_cap, in closed form (a
 /// quadratic inequality per cone and for the energy); and min_j alpha_j / s_j.
 ///
 /// With `f_int` the preload's own forces this is [`crate::analysis::alpha_max_linear`] along each

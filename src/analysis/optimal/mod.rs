@@ -1,11 +1,11 @@
-//! Optimal internal forces (MODEL.md section 6): a second-order cone programme, solved
+//! Optimal internal forces (docs/model.md section 6): a second-order cone programme, solved
 //! with clarabel, for the squeeze that maximises the worst-case linear margin over a
 //! task's directions.
 //!
 //! # Formulation
 //!
 //! The geometry of the preloaded state is fixed: G, J, K, K_O, the contact frames, the
-//! joint values and the load's frame are those of `pre` (linear mode, MODEL.md
+//! joint values and the load's frame are those of `pre` (linear mode, docs/model.md
 //! section 2). N (3n x m) is an orthonormal basis of null(G) at `pre`
 //! ([`crate::grasp::null_space`]); for task direction j, df_1,j (3n, contact frames,
 //! N per unit alpha) and dq_1,j (rad or m per unit alpha) are the linear-mode response
@@ -18,8 +18,8 @@
 //! f_int = N y (3n, contact frames, N) and the contact forces along direction j are
 //! f_j(alpha_j) = N y + alpha_j df_1,j. The programme maximises t subject to:
 //!
-//! * margin: alpha_j >= t s_j (N), t >= 0 (MODEL.md section 6, 7: s_j = `required`);
-//! * friction (MODEL.md section 5, item 1): ||(f_x, f_y)_i|| <= mu_i f_z,i (N), a
+//! * margin: alpha_j >= t s_j (N), t >= 0 (docs/model.md section 6, 7: s_j = `required`);
+//! * friction (docs/model.md section 5, item 1): ||(f_x, f_y)_i|| <= mu_i f_z,i (N), a
 //!   second-order cone of dimension 3 per contact i;
 //! * contact (section 5, item 2): f_z,i >= 0 (N);
 //! * object energy (section 5, item 3, paper eq. 15): 1/2 f^T C_obj f <= E_max (J),
@@ -59,7 +59,7 @@
 //! * t = 0 at the optimum: no internal force resists some direction (for instance a
 //!   tangential load on frictionless contacts): [`Infeasibility::NoMargin`], naming the
 //!   directions whose own programme (that direction alone) has a zero margin.
-//! * A direction with a component outside range(G) (MODEL.md section 5, item 4):
+//! * A direction with a component outside range(G) (docs/model.md section 5, item 4):
 //!   [`Infeasibility::Uncontrollable`].
 
 use clarabel::solver::SolverStatus;
@@ -81,7 +81,7 @@ pub struct SqueezeOptions {
     /// it: the programme then gives its linear margin. It is not projected onto null(G).
     pub fixed_internal: Option<Vec<f64>>,
     /// Floor on every contact's internal normal force f_int,z,i (N), >= 0. Default 0:
-    /// the constraint f_z >= 0 of MODEL.md section 5 alone. Ignored with a fixed force.
+    /// the constraint f_z >= 0 of docs/model.md section 5 alone. Ignored with a fixed force.
     pub min_push: f64,
     /// Ceiling on every contact's internal normal force f_int,z,i (N), >= `min_push`.
     /// Ignored with a fixed force.
@@ -117,7 +117,7 @@ pub enum Infeasibility {
         /// Whether each alone has a margin and only the set has none.
         jointly: bool,
     },
-    /// These directions have a component outside range(G) (MODEL.md section 5,
+    /// These directions have a component outside range(G) (docs/model.md section 5,
     /// item 4): no contact force resists it, alpha_max = 0.
     Uncontrollable {
         /// The uncontrollable directions.
@@ -210,7 +210,7 @@ pub struct SolverReport {
     pub solves: usize,
 }
 
-/// The optimal squeeze of MODEL.md section 6. When `status.has_solution()` is false,
+/// The optimal squeeze of docs/model.md section 6. When `status.has_solution()` is false,
 /// `margin`, `lambda` and `energy` are 0, the vectors are zero (of their usual
 /// lengths) and `binding` is empty.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -234,7 +234,7 @@ pub struct OptimalSqueeze {
     /// Its null-space coordinates y (N), N the orthonormal basis of null(G) at `pre`
     /// (with a fixed internal force: N^T f_int).
     pub y: Vec<f64>,
-    /// Intensity lambda: the largest normal component of f_int (N), MODEL.md section 4.
+    /// Intensity lambda: the largest normal component of f_int (N), docs/model.md section 4.
     pub lambda: f64,
     /// Elastic energy of the object under f_int alone, 1/2 f^T C_obj f (J).
     pub energy: f64,
@@ -261,7 +261,7 @@ pub use linearised::linear_margin;
 use linearised::{bad, fixed_force, linearise};
 use programme::{Config, Goal, Problem, Solved, infeasible, solved};
 
-/// The optimal squeeze for `grasp` preloaded as `pre` against `directions` (MODEL.md
+/// The optimal squeeze for `grasp` preloaded as `pre` against `directions` (docs/model.md
 /// section 6; the formulation is in this module's documentation), with default
 /// [`SqueezeOptions`]: internal forces optimised over null(G), no floor or ceiling on
 /// their normal components beyond f_z >= 0. `settings.alpha_cap` is the ceiling on

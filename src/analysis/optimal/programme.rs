@@ -193,7 +193,7 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// The force constraints of one state (MODEL.md section 5 items 1, 2, 3, 5) into
+    /// The force constraints of one state (docs/model.md section 5 items 1, 2, 3, 5) into
     /// `rows`; `floor` (N) on the normal forces.
     pub(super) fn force_rows(
         &self,
