@@ -501,61 +501,32 @@ impl FiniteCompound<'_> {
     }
 }
 
-impl serde::ser::SerializeSeq for FiniteCompound<'_> {
-    type Ok = ();
-    type Error = NotFinite;
-    fn serialize_element<T: serde::Serialize + ?Sized>(
-        &mut self,
-        v: &T,
-    ) -> std::result::Result<(), NotFinite> {
-        self.element(v)
-    }
-    fn end(self) -> std::result::Result<(), NotFinite> {
-        self.finish()
-    }
+/// The four positional compounds (sequence, tuple, tuple struct, tuple variant) walk
+/// their elements alike: serde gives each its own trait, so one macro writes them.
+macro_rules! positional_compound {
+    ($($trait:ident :: $method:ident),* $(,)?) => {$(
+        impl serde::ser::$trait for FiniteCompound<'_> {
+            type Ok = ();
+            type Error = NotFinite;
+            fn $method<T: serde::Serialize + ?Sized>(
+                &mut self,
+                v: &T,
+            ) -> std::result::Result<(), NotFinite> {
+                self.element(v)
+            }
+            fn end(self) -> std::result::Result<(), NotFinite> {
+                self.finish()
+            }
+        }
+    )*};
 }
 
-impl serde::ser::SerializeTuple for FiniteCompound<'_> {
-    type Ok = ();
-    type Error = NotFinite;
-    fn serialize_element<T: serde::Serialize + ?Sized>(
-        &mut self,
-        v: &T,
-    ) -> std::result::Result<(), NotFinite> {
-        self.element(v)
-    }
-    fn end(self) -> std::result::Result<(), NotFinite> {
-        self.finish()
-    }
-}
-
-impl serde::ser::SerializeTupleStruct for FiniteCompound<'_> {
-    type Ok = ();
-    type Error = NotFinite;
-    fn serialize_field<T: serde::Serialize + ?Sized>(
-        &mut self,
-        v: &T,
-    ) -> std::result::Result<(), NotFinite> {
-        self.element(v)
-    }
-    fn end(self) -> std::result::Result<(), NotFinite> {
-        self.finish()
-    }
-}
-
-impl serde::ser::SerializeTupleVariant for FiniteCompound<'_> {
-    type Ok = ();
-    type Error = NotFinite;
-    fn serialize_field<T: serde::Serialize + ?Sized>(
-        &mut self,
-        v: &T,
-    ) -> std::result::Result<(), NotFinite> {
-        self.element(v)
-    }
-    fn end(self) -> std::result::Result<(), NotFinite> {
-        self.finish()
-    }
-}
+positional_compound!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field,
+);
 
 impl serde::ser::SerializeMap for FiniteCompound<'_> {
     type Ok = ();
