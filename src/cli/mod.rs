@@ -1,5 +1,5 @@
-//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`
-//! and `optimize-squeeze`.
+//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`,
+//! `batch` and `optimize-squeeze`.
 //!
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
@@ -10,6 +10,7 @@
 //! it reaches the kinematics, which assert their preconditions; every output path is
 //! checked before the computation, and every number before it is printed (`output`).
 
+mod batch;
 mod evaluate;
 mod input;
 mod kinematics;
@@ -136,6 +137,33 @@ enum Command {
         #[arg(long, value_name = "FILE.json")]
         out: Option<PathBuf>,
         /// Print the result as JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Many independent plans, one result file each (`OUT/NAME.json`, the format of
+    /// `plan --out`): resumable, a rerun skips every job whose result exists.
+    #[command(
+        after_help = "JOBS is a JSON Lines file, one job per line:\n  {\"name\": \"beam1\", \"scenario\": \"a.toml\", \"task\": \"t.toml\", \"budget\": 500, \"seed\": 1}\n(paths relative to the jobs file; name, budget, seed and top optional), or a directory\nwhere each NAME.task.toml pairs with NAME.toml.\n\nExample:\n  graspwell batch examples/batch/jobs.jsonl --out results/"
+    )]
+    Batch {
+        /// Jobs: a JSON Lines file, or a directory of NAME.toml + NAME.task.toml pairs.
+        jobs: PathBuf,
+        /// Directory for the results (created if absent).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Candidates per plan, where a job does not say (overrides search.budget).
+        #[arg(long)]
+        budget: Option<usize>,
+        /// Worker threads of each plan (default: all cores). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Seed, where a job does not say (overrides search.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Length of each plan's ranked list, where a job does not say.
+        #[arg(long)]
+        top: Option<usize>,
+        /// Print the report as JSON instead of a summary.
         #[arg(long)]
         json: bool,
     },
@@ -388,6 +416,25 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
                 seed: *seed,
                 top: *top,
                 out: out.as_ref(),
+                json: *json,
+            });
+        }
+        Command::Batch {
+            jobs,
+            out,
+            budget,
+            threads,
+            seed,
+            top,
+            json,
+        } => {
+            return batch::batch(&batch::BatchArgs {
+                jobs,
+                out,
+                budget: *budget,
+                threads: *threads,
+                seed: *seed,
+                top: *top,
                 json: *json,
             });
         }

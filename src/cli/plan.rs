@@ -23,47 +23,48 @@ pub struct PlanArgs<'a> {
     pub json: bool,
 }
 
-/// The JSON file `--out` writes: the plan result and whether the run is complete.
+/// The JSON file `--out` writes (and `batch` writes per job): the plan result and
+/// whether the run is complete.
 #[derive(serde::Serialize)]
-struct OutFile<'a> {
+pub(super) struct OutFile<'a> {
     /// "running" (best so far, refreshed after each batch), "finished" or "interrupted".
-    status: &'a str,
-    units: &'static str,
+    pub(super) status: &'a str,
+    pub(super) units: &'static str,
     /// Candidates evaluated so far, of the budget.
-    done: usize,
-    total: usize,
+    pub(super) done: usize,
+    pub(super) total: usize,
     /// The best candidate so far (while running) ...
     #[serde(skip_serializing_if = "Option::is_none")]
-    best_so_far: Option<&'a Candidate>,
+    pub(super) best_so_far: Option<&'a Candidate>,
     /// ... and the whole result at the end.
     #[serde(skip_serializing_if = "Option::is_none")]
-    result: Option<&'a PlanResult>,
+    pub(super) result: Option<&'a PlanResult>,
 }
 
-const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
+impl<'a> OutFile<'a> {
+    /// The file of a run that has ended (finished or interrupted).
+    pub(super) fn ended(result: &'a PlanResult) -> Self {
+        OutFile {
+            status: if result.interrupted {
+                "interrupted"
+            } else {
+                "finished"
+            },
+            units: UNITS,
+            done: result.counts.evaluated,
+            total: result.budget,
+            best_so_far: None,
+            result: Some(result),
+        }
+    }
+}
+
+pub(super) const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
 
 /// Run the planner; returns the text for stdout and the exit code: 0 with a grasp,
 /// [`super::EXIT_NO_FEASIBLE`] without one.
 pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
-    let cl = |field: &str, msg: String| Error::input(Source::CommandLine, field, msg);
-    if a.budget == Some(0) {
-        return Err(cl("--budget", "must be at least 1 candidate".into()));
-    }
-    if a.threads == Some(0) {
-        return Err(cl("--threads", "must be at least 1".into()));
-    }
-    if let Some(t) = a.threads.filter(|&t| t > crate::planner::MAX_THREADS) {
-        return Err(cl(
-            "--threads",
-            format!(
-                "{t} is more than {} (the result does not depend on the thread count)",
-                crate::planner::MAX_THREADS
-            ),
-        ));
-    }
-    if a.top == Some(0) {
-        return Err(cl("--top", "must be at least 1".into()));
-    }
+    check_options(a.budget, a.threads, a.top)?;
     // Declared before the planner, whose progress callback borrows them.
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(0);
@@ -77,7 +78,6 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     });
     let sc = crate::io::load_scenario(a.scenario)?;
     let task = crate::io::load_task(a.task)?;
-    check_task(&sc, &task)?;
     // Before the search, so a bad path costs nothing.
     let sources = [
         sc.path.as_path(),
@@ -90,19 +90,7 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
         .map(|f| super::output::prepare("--out", f, &sources))
         .transpose()?;
     let input = super::inputs(&[&sc.path, &task.path]);
-    let mut planner = Planner::from_scenario(&sc, &task.directions)?;
-    if let Some(b) = a.budget {
-        planner = planner.budget(b);
-    }
-    if let Some(t) = a.threads {
-        planner = planner.threads(t);
-    }
-    if let Some(s) = a.seed {
-        planner = planner.seed(s);
-    }
-    if let Some(k) = a.top {
-        planner = planner.top(k);
-    }
+    let mut planner = configured(&sc, &task, a.budget, a.threads, a.seed, a.top)?;
     // Ctrl-C, SIGTERM (what `timeout` and `kill` send) and SIGHUP (the terminal closed)
     // stop the search after the current batch; the result is the best so far.
     let cancel = Arc::new(AtomicBool::new(false));
@@ -155,18 +143,7 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     }
     super::output::check_finite(&result, &input)?;
     if let Some(o) = &out {
-        let file = OutFile {
-            status: if result.interrupted {
-                "interrupted"
-            } else {
-                "finished"
-            },
-            units: UNITS,
-            done: result.counts.evaluated,
-            total: result.budget,
-            best_so_far: None,
-            result: Some(&result),
-        };
+        let file = OutFile::ended(&result);
         if let Err(e) = o.write(super::to_json(&file)?.as_bytes()) {
             // The search is done: print its result before reporting that it could not
             // be saved, so it is not lost.
@@ -189,6 +166,61 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
         return Ok((super::to_json(&result)?, code));
     }
     Ok((summary(&sc, &result), code))
+}
+
+/// The command line's overrides of the search, checked (each names its option).
+pub(super) fn check_options(
+    budget: Option<usize>,
+    threads: Option<usize>,
+    top: Option<usize>,
+) -> Result<()> {
+    let cl = |field: &str, msg: String| Error::input(Source::CommandLine, field, msg);
+    if budget == Some(0) {
+        return Err(cl("--budget", "must be at least 1 candidate".into()));
+    }
+    if threads == Some(0) {
+        return Err(cl("--threads", "must be at least 1".into()));
+    }
+    if let Some(t) = threads.filter(|&t| t > crate::planner::MAX_THREADS) {
+        return Err(cl(
+            "--threads",
+            format!(
+                "{t} is more than {} (the result does not depend on the thread count)",
+                crate::planner::MAX_THREADS
+            ),
+        ));
+    }
+    if top == Some(0) {
+        return Err(cl("--top", "must be at least 1".into()));
+    }
+    Ok(())
+}
+
+/// The planner of a scenario and task with the command line's overrides (budget,
+/// threads, seed, top); the task's directions are checked against the scenario first.
+pub(super) fn configured<'s>(
+    sc: &'s crate::io::Scenario,
+    task: &crate::io::Task,
+    budget: Option<usize>,
+    threads: Option<usize>,
+    seed: Option<u64>,
+    top: Option<usize>,
+) -> Result<Planner<'s>> {
+    check_task(sc, task)?;
+    let mut planner = Planner::from_scenario(sc, &task.directions)?;
+    if let Some(b) = budget {
+        planner = planner.budget(b);
+    }
+    if let Some(t) = threads {
+        planner = planner.threads(t);
+    }
+    if let Some(s) = seed {
+        planner = planner.seed(s);
+    }
+    if let Some(k) = top {
+        planner = planner.top(k);
+    }
+    Ok(planner)
 }
 
 /// The task's directions against the scenario's ceiling alpha_cap (the task file alone
