@@ -34,7 +34,8 @@
 //! - [`planner`]: the grasp planner (scrambled Halton sampling, then a pattern-search
 //!   refinement; parallel and deterministic whatever the thread count), and
 //!   [`planner::PreparedGrasp`] to check a chosen grasp against new directions;
-//! - [`cli`]: the command line, rendering for people and pipelines.
+//! - `cli` (feature `cli`, on by default): the command line, rendering for people and
+//!   pipelines.
 //!
 //! # Example: plan a grasp, then check it
 //!
@@ -96,6 +97,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod fsio;
