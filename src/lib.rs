@@ -36,7 +36,8 @@
 //!   [`planner::PreparedGrasp`] to check a chosen grasp against new directions;
 //! - [`view`]: the scene of a grasp as plain data (links, object, contacts, cones,
 //!   forces, direction), drawn as an offline HTML page (three.js) and a three-view SVG;
-//! - [`cli`]: the command line, rendering for people and pipelines.
+//! - `cli` (feature `cli`, on by default): the command line, rendering for people and
+//!   pipelines.
 //!
 //! # Example: plan a grasp, then check it
 //!
@@ -98,6 +99,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod fsio;
