@@ -1,0 +1,816 @@
+//! `graspwell._graspwell`: the PyO3 extension module behind the Python package `graspwell`
+//! (python/graspwell). It exposes the library, not the command line: hands, scenarios,
+//! preload, alpha_max (continuation and linear mode, docs/model.md sections 4 and 5), the
+//! scenario's table, the optimal squeeze (section 6) and the planner.
+//!
+//! Objects crossing the boundary own what they use (an `Arc` of the loaded scenario or
+//! hand model): nothing here borrows across calls. Results are returned as Python dicts
+//! and lists built from the library's own serde serialisation (the same field names and
+//! f64 values as the command line's `--json`); python/graspwell turns them into typed
+//! objects with NumPy arrays and checks Python argument types, shapes and dtypes.
+//! Library errors become the exceptions of `graspwell.errors`, carrying the message,
+//! file and field. Long calls release the GIL; the planner's progress callback and
+//! Python's signal handlers run on the calling thread between batches, and Ctrl-C (or an
+//! exception raised by the callback) stops the search through its cancel flag. Units are
+//! SI throughout (m, N, N m, rad, J).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
+use graspwell::analysis::{
+    AlphaMax, Direction, Preloaded, Workspace, alpha_max, alpha_max_linear, optimal_squeeze,
+    preload, result_label,
+};
+use graspwell::error::{Error, Source};
+use graspwell::hand::{FingerSpec, HandModel, Pad, build_hand, load_hand as lib_load_hand};
+use graspwell::io::{Scenario as LibScenario, load_scenario, load_task, parse_scenario};
+use graspwell::planner::{MAX_THREADS, Planner};
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// A library error as the matching exception of `graspwell.errors`, with the
+/// library's message and, where it has them, the file and the field.
+fn to_py(py: Python<'_>, e: Error) -> PyErr {
+    let message = e.to_string();
+    let (class, file, field): (&str, Option<String>, Option<String>) = match &e {
+        Error::Io { file, .. } => ("FileError", Some(file.display().to_string()), None),
+        Error::Input { origin, field, .. } => (
+            "InputError",
+            match origin {
+                Source::File(p) => Some(p.display().to_string()),
+                _ => None,
+            },
+            Some(field.clone()),
+        ),
+        Error::Output { file, option, .. } => (
+            "OutputError",
+            Some(file.display().to_string()),
+            Some(option.clone()),
+        ),
+        Error::Environment(_) => ("OutputError", None, None),
+        Error::NonFinite { input, field, .. } => {
+            ("InternalError", Some(input.clone()), Some(field.clone()))
+        }
+        Error::Internal(_) => ("InternalError", None, None),
+        _ => ("AnalysisError", None, None),
+    };
+    let made = py
+        .import("graspwell.errors")
+        .and_then(|m| m.getattr(class))
+        .and_then(|c| c.call1((message.clone(), file, field)));
+    match made {
+        Ok(inst) => PyErr::from_value(inst),
+        // graspwell.errors is part of the package; without it, still an exception.
+        Err(_) => pyo3::exceptions::PyRuntimeError::new_err(message),
+    }
+}
+
+/// A bad argument of a Python call, as `graspwell.errors.InputError` (a ValueError).
+fn arg_error(field: &str, message: impl Into<String>) -> Error {
+    Error::input(Source::Api, field, message.into())
+}
+
+/// A serde value as Python objects (dict, list, float, int, str, bool, None).
+fn to_object<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
+    let value = serde_json::to_value(v)
+        .map_err(|e| to_py(py, Error::Internal(format!("cannot serialize: {e}"))))?;
+    value_to_py(py, &value)
+}
+
+fn value_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => {
+            if let Some(i) = n.as_u64() {
+                i.into_pyobject(py)?.into_any()
+            } else if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any()
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any()
+            }
+        }
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(a) => {
+            let list = PyList::empty(py);
+            for x in a {
+                list.append(value_to_py(py, x)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, value_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// Pretty JSON and a newline: the command line's `--json` text.
+fn to_json<T: serde::Serialize>(v: &T) -> Result<String, Error> {
+    let mut s = serde_json::to_string_pretty(v)
+        .map_err(|e| Error::Internal(format!("cannot serialize JSON: {e}")))?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// A hand model (docs/model.md section 1): fingers, joint variables in the order of q,
+/// their limits (rad or m) and default servo gains (N m/rad, N/m for prismatic).
+#[pyclass(frozen, module = "graspwell._graspwell")]
+struct Hand {
+    model: Arc<HandModel>,
+    path: PathBuf,
+    urdf_path: PathBuf,
+}
+
+#[pymethods]
+impl Hand {
+    /// The URDF's robot name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model.name.clone()
+    }
+    /// The hand description file (or the bare URDF).
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.path.clone()
+    }
+    /// The URDF behind the hand.
+    #[getter]
+    fn urdf_path(&self) -> PathBuf {
+        self.urdf_path.clone()
+    }
+    /// Finger names, in the hand's finger order.
+    #[getter]
+    fn fingers(&self) -> Vec<String> {
+        self.model.fingers.iter().map(|f| f.name.clone()).collect()
+    }
+    /// Joint variable names, in the order of q.
+    #[getter]
+    fn joints(&self) -> Vec<String> {
+        self.model.joints.iter().map(|j| j.name.clone()).collect()
+    }
+    /// Lower joint limits (rad or m), in the order of q.
+    #[getter]
+    fn lower(&self) -> Vec<f64> {
+        self.model.joints.iter().map(|j| j.lower).collect()
+    }
+    /// Upper joint limits (rad or m), in the order of q.
+    #[getter]
+    fn upper(&self) -> Vec<f64> {
+        self.model.joints.iter().map(|j| j.upper).collect()
+    }
+    /// Effort limits (N m or N), in the order of q.
+    #[getter]
+    fn effort(&self) -> Vec<f64> {
+        self.model.joints.iter().map(|j| j.effort).collect()
+    }
+    /// Default servo gains k_p (N m/rad, N/m for prismatic); NaN for a bare URDF.
+    #[getter]
+    fn kp(&self) -> Vec<f64> {
+        self.model.kp.clone()
+    }
+    /// The mid-range configuration (rad or m).
+    fn mid_configuration(&self) -> Vec<f64> {
+        self.model.mid_configuration()
+    }
+}
+
+/// Load a hand: a hand description file (.toml), or a bare URDF with `tips`, a list of
+/// (tip link, pad centre in the tip link frame, m); each tip becomes a finger named
+/// after its link, mounted on the URDF root, with a point pad.
+#[pyfunction]
+#[pyo3(signature = (path, tips=None))]
+fn load_hand(
+    py: Python<'_>,
+    path: PathBuf,
+    tips: Option<Vec<(String, [f64; 3])>>,
+) -> PyResult<Hand> {
+    py.detach(|| load_hand_inner(&path, tips))
+        .map_err(|e| to_py(py, e))
+}
+
+fn load_hand_inner(path: &Path, tips: Option<Vec<(String, [f64; 3])>>) -> Result<Hand, Error> {
+    let is_toml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    match tips {
+        None => {
+            if !is_toml && path.extension().is_some() {
+                return Err(arg_error(
+                    "tips",
+                    format!(
+                        "{} is not a hand description file (.toml): for a bare URDF name its fingertips with tips=[(link, (x, y, z)), ...]",
+                        path.display()
+                    ),
+                ));
+            }
+            let h = lib_load_hand(path)?;
+            Ok(Hand {
+                model: Arc::new(h.model),
+                path: h.path,
+                urdf_path: h.urdf_path,
+            })
+        }
+        Some(_) if is_toml => Err(arg_error(
+            "tips",
+            format!(
+                "{} is a hand description file, which names its fingers itself; tips are for a bare URDF",
+                path.display()
+            ),
+        )),
+        Some(tips) => {
+            if tips.is_empty() {
+                return Err(arg_error("tips", "give at least one fingertip link"));
+            }
+            let robot = graspwell::hand::read_urdf(path)?;
+            let tree = graspwell::hand::urdf_tree(&robot, &Source::from(path))?;
+            let root = tree.root.to_string();
+            for (i, (link, p)) in tips.iter().enumerate() {
+                if !tree.links.contains(link.as_str()) {
+                    return Err(arg_error(
+                        &format!("tips[{i}]"),
+                        format!("link '{link}' is not in {}", path.display()),
+                    ));
+                }
+                if p.iter()
+                    .any(|v| !v.is_finite() || v.abs() > graspwell::hand::MAX_LENGTH)
+                {
+                    return Err(arg_error(
+                        &format!("tips[{i}]"),
+                        format!(
+                            "pad centre {p:?} m must be finite and within +-{} m",
+                            graspwell::hand::MAX_LENGTH
+                        ),
+                    ));
+                }
+            }
+            let specs: Vec<FingerSpec> = tips
+                .iter()
+                .map(|(link, p)| FingerSpec {
+                    name: link.clone(),
+                    base_link: root.clone(),
+                    tip_link: link.clone(),
+                    pad: Pad {
+                        p_tpad: *p,
+                        ..Pad::default()
+                    },
+                })
+                .collect();
+            let name = if robot.name.is_empty() {
+                path.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            } else {
+                robot.name.clone()
+            };
+            let model = build_hand(&name, &robot, &Source::from(path), &specs, &|i| {
+                format!("tips[{i}] ({})", specs[i].tip_link)
+            })?;
+            Ok(Hand {
+                model: Arc::new(model),
+                path: path.to_path_buf(),
+                urdf_path: path.to_path_buf(),
+            })
+        }
+    }
+}
+
+/// A loaded, validated scenario (a grasp to analyse): hand, object, contacts, gains,
+/// squeeze, settings, directions and object variants. Preloads are computed once per
+/// variant and kept.
+#[pyclass(frozen, module = "graspwell._graspwell")]
+struct Scenario {
+    sc: Arc<LibScenario>,
+    preloads: Mutex<HashMap<usize, Arc<Preloaded>>>,
+}
+
+impl Scenario {
+    fn new(sc: LibScenario) -> Self {
+        Scenario {
+            sc: Arc::new(sc),
+            preloads: Mutex::new(HashMap::new()),
+        }
+    }
+
+    fn variant_index(&self, variant: Option<usize>) -> Result<usize, Error> {
+        let v = variant.unwrap_or(0);
+        if v >= self.sc.variants.len() {
+            return Err(arg_error(
+                "variant",
+                format!(
+                    "{v} is out of range: {} has {} object variant(s)",
+                    self.sc.path.display(),
+                    self.sc.variants.len()
+                ),
+            ));
+        }
+        Ok(v)
+    }
+
+    /// The preload of variant `v`, computed on first use.
+    fn preloaded(&self, v: usize) -> Result<Arc<Preloaded>, Error> {
+        if let Some(p) = self.cache().get(&v) {
+            return Ok(p.clone());
+        }
+        let sc = &self.sc;
+        let grasp = sc.grasp(sc.variants[v].young_modulus)?;
+        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings)
+            .map_err(|e| sc.locate_error(e))?;
+        let pre = Arc::new(pre);
+        self.cache().insert(v, pre.clone());
+        Ok(pre)
+    }
+
+    fn cache(&self) -> std::sync::MutexGuard<'_, HashMap<usize, Arc<Preloaded>>> {
+        // A panic cannot happen while the lock is held (inserts and lookups only).
+        self.preloads.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The direction named by index or given as a 3-vector (force, N per unit alpha)
+    /// or 6-vector (force; moment about O's origin), in W.
+    fn direction(
+        &self,
+        index: Option<usize>,
+        vector: Option<Vec<f64>>,
+    ) -> Result<Direction, Error> {
+        let d = match (index, vector) {
+            (Some(i), None) => match self.sc.directions.get(i) {
+                Some(d) => d.direction,
+                None => {
+                    return Err(arg_error(
+                        "direction",
+                        format!(
+                            "index {i} is out of range: {} has {} direction(s)",
+                            self.sc.path.display(),
+                            self.sc.directions.len()
+                        ),
+                    ));
+                }
+            },
+            (None, Some(v)) if v.len() == 3 => Direction::force([v[0], v[1], v[2]]),
+            (None, Some(v)) if v.len() == 6 => {
+                Direction::wrench([v[0], v[1], v[2], v[3], v[4], v[5]])
+            }
+            (None, Some(v)) => {
+                return Err(arg_error(
+                    "direction",
+                    format!(
+                        "has {} components: give 3 (a force) or 6 (a wrench)",
+                        v.len()
+                    ),
+                ));
+            }
+            _ => return Err(arg_error("direction", "give an index or a vector")),
+        };
+        if let Some(m) =
+            graspwell::analysis::validate::direction_problem(&d, self.sc.settings.alpha_cap)
+        {
+            return Err(arg_error("direction", m));
+        }
+        Ok(d)
+    }
+
+    fn alpha_max_inner(
+        &self,
+        dirs: &[Direction],
+        linear: bool,
+        v: usize,
+    ) -> Result<Vec<(AlphaMax, String)>, Error> {
+        let sc = &self.sc;
+        let pre = self.preloaded(v)?;
+        let grasp = sc.grasp(sc.variants[v].young_modulus)?;
+        let mut ws = Workspace::new(&grasp);
+        let mut out = Vec::with_capacity(dirs.len());
+        for d in dirs {
+            let r = if linear {
+                alpha_max_linear(&grasp, &pre, d, &sc.settings, &mut ws)
+            } else {
+                alpha_max(&grasp, &pre, d, &sc.settings, &mut ws)
+            }
+            .map_err(|e| sc.locate_error(e))?;
+            let label = result_label(&r, sc.e_max, &sc.hand.model, &sc.fingers);
+            out.push((r, label));
+        }
+        Ok(out)
+    }
+}
+
+/// One alpha_max result as a dict: the library's fields plus `binding_label`.
+fn alpha_dict<'py>(py: Python<'py>, r: &AlphaMax, label: &str) -> PyResult<Bound<'py, PyAny>> {
+    let d = to_object(py, r)?;
+    d.set_item("binding_label", label)?;
+    Ok(d)
+}
+
+#[pymethods]
+impl Scenario {
+    /// Load and validate a scenario file (.toml).
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Scenario> {
+        py.detach(|| load_scenario(&path))
+            .map(Scenario::new)
+            .map_err(|e| to_py(py, e))
+    }
+
+    /// Parse scenario TOML text; `path` names it in messages and relative paths in it
+    /// (the hand file) are resolved against its folder.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: String, path: PathBuf) -> PyResult<Scenario> {
+        py.detach(|| parse_scenario(&text, &path))
+            .map(Scenario::new)
+            .map_err(|e| to_py(py, e))
+    }
+
+    /// Build a scenario from JSON text of the scenario file's tables (what
+    /// `graspwell.Scenario.from_dict` sends); converted to TOML and parsed as a file
+    /// `path` would be.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: String, path: PathBuf) -> PyResult<Scenario> {
+        let r = py.detach(|| {
+            let v: toml::Value = serde_json::from_str(&text)
+                .map_err(|e| arg_error("data", format!("not a table of the scenario file: {e}")))?;
+            let t = toml::to_string(&v)
+                .map_err(|e| arg_error("data", format!("cannot be written as TOML: {e}")))?;
+            parse_scenario(&t, &path)
+        });
+        r.map(Scenario::new).map_err(|e| to_py(py, e))
+    }
+
+    /// The scenario file.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.sc.path.clone()
+    }
+    /// Direction names, in the file's order.
+    #[getter]
+    fn directions(&self) -> Vec<String> {
+        self.sc.directions.iter().map(|d| d.name.clone()).collect()
+    }
+    /// Object variant labels (the table's columns).
+    #[getter]
+    fn variants(&self) -> Vec<String> {
+        self.sc.variants.iter().map(|v| v.label.clone()).collect()
+    }
+    /// The finger of each contact, by name.
+    #[getter]
+    fn contact_fingers(&self) -> Vec<String> {
+        self.sc
+            .fingers
+            .iter()
+            .map(|&k| self.sc.hand.model.fingers[k].name.clone())
+            .collect()
+    }
+    /// Whether the scenario asks for linear mode.
+    #[getter]
+    fn linear(&self) -> bool {
+        self.sc.linear
+    }
+    /// The squeeze lambda (N).
+    #[getter]
+    fn squeeze_lambda(&self) -> f64 {
+        self.sc.squeeze.lambda
+    }
+    /// The scenario's hand.
+    #[getter]
+    fn hand(&self) -> Hand {
+        Hand {
+            model: Arc::new(self.sc.hand.model.clone()),
+            path: self.sc.hand.path.clone(),
+            urdf_path: self.sc.hand.urdf_path.clone(),
+        }
+    }
+
+    /// Place and preload the grasp of object variant `variant` (docs/model.md section
+    /// 4): a dict of q_placed, q, q_ref (rad or m), f_c (3n, contact frames, N), f_hat,
+    /// the object pose x_wo (p m, r rotation matrix), the contact frames in O, g_rank
+    /// and net_wrench.
+    #[pyo3(signature = (variant=None))]
+    fn preload<'py>(
+        &self,
+        py: Python<'py>,
+        variant: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let pre = py
+            .detach(|| self.variant_index(variant).and_then(|v| self.preloaded(v)))
+            .map_err(|e| to_py(py, e))?;
+        let d = PyDict::new(py);
+        d.set_item("q_placed", pre.q_placed.clone())?;
+        d.set_item("q", pre.state.q.clone())?;
+        d.set_item("q_ref", pre.q_ref.clone())?;
+        d.set_item("f_c", pre.f_c.clone())?;
+        d.set_item("f_hat", pre.f_hat.clone())?;
+        let iso = |x: &nalgebra_iso::Iso| -> (Vec<f64>, Vec<Vec<f64>>) {
+            let p = x.translation.vector;
+            let r = x.rotation.to_rotation_matrix();
+            let m = r.matrix();
+            (
+                vec![p[0], p[1], p[2]],
+                (0..3)
+                    .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+                    .collect(),
+            )
+        };
+        let (p_wo, r_wo) = iso(&pre.state.x_wo);
+        d.set_item("p_wo", p_wo)?;
+        d.set_item("r_wo", r_wo)?;
+        let (p_oc, r_oc): (Vec<_>, Vec<_>) = pre.frames.iter().map(iso).unzip();
+        d.set_item("p_oc", p_oc)?;
+        d.set_item("r_oc", r_oc)?;
+        d.set_item("g_rank", pre.g_rank)?;
+        d.set_item("net_wrench", pre.net_wrench)?;
+        Ok(d)
+    }
+
+    /// alpha_max along one direction (an index into the scenario's directions, or a
+    /// force 3-vector / wrench 6-vector in W) for object variant `variant`, by
+    /// continuation or (linear=True) in closed form (docs/model.md section 5).
+    #[pyo3(signature = (index=None, vector=None, linear=None, variant=None))]
+    fn alpha_max<'py>(
+        &self,
+        py: Python<'py>,
+        index: Option<usize>,
+        vector: Option<Vec<f64>>,
+        linear: Option<bool>,
+        variant: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let linear = linear.unwrap_or(self.sc.linear);
+        let r = py
+            .detach(|| {
+                let d = self.direction(index, vector)?;
+                let v = self.variant_index(variant)?;
+                self.alpha_max_inner(&[d], linear, v)
+            })
+            .map_err(|e| to_py(py, e))?;
+        let (a, label) = &r[0];
+        alpha_dict(py, a, label)
+    }
+
+    /// alpha_max along every direction of the scenario for one variant, in one call
+    /// (the Rust loop): a list of dicts as `alpha_max` returns.
+    #[pyo3(signature = (linear=None, variant=None))]
+    fn alpha_max_all<'py>(
+        &self,
+        py: Python<'py>,
+        linear: Option<bool>,
+        variant: Option<usize>,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let linear = linear.unwrap_or(self.sc.linear);
+        let r = py
+            .detach(|| {
+                let v = self.variant_index(variant)?;
+                let dirs: Vec<Direction> = self.sc.directions.iter().map(|d| d.direction).collect();
+                self.alpha_max_inner(&dirs, linear, v)
+            })
+            .map_err(|e| to_py(py, e))?;
+        let list = PyList::empty(py);
+        for (a, label) in &r {
+            list.append(alpha_dict(py, a, label)?)?;
+        }
+        Ok(list)
+    }
+
+    /// The scenario's table (every direction against every object variant, the
+    /// paper's Table 1) as the JSON text of `graspwell evaluate --json [--linear]`.
+    #[pyo3(signature = (linear=false))]
+    fn evaluate_json(&self, py: Python<'_>, linear: bool) -> PyResult<String> {
+        py.detach(|| {
+            let mut sc = (*self.sc).clone();
+            sc.linear |= linear;
+            if sc.directions.is_empty() {
+                return Err(Error::input(
+                    Source::File(sc.path.clone()),
+                    "direction",
+                    "no [[direction]] entries: give at least one force or wrench direction",
+                ));
+            }
+            let t = graspwell::study::evaluate_table(&sc)?;
+            to_json(&table_json(&sc, &t))
+        })
+        .map_err(|e| to_py(py, e))
+    }
+}
+
+/// The library's pose type.
+mod nalgebra_iso {
+    pub type Iso = nalgebra::Isometry3<f64>;
+}
+
+/// The JSON of `graspwell evaluate --json` (src/cli/evaluate.rs, which the bindings do
+/// not link): the same fields in the same order.
+#[derive(serde::Serialize)]
+struct TableJson<'a> {
+    scenario: String,
+    units: &'static str,
+    mode: &'static str,
+    lambda: f64,
+    directions: &'a [String],
+    variants: &'a [String],
+    cells: Vec<Vec<CellJson<'a>>>,
+    preload_forces: &'a [Vec<[f64; 3]>],
+}
+
+#[derive(serde::Serialize)]
+struct CellJson<'a> {
+    binding_label: String,
+    #[serde(flatten)]
+    result: &'a AlphaMax,
+}
+
+fn table_json<'a>(sc: &LibScenario, t: &'a graspwell::study::Table) -> TableJson<'a> {
+    TableJson {
+        scenario: sc.path.display().to_string(),
+        units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
+        mode: if sc.linear { "linear" } else { "continuation" },
+        lambda: sc.squeeze.lambda,
+        directions: &t.directions,
+        variants: &t.variants,
+        cells: t
+            .cells
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|c| CellJson {
+                        binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                        result: c,
+                    })
+                    .collect()
+            })
+            .collect(),
+        preload_forces: &t.preload_forces,
+    }
+}
+
+/// The task's directions against the scenario's ceiling alpha_cap (as the command line
+/// checks them): errors name the task file and the direction.
+fn check_task(sc: &LibScenario, task: &graspwell::io::Task) -> Result<(), Error> {
+    for (j, d) in task.directions.iter().enumerate() {
+        if let Some(m) =
+            graspwell::analysis::validate::direction_problem(&d.direction, sc.settings.alpha_cap)
+        {
+            return Err(Error::input(
+                Source::File(task.path.clone()),
+                format!("direction[{j}] ('{}')", d.name),
+                format!("{m} (analysis.alpha_cap of {})", sc.path.display()),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The optimal internal forces of the scenario's own grasp against a task file
+/// (docs/model.md section 6), as the JSON text of `graspwell optimize-squeeze --json`.
+#[pyfunction]
+fn optimize_squeeze_json(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> PyResult<String> {
+    py.detach(|| {
+        let sc = &scenario.sc;
+        let task = load_task(&task)?;
+        check_task(sc, &task)?;
+        let grasp = sc.grasp(None)?;
+        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings)
+            .map_err(|e| sc.locate_error(e))?;
+        let mut ws = Workspace::new(&grasp);
+        let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+        to_json(&r)
+    })
+    .map_err(|e| to_py(py, e))
+}
+
+/// Run the planner on a scenario (with its `[search]` table) against a task file: the
+/// JSON text of `graspwell plan --json` with the same options, and that of the file
+/// `plan --out` (and `batch`) writes. `progress(done, total,
+/// best_score_or_None)` is called on this thread after each batch; Ctrl-C, or an
+/// exception raised by `progress`, stops the search and is raised.
+#[pyfunction]
+#[pyo3(signature = (scenario, task, budget=None, seed=None, threads=None, top=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn plan_json(
+    py: Python<'_>,
+    scenario: &Scenario,
+    task: PathBuf,
+    budget: Option<usize>,
+    seed: Option<u64>,
+    threads: Option<usize>,
+    top: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<(String, String)> {
+    let check = || -> Result<(), Error> {
+        if budget == Some(0) {
+            return Err(arg_error("budget", "must be at least 1 candidate"));
+        }
+        if threads == Some(0) {
+            return Err(arg_error("threads", "must be at least 1"));
+        }
+        if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
+            return Err(arg_error(
+                "threads",
+                format!(
+                    "{t} is more than {MAX_THREADS} (the result does not depend on the thread count)"
+                ),
+            ));
+        }
+        if top == Some(0) {
+            return Err(arg_error("top", "must be at least 1"));
+        }
+        Ok(())
+    };
+    check().map_err(|e| to_py(py, e))?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    // The first Python exception of the callback or of a signal handler (Ctrl-C).
+    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    let result = py.detach(|| -> Result<(String, String), Error> {
+        let sc = &scenario.sc;
+        let task = load_task(&task)?;
+        check_task(sc, &task)?;
+        let mut planner = Planner::from_scenario(sc, &task.directions)?;
+        if let Some(b) = budget {
+            planner = planner.budget(b);
+        }
+        if let Some(t) = threads {
+            planner = planner.threads(t);
+        }
+        if let Some(s) = seed {
+            planner = planner.seed(s);
+        }
+        if let Some(k) = top {
+            planner = planner.top(k);
+        }
+        let flag = cancel.clone();
+        let raised_ref = &raised;
+        let progress_ref = progress.as_ref();
+        planner = planner
+            .cancel_flag(cancel.clone())
+            .on_progress(move |done, total, best| {
+                if flag.load(Ordering::SeqCst) {
+                    return;
+                }
+                Python::attach(|py| {
+                    let outcome = py.check_signals().and_then(|()| match progress_ref {
+                        Some(f) => f
+                            .call1(py, (done, total, best.map(|c| c.score)))
+                            .map(|_| ()),
+                        None => Ok(()),
+                    });
+                    if let Err(e) = outcome {
+                        flag.store(true, Ordering::SeqCst);
+                        let mut slot = raised_ref.lock().unwrap_or_else(|p| p.into_inner());
+                        slot.get_or_insert(e);
+                    }
+                });
+            });
+        let r = planner.run()?;
+        let file = OutFile {
+            status: if r.interrupted {
+                "interrupted"
+            } else {
+                "finished"
+            },
+            units: UNITS,
+            done: r.counts.evaluated,
+            total: r.budget,
+            result: &r,
+        };
+        Ok((to_json(&r)?, to_json(&file)?))
+    });
+    if let Some(e) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    let text = result.map_err(|e| to_py(py, e))?;
+    // A signal that arrived after the last batch.
+    py.check_signals()?;
+    if cancel.load(Ordering::SeqCst) {
+        return Err(PyKeyboardInterrupt::new_err("the plan was interrupted"));
+    }
+    Ok(text)
+}
+
+/// The file `graspwell plan --out` writes at the end of a run (src/cli/plan.rs, which
+/// the bindings do not link): the same fields in the same order.
+#[derive(serde::Serialize)]
+struct OutFile<'a> {
+    status: &'static str,
+    units: &'static str,
+    done: usize,
+    total: usize,
+    result: &'a graspwell::planner::PlanResult,
+}
+
+const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
+
+/// The extension module.
+#[pymodule]
+fn _graspwell(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Hand>()?;
+    m.add_class::<Scenario>()?;
+    m.add_function(wrap_pyfunction!(load_hand, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize_squeeze_json, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_json, m)?)?;
+    m.add("MAX_THREADS", MAX_THREADS)?;
+    Ok(())
+}
