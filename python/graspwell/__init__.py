@@ -65,6 +65,8 @@ __all__ = [
     "load_hand",
     "optimize_squeeze",
     "plan",
+    "read_jobs",
+    "run_job",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
