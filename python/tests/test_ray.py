@@ -49,7 +49,7 @@ def test_batch_survives_a_killed_worker(cluster, tmp_path):
     rb = _recipe()
     # Six jobs; budgets large enough (about a second each) to kill one mid-plan.
     jobs = [
-        {"name": f"job{k}", "scenario": SC, "task": TASK, "budget": 1500, "seed": k + 1}
+        {"name": f"job{k}", "scenario": SC, "task": TASK, "budget": 3000, "seed": k + 1}
         for k in range(6)
     ]
     jobs.append({"name": "bad", "scenario": str(tmp_path / "missing.toml"), "task": TASK})
@@ -79,10 +79,16 @@ def test_batch_survives_a_killed_worker(cluster, tmp_path):
     reports = rb.run_batch(jobs, out, threads=1, max_retries=3, started=str(started), log=lambda *_: None)
     t.join()
     assert killed, "no task started"
-    name = next(iter(killed))
-    # The killed job ran again (a second start mark, another process).
-    marks = [p for p in started.iterdir() if p.name.startswith(name + ".")]
-    assert len(marks) >= 2, f"{name} was not retried: {marks}"
+    # The killed task ran again: some job started twice, in two processes (it is the
+    # first job to start unless that one finished within the 0.2 s before the kill and
+    # its worker took the next).
+    starts = {}
+    for p in started.iterdir():
+        job, pid = p.name.rsplit(".", 1)
+        starts.setdefault(job, set()).add(pid)
+    rerun = [j for j, pids in starts.items() if len(pids) >= 2]
+    assert rerun, f"no task was retried after killing {killed}: {starts}"
+    assert str(next(iter(killed.values()))) in starts[rerun[0]]
 
     by = {r.name: r for r in reports}
     assert by["bad"].status == "failed" and "missing.toml" in by["bad"].error
