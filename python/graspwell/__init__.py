@@ -743,16 +743,31 @@ def _write_atomic(path: Path, text: str) -> None:
         raise
 
 
-def run_job(job: Dict[str, Any], out: PathLike, threads: Optional[int] = None) -> JobReport:
+def run_job(
+    job: Dict[str, Any],
+    out: PathLike,
+    threads: Optional[int] = None,
+    budget: Optional[int] = None,
+    seed: Optional[int] = None,
+    top: Optional[int] = None,
+) -> JobReport:
     """Plan one job of :func:`read_jobs` and write ``OUT/NAME.json`` atomically (the file
-    ``graspwell plan --out`` writes); a job whose result exists is skipped."""
+    ``graspwell plan --out`` writes); a job whose result exists is skipped. The job's
+    own budget, seed and top win over the arguments, as in ``graspwell batch``."""
     out_dir = Path(_path(out, "out"))
     file = out_dir / f"{job['name']}.json"
     if file.exists():
         return JobReport(job["name"], "skipped", file=file)
     t0 = time.monotonic()
     try:
-        r = plan(job["scenario"], job["task"], budget=job.get("budget"), seed=job.get("seed"), threads=threads, top=job.get("top"))
+        r = plan(
+            job["scenario"],
+            job["task"],
+            budget=job.get("budget") if job.get("budget") is not None else budget,
+            seed=job.get("seed") if job.get("seed") is not None else seed,
+            threads=threads,
+            top=job.get("top") if job.get("top") is not None else top,
+        )
     except (GraspwellError, OSError) as e:
         if isinstance(e, OutputError):
             raise
@@ -771,6 +786,9 @@ def batch(
     jobs: Any,
     out: PathLike,
     threads: Optional[int] = None,
+    budget: Optional[int] = None,
+    seed: Optional[int] = None,
+    top: Optional[int] = None,
 ) -> List[JobReport]:
     """Run many independent plans, one result file each (``OUT/NAME.json``, the format
     of ``graspwell plan --out``, written atomically), like ``graspwell batch``.
@@ -779,12 +797,16 @@ def batch(
     "seed"?, "top"?}`` per line, paths relative to the file), a directory of NAME.toml /
     NAME.task.toml pairs, or a list of such dicts (paths relative to the working
     directory). A rerun skips jobs whose result exists; a failing job is reported and
-    the others run. Ctrl-C stops the batch (``KeyboardInterrupt``); what is written
-    stays."""
+    the others run. ``budget``, ``seed`` and ``top`` apply to the jobs that do not set
+    their own (``graspwell batch --budget/--seed/--top``). Ctrl-C stops the batch
+    (``KeyboardInterrupt``); what is written stays."""
+    t = _opt_int(threads, "threads", 1)
+    b = _opt_int(budget, "budget", 1)
+    sd = _opt_int(seed, "seed", 0)
+    tp = _opt_int(top, "top", 1)
     js = read_jobs(jobs)
     out_dir = Path(_path(out, "out"))
-    t = _opt_int(threads, "threads", 1)
     if out_dir.exists() and not out_dir.is_dir():
         raise OutputError(f"out: {out_dir}: exists and is not a directory", str(out_dir), "out")
     out_dir.mkdir(parents=True, exist_ok=True)
-    return [run_job(j, out_dir, t) for j in js]
+    return [run_job(j, out_dir, t, b, sd, tp) for j in js]

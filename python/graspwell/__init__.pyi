@@ -175,9 +175,19 @@ def plan(
     progress: Optional[Callable[[int, int, Optional[float]], Any]] = ...,
 ) -> PlanResult: ...
 def read_jobs(jobs: Union[PathLike, Sequence[Dict[str, Any]]]) -> List[Dict[str, Any]]: ...
-def run_job(job: Dict[str, Any], out: PathLike, threads: Optional[int] = ...) -> JobReport: ...
+def run_job(
+    job: Dict[str, Any],
+    out: PathLike,
+    threads: Optional[int] = ...,
+    budget: Optional[int] = ...,
+    seed: Optional[int] = ...,
+    top: Optional[int] = ...,
+) -> JobReport: ...
 def batch(
     jobs: Union[PathLike, Sequence[Dict[str, Any]]],
     out: PathLike,
     threads: Optional[int] = ...,
+    budget: Optional[int] = ...,
+    seed: Optional[int] = ...,
+    top: Optional[int] = ...,
 ) -> List[JobReport]: ...

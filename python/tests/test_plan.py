@@ -125,3 +125,12 @@ def test_malformed_jobs_file_names_line(tmp_path):
     with pytest.raises(gw.InputError) as e:
         gw.batch(f, tmp_path / "out")
     assert "line 1" in str(e.value) and e.value.file == str(f)
+
+
+def test_batch_defaults_equal_cli_options(cli, tmp_path):
+    """budget/seed for jobs that set none, as `graspwell batch --budget --seed` does."""
+    f = tmp_path / "jobs.jsonl"
+    f.write_text(json.dumps({"name": "d", "scenario": SC, "task": TASK}) + "\n")
+    gw.batch(f, tmp_path / "py", budget=12, seed=7)
+    run_cli(cli, "batch", str(f), "--out", str(tmp_path / "cli"), "--budget", "12", "--seed", "7")
+    assert (tmp_path / "py/d.json").read_text() == (tmp_path / "cli/d.json").read_text()
