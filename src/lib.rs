@@ -26,6 +26,7 @@ pub mod io;
 pub mod linalg;
 pub mod object;
 pub mod planner;
+pub mod shape;
 pub mod study;
 
 pub use error::{Error, Result};
