@@ -249,11 +249,7 @@ fn read_obj(bytes: &[u8], origin: &Source) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3
     for m in &models {
         let base = vertices.len() as u32;
         let mesh = &m.mesh;
-        vertices.extend(
-            mesh.positions
-                .chunks_exact(3)
-                .map(|p| [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]),
-        );
+        vertices.extend(mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
         triangles.extend(
             mesh.indices
                 .chunks_exact(3)

@@ -281,8 +281,13 @@ impl Shape {
     pub fn validate(&self) -> Result<()> {
         match self {
             Shape::Box { half_extents } => {
-                for (i, h) in half_extents.iter().enumerate() {
-                    positive(&format!("box.half_extents[{i}]"), *h)?;
+                let names = [
+                    "box.half_extents[0]",
+                    "box.half_extents[1]",
+                    "box.half_extents[2]",
+                ];
+                for (name, h) in names.iter().zip(half_extents) {
+                    positive(name, *h)?;
                 }
                 Ok(())
             }

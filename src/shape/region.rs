@@ -290,9 +290,10 @@ impl PreparedRegion {
                         ));
                     }
                     let inside = |p: &Vector3<f64>| (0..3).all(|i| p[i] >= lo[i] && p[i] <= hi[i]);
+                    // A piece on one side of a face plane (touching it at most) is outside.
                     let outside = |c: &[Vector3<f64>; 3]| {
                         (0..3).any(|i| {
-                            c.iter().all(|p| p[i] < lo[i]) || c.iter().all(|p| p[i] > hi[i])
+                            c.iter().all(|p| p[i] <= lo[i]) || c.iter().all(|p| p[i] >= hi[i])
                         })
                     };
                     missed += mesh_pieces(m, &inside, &outside, &mut pieces, &mut areas);
@@ -314,7 +315,7 @@ impl PreparedRegion {
                         let lo = t[0].inf(&t[1]).inf(&t[2]);
                         let hi = t[0].sup(&t[1]).sup(&t[2]);
                         let nearest = c.sup(&lo).inf(&hi);
-                        (nearest - c).norm() > *radius
+                        (nearest - c).norm() >= *radius
                     };
                     missed += mesh_pieces(m, &inside, &outside, &mut pieces, &mut areas);
                 }

@@ -33,11 +33,15 @@ pub fn to_mesh(shape: &Shape, resolution: usize, normals: NormalMode) -> Result<
     match shape {
         Shape::Box { half_extents: h } => {
             // One coordinate table per axis, so that vertices shared by two faces are
-            // computed the same way and weld exactly.
+            // computed the same way and weld exactly; exactly -h and +h at the ends.
             let coord: Vec<Vec<f64>> = (0..3)
                 .map(|a| {
                     (0..=n)
-                        .map(|i| -h[a] + 2.0 * h[a] * i as f64 / n as f64)
+                        .map(|i| match i {
+                            0 => -h[a],
+                            _ if i == n => h[a],
+                            _ => h[a] * ((2 * i) as f64 - n as f64) / n as f64,
+                        })
                         .collect()
                 })
                 .collect();
