@@ -4,21 +4,24 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, label};
+use crate::analysis::{AlphaMax, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
-use crate::study::{SweepParam, SweepPoint, Table};
+use crate::study::{SweepParam, Table};
 
 /// One cell: alpha_max (N for unit force directions) and what binds, for people.
 fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
-    let what = label(&r.binding, &sc.hand.model, &sc.fingers);
+    let what = result_label(r, sc.e_max, &sc.hand.model, &sc.fingers);
     format!("{:.3} ({what})", r.alpha_max)
 }
 
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
+    // The table prints the same numbers as the JSON: check them once, on the JSON.
+    let report = TableJson::new(sc, t);
+    super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
-        return super::to_json(&TableJson::new(sc, t));
+        return super::to_json(&report);
     }
     let mut out = String::new();
     let mode = if sc.linear {
@@ -108,7 +111,7 @@ impl<'a> TableJson<'a> {
                 .map(|row| {
                     row.iter()
                         .map(|c| CellJson {
-                            binding_label: label(&c.binding, &sc.hand.model, &sc.fingers),
+                            binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
                             result: c,
                         })
                         .collect()
@@ -119,8 +122,9 @@ impl<'a> TableJson<'a> {
     }
 }
 
-/// The sweep as CSV: a row per parameter value, per direction alpha_max and binding.
-pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> String {
+/// The header of the sweep CSV: the parameter with its unit, then per direction its
+/// alpha_max and binding columns.
+pub fn sweep_csv_header(sc: &Scenario, param: SweepParam) -> String {
     let mut out = String::new();
     let _ = write!(out, "{}_{}", param.name(), param.unit());
     for d in &sc.directions {
@@ -128,57 +132,52 @@ pub fn sweep_csv(sc: &Scenario, param: SweepParam, points: &[SweepPoint]) -> Str
         let _ = write!(out, ",alpha_max {name},binding {name}");
     }
     out.push('\n');
-    for p in points {
-        let _ = write!(out, "{:e}", p.value);
-        for r in &p.results {
-            let _ = write!(
-                out,
-                ",{:.12e},{}",
-                r.alpha_max,
-                label(&r.binding, &sc.hand.model, &sc.fingers).replace(',', ";")
-            );
-        }
-        out.push('\n');
-    }
     out
 }
 
-/// Write `text` to `path` atomically (a temporary file beside it, then a rename).
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| Error::Io {
-            file: path.to_path_buf(),
-            message: format!("cannot write: {e}"),
-        })
+/// One row of the sweep CSV into `out`: the value, then per direction alpha_max and the
+/// binding constraint.
+pub fn sweep_csv_row(out: &mut String, sc: &Scenario, value: f64, results: &[AlphaMax]) {
+    let _ = write!(out, "{value:e}");
+    for r in results {
+        let _ = write!(
+            out,
+            ",{:.12e},{}",
+            r.alpha_max,
+            result_label(r, sc.e_max, &sc.hand.model, &sc.fingers).replace(',', ";")
+        );
+    }
+    out.push('\n');
 }
 
-/// Plot alpha_max against the parameter, one line per direction, as SVG.
+/// Plot alpha_max against the parameter, one line per direction: the SVG text (`path`,
+/// the `--plot` file, names drawing errors).
+///
+/// `values` are the parameter's values and `alpha` alpha_max at each, direction by
+/// direction (`alpha[k * n + j]` for value k and direction j of n): only what is drawn
+/// is kept.
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
-    points: &[SweepPoint],
+    values: &[f64],
+    alpha: &[f64],
     path: &Path,
-) -> Result<()> {
+) -> Result<String> {
+    let n = sc.directions.len();
     use plotters::prelude::*;
-    let fail = |e: String| Error::Io {
-        file: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
+    // Drawing into a string has no environment to fail on: a failure is a bug.
+    let fail = |e: String| {
+        Error::Internal(format!(
+            "--plot {}: cannot draw the plot: {e}",
+            path.display()
+        ))
     };
     let (x0, x1) = (
-        points.first().map_or(0.0, |p| p.value),
-        points.last().map_or(1.0, |p| p.value),
+        values.first().copied().unwrap_or(0.0),
+        values.last().copied().unwrap_or(1.0),
     );
     // Fit the axis to the data: the variation with the parameter is the point.
-    let all = || {
-        points
-            .iter()
-            .flat_map(|p| p.results.iter().map(|r| r.alpha_max))
-    };
+    let all = || alpha.iter().copied();
     let (ymin, ymax) = (
         all().fold(f64::INFINITY, f64::min),
         all().fold(0.0, f64::max),
@@ -212,7 +211,10 @@ pub fn sweep_svg(
             .map_err(|e| fail(e.to_string()))?;
         for (k, d) in sc.directions.iter().enumerate() {
             let color = Palette99::pick(k).to_rgba();
-            let series = points.iter().map(|p| (p.value, p.results[k].alpha_max));
+            let series = values
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (v, alpha[i * n + k]));
             chart
                 .draw_series(LineSeries::new(series, color.stroke_width(2)))
                 .map_err(|e| fail(e.to_string()))?
@@ -229,5 +231,39 @@ pub fn sweep_svg(
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    write_atomic(path, &svg)
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's Table 1 with one alpha_max made NaN, as a broken evaluator would
+    /// leave it: neither the table nor the JSON may print it.
+    #[test]
+    fn a_nan_in_a_rendered_table_is_refused_naming_the_cell_and_the_scenario() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
+        let sc = crate::io::load_scenario(&path).unwrap();
+        let mut t = crate::study::evaluate_table(&sc).unwrap();
+        assert!(render_table(&sc, &t, false).is_ok());
+        t.cells[2][1].alpha_max = f64::NAN;
+        for json in [false, true] {
+            match render_table(&sc, &t, json) {
+                Err(Error::NonFinite {
+                    input,
+                    field,
+                    value,
+                }) => {
+                    assert_eq!(input, path.display().to_string());
+                    assert_eq!(field, "cells[2][1].alpha_max");
+                    assert!(value.is_nan());
+                }
+                other => panic!("json {json}: {other:?}"),
+            }
+        }
+        t.cells[2][1].alpha_max = 1.0;
+        t.cells[0][0].limit.energy = f64::INFINITY;
+        let e = render_table(&sc, &t, true).unwrap_err();
+        assert!(e.to_string().contains("cells[0][0].limit.energy"), "{e}");
+    }
 }

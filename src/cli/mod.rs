@@ -4,18 +4,20 @@
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
 //! are rendered as `error: <message>` on stderr with the exit code of
-//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 1 for an
+//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 4 for an
+//! environment that refused a write (stdout closed or full, a full disk), 1 for an
 //! internal failure. Nothing here panics on user input: every value is checked before
-//! it reaches the kinematics, which assert their preconditions.
+//! it reaches the kinematics, which assert their preconditions; every output path is
+//! checked before the computation, and every number before it is printed (`output`).
 
 mod evaluate;
 mod input;
 mod kinematics;
+mod output;
 mod plan;
 mod summary;
 
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
 
@@ -185,32 +187,40 @@ where
         }
     };
     match execute(&cli.command) {
-        Ok(out) => match write_stdout(&out) {
-            Ok(()) => 0,
+        Ok((out, code)) => match output::write_stdout(&out) {
+            Ok(()) => code,
             Err(e) => report(&e),
         },
         Err(e) => report(&e),
     }
 }
 
+/// Exit code of a `plan` that ends without a feasible grasp: the run itself succeeded
+/// (its result is printed and written), but there is no grasp to use, which a script
+/// must be able to tell from a grasp found (0) and from bad input (2).
+pub const EXIT_NO_FEASIBLE: i32 = 3;
+
 fn report(e: &Error) -> i32 {
-    eprintln!("error: {e}");
+    output::note(format_args!("error: {e}"));
     e.exit_code()
 }
 
-/// Run one command; returns what goes to stdout. Warnings go to stderr as they arise.
-fn execute(cmd: &Command) -> Result<String> {
-    match cmd {
+/// Run one command; returns what goes to stdout and the exit code. Warnings go to
+/// stderr as they arise.
+fn execute(cmd: &Command) -> Result<(String, i32)> {
+    let text = match cmd {
         Command::Hand { hand, json } => {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
+            output::check_finite(&summary::report(&h), &inputs(&[&h.file, &h.urdf]))?;
             summary::render(&h, *json)
         }
         Command::Kinematics { hand, q, json } => {
             let h = input::load(&hand.file, hand.tips.as_deref())?;
             let q = input::configuration(&h, q.as_deref())?;
             for w in &q.warnings {
-                eprintln!("warning: {w}");
+                output::note(format_args!("warning: {w}"));
             }
+            output::check_finite(&kinematics::report(&h, &q), &inputs(&[&h.file, &h.urdf]))?;
             kinematics::render(&h, &q, *json)
         }
         Command::Evaluate {
@@ -254,8 +264,8 @@ fn execute(cmd: &Command) -> Result<String> {
                     format!("{steps}: a sweep needs at least 2 values"),
                 ));
             }
-            // Each value is a preload and an alpha_max per direction; 10^12 of them
-            // would first be a failed allocation (an abort, not an error).
+            // Each value is a preload and an alpha_max per direction: the caps bound
+            // the run's time and memory (README.md, Limits).
             if *steps > MAX_SWEEP_STEPS {
                 return Err(bad(
                     "--steps",
@@ -274,6 +284,17 @@ fn execute(cmd: &Command) -> Result<String> {
             let mut sc = crate::io::load_scenario(scenario)?;
             sc.linear |= *linear;
             require_directions(&sc)?;
+            let n_dir = sc.directions.len();
+            if steps.saturating_mul(n_dir) > MAX_SWEEP_EVALUATIONS {
+                return Err(bad(
+                    "--steps",
+                    format!(
+                        "{steps} values times the {n_dir} directions of {} is more than {MAX_SWEEP_EVALUATIONS} alpha_max evaluations: take at most {} values",
+                        sc.path.display(),
+                        MAX_SWEEP_EVALUATIONS / n_dir
+                    ),
+                ));
+            }
             if p == crate::study::SweepParam::YoungModulus
                 && !matches!(sc.object, crate::io::ObjectSpec::Beam { .. })
             {
@@ -282,19 +303,68 @@ fn execute(cmd: &Command) -> Result<String> {
                     "young_modulus applies to a beam object only".into(),
                 ));
             }
+            // Before the sweep, so a bad path costs nothing.
+            let sources = [sc.path.as_path(), &sc.hand.path, &sc.hand.urdf_path];
+            let csv = csv
+                .as_ref()
+                .map(|f| output::prepare("--csv", f, &sources))
+                .transpose()?;
+            let plot = plot
+                .as_ref()
+                .map(|f| output::prepare("--plot", f, &sources))
+                .transpose()?;
+            if let (Some(a), Some(b)) = (&csv, &plot) {
+                output::distinct(a, b)?;
+            }
             let values: Vec<f64> = (0..*steps)
                 .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
                 .collect();
-            let points = crate::study::sweep(&sc, p, &values)?;
-            let text = evaluate::sweep_csv(&sc, p, &points);
-            if let Some(path) = plot {
-                evaluate::sweep_svg(&sc, p, &points, path)?;
-                eprintln!("wrote {}", path.display());
+            // Keep the CSV text and, for a plot, the values drawn; each point's limit
+            // states are dropped as soon as its row is written (after the non-finite
+            // backstop has seen them).
+            let mut text = evaluate::sweep_csv_header(&sc, p);
+            let mut alpha = Vec::with_capacity(if plot.is_some() { steps * n_dir } else { 0 });
+            let mut not_finite = None;
+            let input = inputs(&[&sc.path]);
+            let mut k = 0;
+            crate::study::sweep_with(&sc, p, &values, |v, results| {
+                if not_finite.is_none() {
+                    let point = crate::study::SweepPoint {
+                        value: v,
+                        results: results.to_vec(),
+                    };
+                    if let Err(e) = output::check_finite(&point, &input) {
+                        not_finite = Some(match e {
+                            Error::NonFinite {
+                                input,
+                                field,
+                                value,
+                            } => Error::NonFinite {
+                                input,
+                                field: format!("[{k}].{field}"),
+                                value,
+                            },
+                            other => other,
+                        });
+                    }
+                }
+                k += 1;
+                evaluate::sweep_csv_row(&mut text, &sc, v, results);
+                if plot.is_some() {
+                    alpha.extend(results.iter().map(|r| r.alpha_max));
+                }
+            })?;
+            if let Some(e) = not_finite {
+                return Err(e);
             }
-            match csv {
-                Some(path) => {
-                    evaluate::write_atomic(path, &text)?;
-                    eprintln!("wrote {}", path.display());
+            if let Some(out) = &plot {
+                out.write(evaluate::sweep_svg(&sc, p, &values, &alpha, out.path())?.as_bytes())?;
+                output::note(format_args!("wrote {}", out.path().display()));
+            }
+            match &csv {
+                Some(out) => {
+                    out.write(text.as_bytes())?;
+                    output::note(format_args!("wrote {}", out.path().display()));
                     Ok(String::new())
                 }
                 None => Ok(text),
@@ -309,26 +379,34 @@ fn execute(cmd: &Command) -> Result<String> {
             top,
             out,
             json,
-        } => plan::plan(&plan::PlanArgs {
-            scenario,
-            task,
-            budget: *budget,
-            threads: *threads,
-            seed: *seed,
-            top: *top,
-            out: out.as_ref(),
-            json: *json,
-        }),
+        } => {
+            return plan::plan(&plan::PlanArgs {
+                scenario,
+                task,
+                budget: *budget,
+                threads: *threads,
+                seed: *seed,
+                top: *top,
+                out: out.as_ref(),
+                json: *json,
+            });
+        }
         Command::OptimizeSqueeze {
             scenario,
             task,
             json,
         } => plan::optimize_squeeze(scenario, task, *json),
-    }
+    }?;
+    Ok((text, 0))
 }
 
-/// Most values a sweep takes (`--steps`).
-const MAX_SWEEP_STEPS: usize = 1_000_000;
+/// Most values a sweep takes (`--steps`): far more than a plot resolves, and a
+/// preload each (README.md, Limits: time and memory at the cap).
+pub const MAX_SWEEP_STEPS: usize = 100_000;
+
+/// Most alpha_max evaluations a sweep makes (`--steps` times the scenario's
+/// directions): each is a continuation, about 0.1 to 0.5 ms on the paper's grasp.
+pub const MAX_SWEEP_EVALUATIONS: usize = 1_000_000;
 
 /// A scenario run by `evaluate` or `sweep` needs at least one direction.
 fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
@@ -342,14 +420,12 @@ fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
     Ok(())
 }
 
-/// Write to stdout; a closed pipe (`graspwell ... | head`) is not an error.
-fn write_stdout(text: &str) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(Error::Internal(format!("cannot write to stdout: {e}"))),
-    }
+/// The input files of a run, for messages: `a.toml, b.toml`.
+fn inputs(files: &[&Path]) -> String {
+    let mut names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    // A bare URDF is both the hand and its URDF.
+    names.dedup();
+    names.join(", ")
 }
 
 /// Serialize a report as pretty JSON followed by a newline.

@@ -42,8 +42,9 @@ struct OutFile<'a> {
 
 const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
 
-/// Run the planner; returns the text for stdout.
-pub fn plan(a: &PlanArgs) -> Result<String> {
+/// Run the planner; returns the text for stdout and the exit code: 0 with a grasp,
+/// [`super::EXIT_NO_FEASIBLE`] without one.
+pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     let cl = |field: &str, msg: String| Error::input(Source::CommandLine, field, msg);
     if a.budget == Some(0) {
         return Err(cl("--budget", "must be at least 1 candidate".into()));
@@ -74,10 +75,21 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
         );
         b
     });
-    let mut write_error: Option<Error> = None;
     let sc = crate::io::load_scenario(a.scenario)?;
     let task = crate::io::load_task(a.task)?;
     check_task(&sc, &task)?;
+    // Before the search, so a bad path costs nothing.
+    let sources = [
+        sc.path.as_path(),
+        &task.path,
+        &sc.hand.path,
+        &sc.hand.urdf_path,
+    ];
+    let out = a
+        .out
+        .map(|f| super::output::prepare("--out", f, &sources))
+        .transpose()?;
+    let input = super::inputs(&[&sc.path, &task.path]);
     let mut planner = Planner::from_scenario(&sc, &task.directions)?;
     if let Some(b) = a.budget {
         planner = planner.budget(b);
@@ -91,16 +103,20 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     if let Some(k) = a.top {
         planner = planner.top(k);
     }
-    // Ctrl-C stops the search after the current batch; the result is the best so far.
+    // Ctrl-C, SIGTERM (what `timeout` and `kill` send) and SIGHUP (the terminal closed)
+    // stop the search after the current batch; the result is the best so far.
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let flag = cancel.clone();
         // Fails only if a handler is already installed (a second plan in one process).
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     }
-    let out = a.out.cloned();
     let bar_ref = bar.as_ref();
-    let write_error_ref = &mut write_error;
+    let out_ref = out.as_ref();
+    let input_ref = input.as_str();
+    // A snapshot that cannot be written (a disk full meanwhile) must not cost the
+    // search: say so once and go on; the final write reports the failure.
+    let mut warned = false;
     planner = planner
         .cancel_flag(cancel.clone())
         .on_progress(move |done, total, best| {
@@ -111,7 +127,7 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
                     b.set_message(format!("best margin {:.4}", c.score));
                 }
             }
-            if let Some(path) = &out {
+            if let Some(o) = out_ref {
                 let file = OutFile {
                     status: "running",
                     units: UNITS,
@@ -120,10 +136,16 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
                     best_so_far: best,
                     result: None,
                 };
-                if let Err(e) =
-                    super::to_json(&file).and_then(|t| super::evaluate::write_atomic(path, &t))
-                {
-                    write_error_ref.get_or_insert(e);
+                let written = super::output::check_finite(&file, input_ref)
+                    .and_then(|()| super::to_json(&file))
+                    .and_then(|t| o.write(t.as_bytes()));
+                if let Err(e) = written {
+                    if !warned {
+                        warned = true;
+                        super::output::note(format_args!(
+                            "warning: the best so far is not saved: {e}"
+                        ));
+                    }
                 }
             }
         });
@@ -131,10 +153,8 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if let Some(e) = write_error {
-        return Err(e);
-    }
-    if let Some(path) = a.out {
+    super::output::check_finite(&result, &input)?;
+    if let Some(o) = &out {
         let file = OutFile {
             status: if result.interrupted {
                 "interrupted"
@@ -147,13 +167,28 @@ pub fn plan(a: &PlanArgs) -> Result<String> {
             best_so_far: None,
             result: Some(&result),
         };
-        super::evaluate::write_atomic(path, &super::to_json(&file)?)?;
-        eprintln!("wrote {}", path.display());
+        if let Err(e) = o.write(super::to_json(&file)?.as_bytes()) {
+            // The search is done: print its result before reporting that it could not
+            // be saved, so it is not lost.
+            let text = if a.json {
+                super::to_json(&result)?
+            } else {
+                summary(&sc, &result)
+            };
+            super::output::write_stdout(&text)?;
+            return Err(e);
+        }
+        super::output::note(format_args!("wrote {}", o.path().display()));
     }
+    let code = if result.best.is_some() {
+        0
+    } else {
+        super::EXIT_NO_FEASIBLE
+    };
     if a.json {
-        return super::to_json(&result);
+        return Ok((super::to_json(&result)?, code));
     }
-    Ok(summary(&sc, &result))
+    Ok((summary(&sc, &result), code))
 }
 
 /// The task's directions against the scenario's ceiling alpha_cap (the task file alone
@@ -209,7 +244,14 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
         c.alpha_max_evaluations
     );
     let Some(best) = &r.best else {
-        let _ = writeln!(s, "no feasible grasp found");
+        match &r.no_feasible {
+            Some(why) => {
+                let _ = writeln!(s, "no feasible grasp found: {}", why.message);
+            }
+            None => {
+                let _ = writeln!(s, "no feasible grasp found");
+            }
+        }
         return s;
     };
     let _ = writeln!(
@@ -286,6 +328,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
     let mut ws = Workspace::new(&grasp);
     let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+    super::output::check_finite(&r, &super::inputs(&[&sc.path, &task.path]))?;
     if json {
         return super::to_json(&r);
     }

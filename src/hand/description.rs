@@ -24,9 +24,21 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::model::{HandModel, Pad};
+use super::model::{HandModel, JointKind, MAX_FINGERS, MAX_LENGTH, Pad};
 use super::urdf::{FingerSpec, build_hand, read_urdf};
 use crate::error::{Error, Result, Source};
+use crate::fsio::read_text;
+
+/// Largest pad compliance accepted, m/N: a pad that gives 1 m per N holds nothing
+/// (real pads: 1e-6 to 1e-3 m/N).
+pub const MAX_PAD_COMPLIANCE: f64 = 1.0;
+
+/// Largest friction coefficient accepted: rubber on rubber reaches 2 to 3.
+pub const MAX_MU: f64 = 100.0;
+
+/// Largest servo gain accepted, N m/rad or N/m: real finger servos have 1 to 1e4;
+/// the bound keeps the stiffness sums of the grasp finite.
+pub const MAX_GAIN: f64 = 1e9;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -72,14 +84,6 @@ pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
     parse_toml(&read_text(path)?, path)
 }
 
-/// A file's text; an error names the file.
-pub(crate) fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })
-}
-
 /// Parse the TOML `text` of the file `path` into `T`, with errors naming the file, the
 /// line and the field.
 pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
@@ -117,11 +121,41 @@ fn toml_location(text: &str, start: usize) -> String {
             table = Some(name);
         }
     }
-    let line = text.lines().nth(line_no - 1).unwrap_or("").trim();
+    let line = excerpt(text, start.min(text.len()));
     match table {
         Some(t) => format!("line {line_no} (in {t}): `{line}`"),
         None => format!("line {line_no}: `{line}`"),
     }
+}
+
+/// Widest excerpt of a line quoted in an error, in bytes on each side of the error: a
+/// 16 MiB file on one line must not become a 16 MiB message.
+const EXCERPT_HALF_WIDTH: usize = 60;
+
+/// The line of `text` around byte `at`, trimmed, cut to [`EXCERPT_HALF_WIDTH`] bytes
+/// on each side of `at` (at character boundaries) with "..." where it was cut.
+fn excerpt(text: &str, mut at: usize) -> String {
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let begin = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[at..].find('\n').map_or(text.len(), |i| at + i);
+    let mut lo = at.saturating_sub(EXCERPT_HALF_WIDTH).max(begin);
+    while !text.is_char_boundary(lo) {
+        lo -= 1;
+    }
+    let mut hi = (at + EXCERPT_HALF_WIDTH).min(end);
+    while !text.is_char_boundary(hi) {
+        hi += 1;
+    }
+    let mut s = text[lo..hi].trim().to_string();
+    if lo > begin {
+        s.insert_str(0, "...");
+    }
+    if hi < end {
+        s.push_str("...");
+    }
+    s
 }
 
 /// Load a hand description file and the URDF it names, validating every value.
@@ -143,6 +177,15 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
         return Err(bad(
             "finger".into(),
             "the hand has no [[finger]] entries".into(),
+        ));
+    }
+    if file.fingers.len() > MAX_FINGERS {
+        return Err(bad(
+            "finger".into(),
+            format!(
+                "{} [[finger]] entries: a hand may have at most {MAX_FINGERS}",
+                file.fingers.len()
+            ),
         ));
     }
     let mut specs = Vec::with_capacity(file.fingers.len());
@@ -176,21 +219,43 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
                     format!("{v} is not a finite length (m)"),
                 ));
             }
+            if v.abs() > MAX_LENGTH {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!(
+                        "{v:e} m is beyond {MAX_LENGTH:e} m in magnitude; a pad centre is near its tip link (unit error?)"
+                    ),
+                ));
+            }
         }
-        for (name, v, unit) in [
-            ("pad_radius", f.pad_radius, "m"),
-            ("pad_compliance.normal", f.pad_compliance.normal, "m/N"),
+        // Upper bounds far above any real hand, so that sums and products of these
+        // in the grasp quantities stay finite.
+        for (name, v, unit, max) in [
+            ("pad_radius", f.pad_radius, "m", MAX_LENGTH),
+            (
+                "pad_compliance.normal",
+                f.pad_compliance.normal,
+                "m/N",
+                MAX_PAD_COMPLIANCE,
+            ),
             (
                 "pad_compliance.tangential",
                 f.pad_compliance.tangential,
                 "m/N",
+                MAX_PAD_COMPLIANCE,
             ),
-            ("mu", f.mu, "(dimensionless)"),
+            ("mu", f.mu, "(dimensionless)", MAX_MU),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(bad(
                     format!("{ff}.{name}"),
                     format!("{v} must be finite and >= 0 {unit}"),
+                ));
+            }
+            if v > max {
+                return Err(bad(
+                    format!("{ff}.{name}"),
+                    format!("{v:e} {unit} is above the largest accepted, {max:e} {unit}"),
                 ));
             }
         }
@@ -240,11 +305,16 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
     for (i, (f, entry)) in model.fingers.iter().zip(&file.fingers).enumerate() {
         let ff = format!("finger[{i}].kp");
         if entry.kp.len() != f.own_vars.len() {
-            let names: Vec<&str> = f
+            // The first names only: a hostile chain can have 100,000 joints.
+            let mut names: Vec<&str> = f
                 .own_vars
                 .iter()
+                .take(10)
                 .map(|&v| model.joints[v].name.as_str())
                 .collect();
+            if f.own_vars.len() > 10 {
+                names.push("...");
+            }
             return Err(bad(
                 ff,
                 format!(
@@ -256,11 +326,28 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
             ));
         }
         for (j, (&v, &kp)) in f.own_vars.iter().zip(&entry.kp).enumerate() {
-            if !kp.is_finite() || kp <= 0.0 {
+            let unit = match model.joints[v].kind {
+                JointKind::Revolute => "N m/rad",
+                JointKind::Prismatic => "N/m",
+            };
+            let kind = match model.joints[v].kind {
+                JointKind::Revolute => "revolute",
+                JointKind::Prismatic => "prismatic",
+            };
+            // The analysis's own rule for gains first, so that a gain it would refuse (a
+            // subnormal one, whose compliance 1/k_p is infinite) is refused here, naming
+            // this file and field; then the load-time bound that keeps sums finite.
+            let problem = crate::analysis::validate::gain_problem(kp)
+                .map(str::to_string)
+                .or_else(|| {
+                    (kp > MAX_GAIN).then(|| format!("must be at most {MAX_GAIN:e} {unit}"))
+                });
+            if let Some(m) = problem {
                 return Err(bad(
                     format!("{ff}[{j}]"),
                     format!(
-                        "gain {kp} of joint '{}' must be finite and > 0 (N m/rad or N/m)",
+                        "gain {} {unit} of {kind} joint '{}' {m}",
+                        crate::analysis::validate::show(kp),
                         model.joints[v].name
                     ),
                 ));

@@ -57,7 +57,7 @@ use serde::Deserialize;
 
 use crate::analysis::{Direction, TaskDirection};
 use crate::error::{Error, Result, Source};
-use crate::hand::description::read_text;
+use crate::fsio::read_text;
 use crate::hand::parse_toml;
 
 /// Standard gravity in W when a move does not give `g` (W's z axis up), m/s^2.
@@ -66,6 +66,15 @@ pub const STANDARD_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 /// Two derived directions whose unit vectors differ by less than this (Euclidean norm)
 /// are one direction.
 pub const DEDUP_TOLERANCE: f64 = 1e-9;
+
+/// Most `[[direction]]` entries a task file may give. Every direction costs an
+/// alpha_max per candidate of a plan and a block of rows in the cone programme of
+/// `optimize-squeeze`; README.md "Limits" gives the time and memory at this cap.
+pub const MAX_DIRECTIONS: usize = 10_000;
+
+/// Most waypoints a move may give (each interior one becomes a direction, unless it
+/// merges with another): the same bound as [`MAX_DIRECTIONS`].
+pub const MAX_WAYPOINTS: usize = MAX_DIRECTIONS;
 
 /// A loaded, validated task: the directions a grasp must withstand.
 #[derive(Debug, Clone)]
@@ -219,6 +228,15 @@ fn explicit_directions(
     entries: &[DirectionEntry],
     bad: &impl Fn(&str, String) -> Error,
 ) -> Result<Vec<TaskDirection>> {
+    if entries.len() > MAX_DIRECTIONS {
+        return Err(bad(
+            "direction",
+            format!(
+                "{} [[direction]] entries, more than {MAX_DIRECTIONS}: each costs an alpha_max per candidate of a plan (see README.md, Limits)",
+                entries.len()
+            ),
+        ));
+    }
     let mut out = Vec::with_capacity(entries.len());
     for (i, d) in entries.iter().enumerate() {
         let field = |f: &str| format!("direction[{i}].{f}");
@@ -244,10 +262,14 @@ fn explicit_directions(
             ));
         }
         let required = d.required.unwrap_or(1.0);
-        if !(required.is_finite() && required > 0.0) {
+        // At least 1e-12: a margin alpha_max / required of a subnormal required (1e-320)
+        // overflows to infinity; alpha_max is bounded (by alpha_cap), so 1e-12 keeps it finite.
+        if !(required.is_finite() && required >= 1e-12) {
             return Err(bad(
                 &field("required"),
-                format!("{required} must be finite and > 0 (units of alpha: N for a unit force)"),
+                format!(
+                    "{required:e} must be finite and > 0, at least 1e-12 (units of alpha: N for a unit force)"
+                ),
             ));
         }
         let name = d.name.clone().unwrap_or_else(|| {
@@ -328,6 +350,15 @@ fn check_waypoints(
 ) -> Result<()> {
     check_common(mass, g, prefix, bad)?;
     let field = format!("{prefix}waypoints");
+    if waypoints.len() > MAX_WAYPOINTS {
+        return Err(bad(
+            &field,
+            format!(
+                "{} waypoints, more than {MAX_WAYPOINTS}: each becomes a direction, which costs an alpha_max per candidate of a plan (see README.md, Limits)",
+                waypoints.len()
+            ),
+        ));
+    }
     if waypoints.len() < 3 {
         return Err(bad(
             &field,
@@ -396,9 +427,18 @@ fn check_loads(
 
 /// The loads m (g - a) of named accelerations, as unit force directions with required
 /// magnitudes; zero loads skipped, near-equal directions merged (larger magnitude kept).
+///
+/// A load merges into the first kept direction (in order) within [`DEDUP_TOLERANCE`]
+/// of it. Kept directions are filed in a grid of cells of that size, so that only the
+/// 27 cells around a new direction are searched: linear in the number of loads, where
+/// comparing each with every kept one was quadratic (10^4 waypoints took seconds).
 fn named_loads(mass: f64, g: [f64; 3], accelerations: &[(String, [f64; 3])]) -> Vec<TaskDirection> {
     let g = Vector3::from(g);
     let mut out: Vec<(Vector3<f64>, TaskDirection)> = Vec::new();
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> =
+        std::collections::HashMap::new();
+    // Unit vectors have components in [-1, 1]: cell indices within +-10^9 fit an i64.
+    let cell = |u: &Vector3<f64>| u.map(|c| (c / DEDUP_TOLERANCE).floor() as i64);
     for (name, a) in accelerations {
         let w = mass * (g - Vector3::from(*a));
         let s = w.norm();
@@ -411,16 +451,32 @@ fn named_loads(mass: f64, g: [f64; 3], accelerations: &[(String, [f64; 3])]) -> 
             direction: Direction::force([u.x, u.y, u.z]),
             required: s,
         };
-        match out
-            .iter_mut()
-            .find(|(v, _)| (v - u).norm() < DEDUP_TOLERANCE)
-        {
-            Some((_, kept)) => {
-                if s > kept.required {
-                    *kept = candidate;
+        // Two vectors closer than the tolerance differ by less than one cell in every
+        // component, so a match lies in a neighbouring cell; the first kept one wins.
+        let c = cell(&u);
+        let mut first: Option<usize> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let key = [c.x + dx, c.y + dy, c.z + dz];
+                    for &k in grid.get(&key).into_iter().flatten() {
+                        if (out[k].0 - u).norm() < DEDUP_TOLERANCE && first.is_none_or(|f| k < f) {
+                            first = Some(k);
+                        }
+                    }
                 }
             }
-            None => out.push((u, candidate)),
+        }
+        match first {
+            Some(k) => {
+                if s > out[k].1.required {
+                    out[k].1 = candidate;
+                }
+            }
+            None => {
+                grid.entry([c.x, c.y, c.z]).or_default().push(out.len());
+                out.push((u, candidate));
+            }
         }
     }
     out.into_iter().map(|(_, d)| d).collect()
