@@ -30,6 +30,20 @@ pub fn read_text(path: &Path) -> Result<String> {
 
 /// [`read_text`] with a cap of `cap` bytes (for tests of the cap on small files).
 pub fn read_text_capped(path: &Path, cap: u64) -> Result<String> {
+    let bytes = read_bytes_capped(path, cap)?;
+    String::from_utf8(bytes).map_err(|e| Error::Io {
+        file: path.to_path_buf(),
+        message: format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ),
+    })
+}
+
+/// The bytes of the file `path` (a binary input such as an STL mesh), checked to be a
+/// regular file of at most `cap` bytes, by the same rules as [`read_text`]. Errors are
+/// [`Error::Io`] naming the file and what is wrong.
+pub fn read_bytes_capped(path: &Path, cap: u64) -> Result<Vec<u8>> {
     let fail = |message: String| Error::Io {
         file: path.to_path_buf(),
         message,
@@ -38,7 +52,7 @@ pub fn read_text_capped(path: &Path, cap: u64) -> Result<String> {
     let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
     if !meta.is_file() {
         return Err(fail(format!(
-            "is {}, not a regular file; give the path of a text file",
+            "is {}, not a regular file; give the path of a file",
             file_kind(&meta.file_type())
         )));
     }
@@ -47,7 +61,7 @@ pub fn read_text_capped(path: &Path, cap: u64) -> Result<String> {
     let meta = file.metadata().map_err(|e| fail(e.to_string()))?;
     if !meta.is_file() {
         return Err(fail(format!(
-            "is {}, not a regular file; give the path of a text file",
+            "is {}, not a regular file; give the path of a file",
             file_kind(&meta.file_type())
         )));
     }
@@ -70,12 +84,7 @@ pub fn read_text_capped(path: &Path, cap: u64) -> Result<String> {
     if bytes.len() as u64 > cap {
         return Err(too_large());
     }
-    String::from_utf8(bytes).map_err(|e| {
-        fail(format!(
-            "is not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ))
-    })
+    Ok(bytes)
 }
 
 /// What a non-regular file is, for the error message.

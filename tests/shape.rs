@@ -549,13 +549,21 @@ fn a_primitives_own_mesh_converges_to_it_with_smoothed_normals_at_second_order()
             );
             assert!(s1 < f1, "{}: smoothing must beat facets", shape.kind());
         }
-        eprintln!("{} mesh errors at 16, 32, 64 segments (point m, smoothed rad, facet rad): {:?}", shape.kind(), e);
+        eprintln!(
+            "{} mesh errors at 16, 32, 64 segments (point m, smoothed rad, facet rad): {:?}",
+            shape.kind(),
+            e
+        );
         // The cylinder's mesh is inscribed: no surface point is farther from it than the
         // sagitta of a segment, R (1 - cos(pi / n)).
         if shape.kind() == "cylinder" {
             for (k, n) in [16.0, 32.0, 64.0].iter().enumerate() {
                 let sagitta = 0.05 * (1.0 - (PI / n).cos());
-                assert!(e[k].0 <= sagitta * (1.0 + 1e-9), "n = {n}: {} > sagitta {sagitta}", e[k].0);
+                assert!(
+                    e[k].0 <= sagitta * (1.0 + 1e-9),
+                    "n = {n}: {} > sagitta {sagitta}",
+                    e[k].0
+                );
             }
         }
     }

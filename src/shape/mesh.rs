@@ -177,26 +177,23 @@ fn fmt_p(p: &Point3<f64>) -> String {
 /// [`Mesh::from_triangles`] does. Errors name the file.
 pub fn read_mesh(path: &Path, options: &MeshOptions) -> Result<(Mesh, Vec<Repair>)> {
     let origin = Source::File(path.to_path_buf());
-    let io = |e: std::io::Error| Error::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len == 0 {
-        return Err(err(&origin, "the file is empty".into()));
-    }
-    if len > MAX_MESH_FILE_BYTES {
-        return Err(err(
-            &origin,
-            format!("the file has {len} bytes, over the cap of {MAX_MESH_FILE_BYTES} (64 MiB)"),
-        ));
-    }
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())
         .unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(io)?;
+    // The project's one reader: regular files only (a FIFO or /dev/zero is refused
+    // before it is opened), at most the mesh cap.
+    let bytes = crate::fsio::read_bytes_capped(path, MAX_MESH_FILE_BYTES).map_err(|e| match e {
+        Error::Io { file, message } if message.starts_with("is larger than") => err(
+            &Source::File(file),
+            format!("the file is larger than the cap of {MAX_MESH_FILE_BYTES} bytes (64 MiB)"),
+        ),
+        other => other,
+    })?;
+    if bytes.is_empty() {
+        return Err(err(&origin, "the file is empty".into()));
+    }
     let (vertices, triangles) = match ext.as_str() {
         "stl" => read_stl(&bytes, &origin)?,
         "obj" => read_obj(&bytes, &origin)?,
