@@ -42,6 +42,10 @@ use crate::fsio::read_text;
 use crate::grasp::contact_frame;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
 use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
+use crate::shape::{
+    BoxFace, End, MeshOptions, NormalMode, Repair, Shape, SurfacePoint, SurfaceTolerance,
+    on_surface, project, read_mesh, surface_frame,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -91,6 +95,21 @@ struct ObjectEntry {
     e_max: Option<f64>,
     compliance: Option<Vec<Vec<f64>>>,
     contact_stiffness: Option<Vec<[[f64; 3]; 3]>>,
+    shape: Option<String>,
+    size: Option<[f64; 3]>,
+    radius: Option<f64>,
+    height: Option<f64>,
+    file: Option<PathBuf>,
+    scale: Option<Scale>,
+    normals: Option<String>,
+}
+
+/// A mesh's scale: one factor or one per axis.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(untagged)]
+enum Scale {
+    One(f64),
+    PerAxis([f64; 3]),
 }
 
 #[derive(Debug, Deserialize)]
@@ -101,6 +120,16 @@ struct ContactEntry {
     side: Option<String>,
     point: Option<[f64; 3]>,
     normal: Option<[f64; 3]>,
+    face: Option<String>,
+    uv: Option<[f64; 2]>,
+    angle: Option<f64>,
+    h: Option<f64>,
+    cap: Option<String>,
+    r: Option<f64>,
+    phi: Option<f64>,
+    dome: Option<String>,
+    azimuth: Option<f64>,
+    elevation: Option<f64>,
     mu: Option<f64>,
     kp: Option<Vec<f64>>,
 }
@@ -144,6 +173,29 @@ pub enum ObjectSpec {
     },
 }
 
+impl ObjectSpec {
+    /// The one checked constructor of the object model from the scenario's mechanics:
+    /// the model on the undeformed contact frames `x0_oc` (in O), with the Young
+    /// modulus `young_modulus` (Pa; used by a beam only, which refuses `None`) and
+    /// E_max `e_max` (J). docs/model.md, "The object".
+    pub fn model(
+        &self,
+        x0_oc: Vec<Isometry3<f64>>,
+        young_modulus: Option<f64>,
+        e_max: f64,
+    ) -> std::result::Result<ObjectModel, ObjectError> {
+        let mut object = match self {
+            ObjectSpec::Rigid => ObjectModel::rigid(x0_oc),
+            ObjectSpec::Matrix(c) => ObjectModel::matrix(x0_oc, c.clone())?,
+            ObjectSpec::Beam { j_z, .. } => {
+                ObjectModel::beam(x0_oc, young_modulus.unwrap_or(f64::NAN), *j_z)?
+            }
+        };
+        object.e_max = e_max;
+        Ok(object)
+    }
+}
+
 /// One column of a table: an object variant (a Young modulus for a beam).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variant {
@@ -175,6 +227,14 @@ pub struct Scenario {
     pub fingers: Vec<usize>,
     /// Undeformed contact frames X0_OC (z = inward normal).
     pub x0_oc: Vec<Isometry3<f64>>,
+    /// The object's surface geometry in O, when the scenario gives a shape (`shape =
+    /// ...`, or a beam); `None` for a bare list of contact points.
+    pub shape: Option<Shape>,
+    /// Where each contact is on `shape`, in `[[contact]]` order (empty without a
+    /// shape); `x0_oc[i]` is the surface frame there (docs/model.md, "Shapes").
+    pub surface_points: Vec<SurfacePoint>,
+    /// Repairs made while reading the object's mesh (empty for primitives).
+    pub mesh_repairs: Vec<Repair>,
     /// Friction coefficient per contact.
     pub mu: Vec<f64>,
     /// Servo gains of every joint variable after the scenario's overrides.
@@ -247,30 +307,70 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             format!("unknown kind '{kind}': expected \"rigid\", \"matrix\" or \"beam\""),
         ));
     }
+    // The shape (surface geometry) is independent of the mechanics (`kind`); a beam's
+    // shape is the beam.
+    let shape_name = match (kind, o.shape.as_deref()) {
+        ("beam", None | Some("beam")) => Some("beam"),
+        ("beam", Some(other)) => {
+            return Err(bad(
+                "object.shape",
+                format!(
+                    "'{other}': a beam object's shape is \"beam\" (its mechanics are the beam model); use kind = \"rigid\" or \"matrix\" for a {other}"
+                ),
+            ));
+        }
+        (_, None) => None,
+        (_, Some(name)) if SHAPES.contains(&name) => Some(name),
+        (_, Some(name)) => {
+            return Err(bad(
+                "object.shape",
+                format!("unknown shape '{name}': expected one of {SHAPES:?}"),
+            ));
+        }
+    };
     // A field of another kind of object would be silently ignored: refuse it, as an
     // unknown field is refused (a rigid object given a Young modulus is a mistake).
     let given = [
         ("length", o.length.is_some()),
         ("diameter", o.diameter.is_some()),
+        ("size", o.size.is_some()),
+        ("radius", o.radius.is_some()),
+        ("height", o.height.is_some()),
+        ("file", o.file.is_some()),
+        ("scale", o.scale.is_some()),
+        ("normals", o.normals.is_some()),
         ("j_z", o.j_z.is_some()),
         ("young_modulus", o.young_modulus.is_some()),
         ("material", o.material.is_some()),
         ("compliance", o.compliance.is_some()),
         ("contact_stiffness", o.contact_stiffness.is_some()),
     ];
-    let allowed: &[&str] = match kind {
-        "beam" => &["length", "diameter", "j_z", "young_modulus", "material"],
+    let shape_fields: &[&str] = match shape_name {
+        Some("box") => &["size"],
+        Some("cylinder") | Some("capsule") => &["radius", "height"],
+        Some("sphere") => &["radius"],
+        Some("beam") => &["length", "diameter"],
+        Some("mesh") => &["file", "scale", "normals"],
+        _ => &[],
+    };
+    let model_fields: &[&str] = match kind {
+        "beam" => &["j_z", "young_modulus", "material"],
         "matrix" => &["compliance", "contact_stiffness"],
         _ => &[],
     };
+    let allowed: Vec<&str> = shape_fields.iter().chain(model_fields).copied().collect();
     if let Some((name, _)) = given
         .iter()
         .find(|(name, set)| *set && !allowed.contains(name))
     {
+        let what = match shape_name {
+            Some(sh) if kind != "beam" => format!("a {kind} object of shape \"{sh}\""),
+            _ => format!("a {kind} object"),
+        };
         return Err(bad(
             &format!("object.{name}"),
             format!(
-                "does not apply to a {kind} object (it takes {})",
+                "does not apply to {what} (it takes {})",
                 if allowed.is_empty() {
                     "no shape or stiffness fields".to_string()
                 } else {
@@ -279,6 +379,16 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             ),
         ));
     }
+    // The shape of a rigid or matrix object, built before its contacts (which lie on
+    // it); a beam object's shape is built with its mechanics below.
+    let (shape, mesh_repairs) = match shape_name {
+        Some(name) if kind != "beam" => {
+            let (sh, rep) = object_shape(name, o, path, &bad)?;
+            (Some(sh), rep)
+        }
+        _ => (None, Vec::new()),
+    };
+    let mut surface_points = Vec::new();
     let mut fingers = Vec::new();
     let mut x0_oc = Vec::new();
     let mut mu = Vec::new();
@@ -300,6 +410,15 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         }
         fingers.push(k);
         let frame = if kind == "beam" {
+            if let Some(name) = coordinate_fields(c)
+                .into_iter()
+                .find(|n| !["x", "side", "point", "normal"].contains(n))
+            {
+                return Err(bad(
+                    &field(name),
+                    "a beam contact is given by x and side".into(),
+                ));
+            }
             if c.point.is_some() || c.normal.is_some() {
                 return Err(bad(
                     &field("point"),
@@ -344,12 +463,31 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                 ));
             }
             let radius = 0.5 * o.diameter.unwrap_or(0.0);
+            surface_points.push(SurfacePoint::Side {
+                angle: beam_side_angle(side),
+                h: x,
+            });
             contact_frame(
                 Point3::from(Vector3::new(x, 0.0, 0.0) + out * radius),
                 &-out,
                 &Vector3::x(),
             )
+        } else if let Some(sh) = &shape {
+            let sp = surface_contact(sh, c, &field, &bad)?;
+            surface_points.push(sp);
+            surface_frame(sh, &sp).map_err(|e| relabel(e, &field("point"), &bad))?
         } else {
+            if let Some(name) = coordinate_fields(c)
+                .into_iter()
+                .find(|n| !["x", "side", "point", "normal"].contains(n))
+            {
+                return Err(bad(
+                    &field(name),
+                    format!(
+                        "surface coordinates need the object's shape (object.shape); without one a {kind} object's contact takes point and normal"
+                    ),
+                ));
+            }
             if c.x.is_some() || c.side.is_some() {
                 return Err(bad(
                     &field("x"),
@@ -551,6 +689,18 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             (ObjectSpec::Beam { j_z, length }, variants)
         }
     };
+    let shape = match shape {
+        Some(sh) => Some(sh),
+        // The beam's diameter and length were checked above.
+        None if kind == "beam" => Some(
+            Shape::beam(
+                0.5 * o.diameter.unwrap_or(f64::NAN),
+                o.length.unwrap_or(f64::NAN),
+            )
+            .map_err(|e| relabel(e, "object.diameter", &bad))?,
+        ),
+        None => None,
+    };
 
     // Squeeze and settings.
     let s = &file.squeeze;
@@ -669,6 +819,9 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         variants,
         fingers,
         x0_oc,
+        shape,
+        surface_points,
+        mesh_repairs,
         mu,
         kp,
         squeeze: Squeeze {
@@ -681,6 +834,383 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         directions,
         search: file.search,
     })
+}
+
+/// The shapes `object.shape` may name.
+pub const SHAPES: [&str; 6] = ["box", "cylinder", "sphere", "capsule", "beam", "mesh"];
+
+/// Most distance (as a fraction of the shape's size, [`Shape::size`]) from which a
+/// contact given by a point alone is projected onto the surface: a point farther away
+/// is more likely in the wrong frame or unit than meant.
+pub const PROJECTION_REACH: f64 = 0.1;
+
+type Bad<'a> = dyn Fn(&str, String) -> Error + 'a;
+
+/// An error of the shape layer (named for the API) re-labelled with this file's field.
+fn relabel(e: Error, field: &str, bad: &Bad) -> Error {
+    match e {
+        Error::Input { message, .. } => bad(field, message),
+        other => other,
+    }
+}
+
+fn positive_length(v: Option<f64>, field: &str, what: &str, bad: &Bad) -> Result<f64> {
+    match v {
+        None => Err(bad(field, format!("missing: {what} (m)"))),
+        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Some(v) => Err(bad(field, format!("{v} m must be finite and > 0"))),
+    }
+}
+
+/// The shape `name` of the `[object]` table, sizes checked (m); a mesh is read from
+/// `file` (relative to the scenario at `path`) and validated.
+fn object_shape(
+    name: &str,
+    o: &ObjectEntry,
+    path: &Path,
+    bad: &Bad,
+) -> Result<(Shape, Vec<Repair>)> {
+    let shape = match name {
+        "box" => {
+            let s = o.size.ok_or_else(|| {
+                bad(
+                    "object.size",
+                    "missing: the box's edge lengths [x, y, z] (m)".into(),
+                )
+            })?;
+            for (k, v) in s.iter().enumerate() {
+                positive_length(Some(*v), &format!("object.size[{k}]"), "edge length", bad)?;
+            }
+            Shape::cuboid([0.5 * s[0], 0.5 * s[1], 0.5 * s[2]])
+        }
+        "cylinder" => {
+            let r = positive_length(o.radius, "object.radius", "the cylinder's radius", bad)?;
+            let h = positive_length(
+                o.height,
+                "object.height",
+                "the cylinder's height along z of O",
+                bad,
+            )?;
+            Shape::cylinder(r, 0.5 * h)
+        }
+        "capsule" => {
+            let r = positive_length(o.radius, "object.radius", "the capsule's radius", bad)?;
+            let h = positive_length(
+                o.height,
+                "object.height",
+                "the length of the capsule's cylindrical part along z of O",
+                bad,
+            )?;
+            Shape::capsule(r, 0.5 * h)
+        }
+        "sphere" => Shape::sphere(positive_length(
+            o.radius,
+            "object.radius",
+            "the sphere's radius",
+            bad,
+        )?),
+        "beam" => {
+            let d = positive_length(o.diameter, "object.diameter", "the beam's diameter", bad)?;
+            let l = positive_length(
+                o.length,
+                "object.length",
+                "the beam's length along x of O",
+                bad,
+            )?;
+            Shape::beam(0.5 * d, l)
+        }
+        _ => {
+            let file = o.file.as_ref().ok_or_else(|| {
+                bad(
+                    "object.file",
+                    "missing: the mesh file (STL or OBJ), relative to this scenario".into(),
+                )
+            })?;
+            let scale = match o.scale {
+                None => [1.0; 3],
+                Some(Scale::One(s)) => [s; 3],
+                Some(Scale::PerAxis(s)) => s,
+            };
+            if scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+                return Err(bad(
+                    "object.scale",
+                    format!(
+                        "{scale:?} must be finite and > 0 (from file units to m, e.g. 0.001 for mm)"
+                    ),
+                ));
+            }
+            let normals = match o.normals.as_deref() {
+                None | Some("smooth") => NormalMode::default(),
+                Some("face") => NormalMode::Face,
+                Some(other) => {
+                    return Err(bad(
+                        "object.normals",
+                        format!("'{other}' is not \"smooth\" or \"face\""),
+                    ));
+                }
+            };
+            let mesh_path = path.parent().unwrap_or(Path::new(".")).join(file);
+            let (mesh, repairs) =
+                read_mesh(&mesh_path, &MeshOptions { scale, normals }).map_err(|e| {
+                    let message = match e {
+                        Error::Io { message, .. } | Error::Input { message, .. } => message,
+                        other => other.to_string(),
+                    };
+                    bad(
+                        "object.file",
+                        format!("mesh {}: {message}", mesh_path.display()),
+                    )
+                })?;
+            return Ok((Shape::Mesh(std::sync::Arc::new(mesh)), repairs));
+        }
+    };
+    Ok((shape.map_err(|e| relabel(e, "object", bad))?, Vec::new()))
+}
+
+/// Names of the surface-coordinate fields a contact gives.
+fn coordinate_fields(c: &ContactEntry) -> Vec<&'static str> {
+    [
+        ("x", c.x.is_some()),
+        ("side", c.side.is_some()),
+        ("point", c.point.is_some()),
+        ("normal", c.normal.is_some()),
+        ("face", c.face.is_some()),
+        ("uv", c.uv.is_some()),
+        ("angle", c.angle.is_some()),
+        ("h", c.h.is_some()),
+        ("cap", c.cap.is_some()),
+        ("r", c.r.is_some()),
+        ("phi", c.phi.is_some()),
+        ("dome", c.dome.is_some()),
+        ("azimuth", c.azimuth.is_some()),
+        ("elevation", c.elevation.is_some()),
+    ]
+    .into_iter()
+    .filter(|(_, set)| *set)
+    .map(|(n, _)| n)
+    .collect()
+}
+
+/// The angle of a beam side (`"+y"` 0, `"+z"` pi/2, `"-y"` pi, `"-z"` -pi/2): the
+/// [`SurfacePoint::Side`] angle whose frame is the side's.
+fn beam_side_angle(side: &str) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    match side {
+        "+y" => 0.0,
+        "+z" => FRAC_PI_2,
+        "-y" => PI,
+        _ => -FRAC_PI_2,
+    }
+}
+
+fn parse_end(v: &str, axis: &str) -> Option<End> {
+    match v.strip_prefix(['+', '-']) {
+        Some(a) if a == axis => Some(if v.starts_with('+') {
+            End::Plus
+        } else {
+            End::Minus
+        }),
+        _ => None,
+    }
+}
+
+/// The surface point of a contact on `shape`: by point and inward normal (checked to
+/// lie on the surface within [`SurfaceTolerance::default`]), by a point alone
+/// (projected onto the closest surface point), or by the shape's surface coordinates.
+fn surface_contact(
+    shape: &Shape,
+    c: &ContactEntry,
+    field: &dyn Fn(&str) -> String,
+    bad: &Bad,
+) -> Result<SurfacePoint> {
+    let given = coordinate_fields(c);
+    // The coordinate sets each shape takes, and which fields each set is.
+    let sets: &[&[&str]] = match shape {
+        Shape::Box { .. } => &[&["face", "uv"]],
+        Shape::Cylinder { .. } => &[&["angle", "h"], &["cap", "r", "phi"]],
+        Shape::Sphere { .. } => &[&["azimuth", "elevation"]],
+        Shape::Capsule { .. } => &[&["angle", "h"], &["dome", "azimuth", "elevation"]],
+        Shape::Beam { .. } => &[&["x", "side"], &["angle", "h"], &["cap", "r", "phi"]],
+        Shape::Mesh(_) => &[],
+    };
+    let describe = || {
+        let mut forms: Vec<String> = sets.iter().map(|s| s.join(" + ")).collect();
+        forms.push("point + normal".into());
+        forms.push("point".into());
+        forms.join(", or ")
+    };
+    let set: &[&str] = if given.contains(&"point") {
+        &["point", "normal"]
+    } else {
+        sets.iter()
+            .copied()
+            .find(|s| given.iter().any(|g| s.contains(g)))
+            .ok_or_else(|| {
+                bad(
+                    &field("point"),
+                    format!(
+                        "missing: a contact on a {} takes {}",
+                        shape.kind(),
+                        describe()
+                    ),
+                )
+            })?
+    };
+    if let Some(extra) = given.iter().find(|g| !set.contains(g)) {
+        return Err(bad(
+            &field(extra),
+            format!(
+                "does not go with {} on a {} (a contact takes {})",
+                set.join(" + "),
+                shape.kind(),
+                describe()
+            ),
+        ));
+    }
+    let need = |name: &str, v: Option<f64>, unit: &str| {
+        let v = v.ok_or_else(|| {
+            bad(
+                &field(name),
+                format!("missing ({unit}), with {}", set.join(" + ")),
+            )
+        })?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad(&field(name), format!("{v} {unit} is not finite")))
+        }
+    };
+    let sp = if set[0] == "point" {
+        let p = c.point.expect("point given");
+        if !finite(&p) {
+            return Err(bad(&field("point"), "must be finite (m)".into()));
+        }
+        let p = Point3::from(p);
+        match c.normal {
+            Some(n) => {
+                if !finite(&n) {
+                    return Err(bad(&field("normal"), "must be finite".into()));
+                }
+                let nv = Vector3::from(n);
+                let nv = nv / nv.amax().max(f64::MIN_POSITIVE);
+                on_surface(
+                    shape,
+                    &p,
+                    &nv,
+                    &SurfaceTolerance::default(),
+                    &Source::Api,
+                    "",
+                )
+                .map_err(|e| relabel(e, &field("point"), bad))?
+            }
+            None => {
+                let pr = project(shape, &p);
+                let reach = PROJECTION_REACH * shape.size();
+                if pr.distance > reach {
+                    return Err(bad(
+                        &field("point"),
+                        format!(
+                            "({:.6}, {:.6}, {:.6}) m is {:.3e} m from the {}'s surface, farther than {reach:.3e} m (a tenth of its size): is it in O, in m?",
+                            p.x,
+                            p.y,
+                            p.z,
+                            pr.distance,
+                            shape.kind()
+                        ),
+                    ));
+                }
+                pr.point
+            }
+        }
+    } else {
+        match set[0] {
+            "face" => {
+                let name = c.face.as_deref().expect("face given");
+                let face = BoxFace::parse(name).ok_or_else(|| {
+                    bad(
+                        &field("face"),
+                        format!(
+                            "'{name}' is not one of \"+x\", \"-x\", \"+y\", \"-y\", \"+z\", \"-z\""
+                        ),
+                    )
+                })?;
+                let uv = c.uv.ok_or_else(|| {
+                    bad(
+                        &field("uv"),
+                        "missing: the point's (u, v) on the face (m, centred)".into(),
+                    )
+                })?;
+                if !finite(&uv) {
+                    return Err(bad(&field("uv"), "must be finite (m)".into()));
+                }
+                SurfacePoint::Face {
+                    face,
+                    u: uv[0],
+                    v: uv[1],
+                }
+            }
+            "angle" => SurfacePoint::Side {
+                angle: need("angle", c.angle, "rad")?,
+                h: need("h", c.h, "m")?,
+            },
+            "cap" => {
+                let axis = if matches!(shape, Shape::Beam { .. }) {
+                    "x"
+                } else {
+                    "z"
+                };
+                let name = c.cap.as_deref().expect("cap given");
+                let end = parse_end(name, axis).ok_or_else(|| {
+                    bad(
+                        &field("cap"),
+                        format!("'{name}' is not \"+{axis}\" or \"-{axis}\""),
+                    )
+                })?;
+                SurfacePoint::Cap {
+                    end,
+                    r: need("r", c.r, "m")?,
+                    phi: need("phi", c.phi, "rad")?,
+                }
+            }
+            "dome" => {
+                let name = c.dome.as_deref().expect("dome given");
+                let end = parse_end(name, "z").ok_or_else(|| {
+                    bad(&field("dome"), format!("'{name}' is not \"+z\" or \"-z\""))
+                })?;
+                SurfacePoint::Dome {
+                    end,
+                    azimuth: need("azimuth", c.azimuth, "rad")?,
+                    elevation: need("elevation", c.elevation, "rad")?,
+                }
+            }
+            "azimuth" => SurfacePoint::Sphere {
+                azimuth: need("azimuth", c.azimuth, "rad")?,
+                elevation: need("elevation", c.elevation, "rad")?,
+            },
+            _ => {
+                // A rigid or matrix beam-shaped object by x and side.
+                let x = need("x", c.x, "m")?;
+                let side = c.side.as_deref().ok_or_else(|| {
+                    bad(
+                        &field("side"),
+                        "missing: one of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
+                    )
+                })?;
+                if !["+y", "-y", "+z", "-z"].contains(&side) {
+                    return Err(bad(
+                        &field("side"),
+                        format!("'{side}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
+                    ));
+                }
+                SurfacePoint::Side {
+                    angle: beam_side_angle(side),
+                    h: x,
+                }
+            }
+        }
+    };
+    crate::shape::check_point(shape, &sp).map_err(|e| relabel(e, &field(set[0]), bad))?;
+    Ok(sp)
 }
 
 impl Scenario {
@@ -778,20 +1308,11 @@ impl Scenario {
     /// The grasp for an object variant (`young_modulus` overrides the beam's modulus,
     /// Pa; ignored for other objects).
     pub fn grasp(&self, young_modulus: Option<f64>) -> Result<Grasp<'_>> {
-        let src = Source::from(self.path.as_path());
-        let mut object = match &self.object {
-            ObjectSpec::Rigid => ObjectModel::rigid(self.x0_oc.clone()),
-            ObjectSpec::Matrix(c) => ObjectModel::matrix(self.x0_oc.clone(), c.clone())
-                .map_err(|e| self.locate_error(e.into()))?,
-            ObjectSpec::Beam { j_z, .. } => {
-                let e = young_modulus
-                    .or(self.variants[0].young_modulus)
-                    .ok_or_else(|| Error::input(src.clone(), "object.young_modulus", "missing"))?;
-                ObjectModel::beam(self.x0_oc.clone(), e, *j_z)
-                    .map_err(|err| self.locate_error(err.into()))?
-            }
-        };
-        object.e_max = self.e_max;
+        let e = young_modulus.or(self.variants[0].young_modulus);
+        let object = self
+            .object
+            .model(self.x0_oc.clone(), e, self.e_max)
+            .map_err(|err| self.locate_error(err.into()))?;
         Ok(Grasp {
             hand: &self.hand.model,
             object,

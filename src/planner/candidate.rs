@@ -12,7 +12,6 @@ use crate::analysis::{
 };
 use crate::error::{Error, ObjectError, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
-use crate::object::ObjectModel;
 
 /// Where a contact is on the object.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -140,17 +139,10 @@ impl Design {
     /// Errors: a layout the object model does not cover.
     pub fn grasp<'s>(&self, scenario: &'s Scenario) -> Result<Grasp<'s>> {
         let x0 = self.contact_frames(scenario);
-        let mut object = match &scenario.object {
-            ObjectSpec::Rigid => ObjectModel::rigid(x0),
-            ObjectSpec::Matrix(c) => ObjectModel::matrix(x0, c.clone())?,
-            ObjectSpec::Beam { j_z, .. } => {
-                let e = scenario.variants[0].young_modulus.ok_or_else(|| {
-                    Error::Internal("a beam scenario without a Young modulus".into())
-                })?;
-                ObjectModel::beam(x0, e, *j_z)?
-            }
-        };
-        object.e_max = scenario.e_max;
+        let object =
+            scenario
+                .object
+                .model(x0, scenario.variants[0].young_modulus, scenario.e_max)?;
         Ok(Grasp {
             hand: &scenario.hand.model,
             object,
