@@ -96,7 +96,7 @@ fn the_scenarios_own_design_reproduces_the_study() {
     // evaluate_candidate gives the Table 1 column of the first Young modulus exactly.
     let sc = load_scenario(&root().join("examples/paper_table1.toml")).unwrap();
     let design = Design::from_scenario(&sc);
-    assert_eq!(design.contact_frames(&sc), sc.x0_oc);
+    assert_eq!(design.contact_frames(&sc).unwrap(), sc.x0_oc);
     assert_eq!(
         design.placements[1],
         Placement::Beam {
@@ -153,6 +153,7 @@ fn small_space(sc: &Scenario) -> SearchSpace {
             finger: "f3".into(),
             x: Some(Interval::new(0.06, 0.14)),
             sides: None,
+            region: None,
         }],
         refine: 0.5,
         ..SearchSpace::fixed(sc)
@@ -359,11 +360,13 @@ fn infeasible_candidates_are_counted_by_reason() {
                 finger: "f1".into(),
                 x: Some(Interval::new(-0.06, 0.06)),
                 sides: None,
+                region: None,
             },
             ContactRange {
                 finger: "f2".into(),
                 x: None,
                 sides: Some(vec![Side::MinusY, Side::PlusZ]),
+                region: None,
             },
         ],
         refine: 0.0,

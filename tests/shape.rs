@@ -1427,11 +1427,7 @@ fn empty_or_mismatched_regions_are_refused() {
                 v: [0.0, 0.1],
             },
         ),
-        &[
-            "scene.toml",
-            "search.contact[0].region.patch[0]",
-            "no surface",
-        ],
+        &["scene.toml", "search.contact[0].region[0]", "no surface"],
     );
     assert_refused(
         prep(

@@ -12,6 +12,7 @@ use crate::analysis::{
 };
 use crate::error::{Error, ObjectError, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
+use crate::shape::SurfacePoint;
 
 /// Where a contact is on the object.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -19,8 +20,10 @@ use crate::io::{ObjectSpec, Scenario};
 pub enum Placement {
     /// On a beam: axial position `x` in O (m) and the side touched.
     Beam { x: f64, side: Side },
-    /// Where the scenario's `[[contact]]` puts it (objects other than a beam).
+    /// Where the scenario's `[[contact]]` puts it (an object without a shape).
     Given,
+    /// A point on the object's shape (`Scenario::shape`), by its surface coordinates.
+    Surface { point: SurfacePoint },
 }
 
 /// A grasp design: what the planner chooses.
@@ -42,14 +45,18 @@ impl Design {
         let placements = scenario
             .x0_oc
             .iter()
-            .map(|x| {
+            .enumerate()
+            .map(|(i, x)| {
                 let z = x.rotation * Vector3::z();
                 match Side::of_inward(&z) {
                     Some(side) if beam => Placement::Beam {
                         x: x.translation.vector.x,
                         side,
                     },
-                    _ => Placement::Given,
+                    _ => match scenario.surface_points.get(i) {
+                        Some(&point) if !beam => Placement::Surface { point },
+                        _ => Placement::Given,
+                    },
                 }
             })
             .collect();
@@ -115,21 +122,52 @@ impl Design {
                         "a beam placement on an object that is not a beam".into(),
                     ));
                 }
+                (Placement::Surface { point }, ObjectSpec::Rigid | ObjectSpec::Matrix(_)) => {
+                    let shape = scenario.shape.as_ref().ok_or_else(|| {
+                        bad(
+                            format!("design.placements[{i}]"),
+                            "a surface placement on an object without a shape".into(),
+                        )
+                    })?;
+                    crate::shape::check_point(shape, point).map_err(|e| match e {
+                        Error::Input { message, .. } => {
+                            bad(format!("design.placements[{i}].point"), message)
+                        }
+                        other => other,
+                    })?;
+                }
+                (Placement::Surface { .. }, ObjectSpec::Beam { .. }) => {
+                    return Err(bad(
+                        format!("design.placements[{i}]"),
+                        "a beam's contacts are placed by x and side".into(),
+                    ));
+                }
             }
         }
         Ok(())
     }
 
     /// The undeformed contact frames X0_OC (in O) of the design.
-    pub fn contact_frames(&self, scenario: &Scenario) -> Vec<Isometry3<f64>> {
+    /// Errors: a surface placement on an object without a shape, or off its surface.
+    pub fn contact_frames(&self, scenario: &Scenario) -> Result<Vec<Isometry3<f64>>> {
         let p = scenario.x0_oc[0].translation.vector;
         let radius = p.y.hypot(p.z);
         self.placements
             .iter()
             .zip(&scenario.x0_oc)
             .map(|(pl, x0)| match pl {
-                Placement::Beam { x, side } => beam_contact_frame(*x, *side, radius),
-                Placement::Given => *x0,
+                Placement::Beam { x, side } => Ok(beam_contact_frame(*x, *side, radius)),
+                Placement::Given => Ok(*x0),
+                Placement::Surface { point } => {
+                    let shape = scenario.shape.as_ref().ok_or_else(|| {
+                        Error::input(
+                            Source::Api,
+                            "design.placements",
+                            "a surface placement on an object without a shape",
+                        )
+                    })?;
+                    crate::shape::surface_frame(shape, point)
+                }
             })
             .collect()
     }
@@ -138,7 +176,7 @@ impl Design {
     /// scenario's first Young modulus), its gains, the scenario's friction and pose.
     /// Errors: a layout the object model does not cover.
     pub fn grasp<'s>(&self, scenario: &'s Scenario) -> Result<Grasp<'s>> {
-        let x0 = self.contact_frames(scenario);
+        let x0 = self.contact_frames(scenario)?;
         let object =
             scenario
                 .object
@@ -285,6 +323,9 @@ pub struct ContactReport {
     pub x: Option<f64>,
     /// Beam: the side touched.
     pub side: Option<Side>,
+    /// An object with a shape: the contact's surface coordinates (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface: Option<SurfacePoint>,
     /// The undeformed contact point p_OC (m, in O).
     pub p_oc: [f64; 3],
     /// The inward unit normal z_C (in O): the direction the finger pushes.
@@ -438,9 +479,10 @@ impl<'s> PreparedGrasp<'s> {
             .zip(&self.grasp.object.x0_oc)
             .zip(&sc.fingers)
             .map(|((p, x0), &k)| {
-                let (x, side) = match p {
-                    Placement::Beam { x, side } => (Some(*x), Some(*side)),
-                    Placement::Given => (None, None),
+                let (x, side, surface) = match p {
+                    Placement::Beam { x, side } => (Some(*x), Some(*side), None),
+                    Placement::Given => (None, None, None),
+                    Placement::Surface { point } => (None, None, Some(*point)),
                 };
                 let t = x0.translation.vector;
                 let z = x0.rotation * Vector3::z();
@@ -448,6 +490,7 @@ impl<'s> PreparedGrasp<'s> {
                     finger: model.fingers[k].name.clone(),
                     x,
                     side,
+                    surface,
                     p_oc: [t.x, t.y, t.z],
                     normal_oc: [z.x, z.y, z.z],
                 }

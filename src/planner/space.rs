@@ -25,10 +25,13 @@
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
+use std::sync::Arc;
+
 use super::Design;
 use crate::error::{Error, Result, Source};
 use crate::grasp::contact_frame;
 use crate::io::{ObjectSpec, Scenario};
+use crate::shape::{BoxFace, End, Patch, PreparedRegion, Region, Shape};
 
 /// Which side of a beam a contact touches: the outward normal of the touched surface,
 /// in O (the finger pushes along the opposite direction, the contact frame's z).
@@ -140,6 +143,9 @@ pub struct ContactRange {
     pub x: Option<Interval>,
     /// Beam: the sides allowed; `None` keeps the scenario's side.
     pub sides: Option<Vec<Side>>,
+    /// An object with a shape (not a beam): the region of its surface the contact is
+    /// sampled in, area-uniformly; `None` keeps the scenario's contact.
+    pub region: Option<Region>,
 }
 
 /// The planner's search space. Build it with [`SearchSpace::from_scenario`] (the
@@ -259,6 +265,7 @@ impl SearchSpace {
         let mut x_range: Vec<Option<Interval>> = vec![None; n];
         let mut sides: Vec<Option<Vec<Side>>> = vec![None; n];
         let mut seen = vec![None; n];
+        let mut regions: Vec<(usize, Arc<PreparedRegion>)> = Vec::new();
         for (r, c) in self.contacts.iter().enumerate() {
             let field = |f: &str| format!("search.contact[{r}].{f}");
             let k = model.finger_index(&c.finger).ok_or_else(|| {
@@ -291,6 +298,25 @@ impl SearchSpace {
                 ));
             }
             seen[i] = Some(r);
+            if let Some(region) = &c.region {
+                let shape = match (&scenario.shape, beam) {
+                    (Some(sh), None) => sh,
+                    (_, Some(_)) => {
+                        return Err(bad(
+                            field("region"),
+                            "a beam's contacts are searched by x and sides, not by region".into(),
+                        ));
+                    }
+                    (None, None) => {
+                        return Err(bad(
+                            field("region"),
+                            "the object has no shape (object.shape): its contacts stay where [[contact]] puts them".into(),
+                        ));
+                    }
+                };
+                let prepared = PreparedRegion::new(shape, region, origin, &field("region"))?;
+                regions.push((i, Arc::new(prepared)));
+            }
             let Some(length) = beam else {
                 if c.x.is_some() || c.sides.is_some() {
                     let kind = match scenario.object {
@@ -300,7 +326,7 @@ impl SearchSpace {
                     return Err(bad(
                         field(if c.x.is_some() { "x" } else { "sides" }),
                         format!(
-                            "placement ranges are supported on a beam only, not on a {kind} object (its contacts stay where [[contact]] puts them)"
+                            "x and sides are a beam's placement ranges, not a {kind} object's (give the object a shape and search a region of it)"
                         ),
                     ));
                 }
@@ -342,6 +368,11 @@ impl SearchSpace {
         // Dimensions: continuous first (they get the low Halton bases), then discrete.
         let mut continuous = Vec::new();
         let mut discrete = Vec::new();
+        for slot in 0..regions.len() {
+            for axis in 0..2 {
+                continuous.push(Dim::Surface { slot, axis });
+            }
+        }
         for i in 0..n {
             if let Some(iv) = x_range[i].filter(Interval::varies) {
                 continuous.push(Dim::X { contact: i, iv });
@@ -404,6 +435,7 @@ impl SearchSpace {
             continuous,
             discrete,
             gain_groups,
+            regions,
             base,
         })
     }
@@ -470,6 +502,9 @@ pub(crate) enum Dim {
     Lambda { iv: Interval },
     /// The side of a beam contact, one of `sides` (coordinate split in equal parts).
     Side { contact: usize, sides: Vec<Side> },
+    /// Chart coordinate `axis` (0 or 1) of search region `slot` ([`Resolved::regions`]):
+    /// the unit square maps area-uniformly onto the region.
+    Surface { slot: usize, axis: usize },
 }
 
 /// Joint variables that share one gain scale.
@@ -484,6 +519,9 @@ pub(crate) struct Resolved {
     pub continuous: Vec<Dim>,
     pub discrete: Vec<Dim>,
     pub gain_groups: Vec<GainGroup>,
+    /// The search regions: the contact each places, and the region prepared on the
+    /// scenario's shape.
+    pub regions: Vec<(usize, Arc<PreparedRegion>)>,
     /// The design with every varying parameter at its lower end.
     pub base: Design,
 }
@@ -499,15 +537,17 @@ impl Resolved {
         self.continuous
             .iter()
             .chain(&self.discrete)
-            .any(|d| matches!(d, Dim::X { .. } | Dim::Side { .. }))
+            .any(|d| matches!(d, Dim::X { .. } | Dim::Side { .. } | Dim::Surface { .. }))
     }
 
     /// The design at the unit-cube point `u` (continuous, then discrete coordinates).
     pub fn design(&self, scenario: &Scenario, u: &[f64]) -> Design {
         let mut d = self.base.clone();
+        let mut chart = vec![[0.0; 2]; self.regions.len()];
         for (dim, &t) in self.continuous.iter().chain(&self.discrete).zip(u) {
             let t = t.clamp(0.0, 1.0);
             match dim {
+                Dim::Surface { slot, axis } => chart[*slot][*axis] = t,
                 Dim::X { contact, iv } => {
                     if let super::Placement::Beam { x, .. } = &mut d.placements[*contact] {
                         *x = iv.min + t * (iv.max - iv.min);
@@ -526,6 +566,13 @@ impl Resolved {
                         *side = sides[k];
                     }
                 }
+            }
+        }
+        if let Some(shape) = &scenario.shape {
+            for ((contact, region), s) in self.regions.iter().zip(&chart) {
+                d.placements[*contact] = super::Placement::Surface {
+                    point: region.sample(shape, *s),
+                };
             }
         }
         d
@@ -591,7 +638,9 @@ fn parse(scenario: &Scenario, table: &toml::Value, src: &Source) -> Result<Searc
                     )
                 })?;
                 for (r, c) in list.iter().enumerate() {
-                    space.contacts.push(contact(c, r, src)?);
+                    space
+                        .contacts
+                        .push(contact(c, r, src, scenario.shape.as_ref())?);
                 }
             }
             other => {
@@ -607,7 +656,7 @@ fn parse(scenario: &Scenario, table: &toml::Value, src: &Source) -> Result<Searc
     Ok(space)
 }
 
-fn contact(v: &toml::Value, r: usize, src: &Source) -> Result<ContactRange> {
+fn contact(v: &toml::Value, r: usize, src: &Source, shape: Option<&Shape>) -> Result<ContactRange> {
     let bad = |f: &str, msg: String| {
         let field = if f.is_empty() {
             format!("search.contact[{r}]")
@@ -624,6 +673,7 @@ fn contact(v: &toml::Value, r: usize, src: &Source) -> Result<ContactRange> {
         finger: String::new(),
         x: None,
         sides: None,
+        region: None,
     };
     for (key, v) in t {
         match key.as_str() {
@@ -654,10 +704,24 @@ fn contact(v: &toml::Value, r: usize, src: &Source) -> Result<ContactRange> {
                 }
                 out.sides = Some(s);
             }
+            "region" => {
+                let list = v.as_array().ok_or_else(|| {
+                    bad(
+                        "region",
+                        "must be an array of patches ([[search.contact.region]])".into(),
+                    )
+                })?;
+                let mut patches = Vec::with_capacity(list.len());
+                for (a, e) in list.iter().enumerate() {
+                    let f = format!("region[{a}]");
+                    patches.push(patch(shape, e).map_err(|m| bad(&f, m))?);
+                }
+                out.region = Some(Region { patches });
+            }
             other => {
                 return Err(bad(
                     other,
-                    format!("unknown field '{other}': expected finger, x or sides"),
+                    format!("unknown field '{other}': expected finger, x, sides or region"),
                 ));
             }
         }
@@ -682,4 +746,162 @@ fn interval(v: &toml::Value) -> std::result::Result<Interval, String> {
         .filter(|a| a.len() == 2)
         .ok_or_else(|| format!("{v} is not a range [min, max] of two numbers"))?;
     Ok(Interval::new(number(&a[0])?, number(&a[1])?))
+}
+
+/// Three numbers `[x, y, z]`.
+fn triple(v: &toml::Value) -> std::result::Result<[f64; 3], String> {
+    let a = v
+        .as_array()
+        .filter(|a| a.len() == 3)
+        .ok_or_else(|| format!("{v} is not three numbers [x, y, z]"))?;
+    Ok([number(&a[0])?, number(&a[1])?, number(&a[2])?])
+}
+
+/// One patch of a `region` (a table), checked for its keys; ranges a patch leaves out
+/// span the whole face, side, cap or dome of `shape`. Ranges are checked against the
+/// surface when the region is prepared ([`PreparedRegion::new`]).
+fn patch(shape: Option<&Shape>, v: &toml::Value) -> std::result::Result<Patch, String> {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let shape = shape.ok_or(
+        "the object has no shape (object.shape): its contacts stay where [[contact]] puts them",
+    )?;
+    let t = v
+        .as_table()
+        .ok_or_else(|| format!("{v} is not a table (a patch of the surface)"))?;
+    let kind = ["face", "angle", "h", "cap", "dome", "axis", "min", "centre"]
+        .into_iter()
+        .find(|k| t.contains_key(*k))
+        .ok_or("a patch gives face (box), angle and h (side), cap, dome, axis and half_angle (sphere), min and max or centre and radius (mesh)")?;
+    let allowed: &[&str] = match kind {
+        "face" => &["face", "u", "v"],
+        "angle" | "h" => &["angle", "h"],
+        "cap" => &["cap", "r", "phi"],
+        "dome" => &["dome", "elevation", "azimuth"],
+        "axis" => &["axis", "half_angle"],
+        "min" => &["min", "max"],
+        _ => &["centre", "radius"],
+    };
+    if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
+        return Err(format!(
+            "'{k}' does not go with '{kind}' in one patch (that patch takes {})",
+            allowed.join(", ")
+        ));
+    }
+    let range = |key: &str, default: [f64; 2]| -> std::result::Result<[f64; 2], String> {
+        match t.get(key) {
+            None => Ok(default),
+            Some(v) => {
+                let iv = interval(v).map_err(|m| format!("{key}: {m}"))?;
+                Ok([iv.min, iv.max])
+            }
+        }
+    };
+    let end = |key: &str, axis: &str| -> std::result::Result<End, String> {
+        let s = t[key].as_str().unwrap_or("");
+        match s.strip_prefix(['+', '-']) {
+            Some(a) if a == axis => Ok(if s.starts_with('+') {
+                End::Plus
+            } else {
+                End::Minus
+            }),
+            _ => Err(format!(
+                "{key}: {} is not \"+{axis}\" or \"-{axis}\"",
+                t[key]
+            )),
+        }
+    };
+    let full = [-PI, PI];
+    let mismatch = || format!("a '{kind}' patch does not apply to a {}", shape.kind());
+    Ok(match kind {
+        "face" => {
+            let Shape::Box { half_extents: he } = shape else {
+                return Err(mismatch());
+            };
+            let name = t["face"].as_str().unwrap_or("");
+            let face = BoxFace::parse(name).ok_or_else(|| {
+                format!(
+                    "face: {} is not one of \"+x\", \"-x\", \"+y\", \"-y\", \"+z\", \"-z\"",
+                    t["face"]
+                )
+            })?;
+            let (a, b) = face.uv_axes();
+            Patch::Face {
+                face,
+                u: range("u", [-he[a], he[a]])?,
+                v: range("v", [-he[b], he[b]])?,
+            }
+        }
+        "angle" | "h" => {
+            let hh = match shape {
+                Shape::Cylinder { half_height, .. } | Shape::Capsule { half_height, .. } => {
+                    *half_height
+                }
+                Shape::Beam { length, .. } => 0.5 * length,
+                _ => return Err(mismatch()),
+            };
+            Patch::Side {
+                angle: range("angle", full)?,
+                h: range("h", [-hh, hh])?,
+            }
+        }
+        "cap" => {
+            let (radius, axis) = match shape {
+                Shape::Cylinder { radius, .. } => (*radius, "z"),
+                Shape::Beam { radius, .. } => (*radius, "x"),
+                _ => return Err(mismatch()),
+            };
+            Patch::Cap {
+                end: end("cap", axis)?,
+                r: range("r", [0.0, radius])?,
+                phi: range("phi", full)?,
+            }
+        }
+        "dome" => {
+            if !matches!(shape, Shape::Capsule { .. }) {
+                return Err(mismatch());
+            }
+            Patch::Dome {
+                end: end("dome", "z")?,
+                elevation: range("elevation", [0.0, FRAC_PI_2])?,
+                azimuth: range("azimuth", full)?,
+            }
+        }
+        "axis" => {
+            if !matches!(shape, Shape::Sphere { .. }) {
+                return Err(mismatch());
+            }
+            let half_angle = match t.get("half_angle") {
+                None => PI,
+                Some(v) => number(v).map_err(|m| format!("half_angle: {m}"))?,
+            };
+            Patch::Cone {
+                axis: triple(&t["axis"]).map_err(|m| format!("axis: {m}"))?,
+                half_angle,
+            }
+        }
+        "min" => {
+            if !matches!(shape, Shape::Mesh(_)) {
+                return Err(mismatch());
+            }
+            let max = t
+                .get("max")
+                .ok_or("max: missing (the box's upper corner in O, m)")?;
+            Patch::WithinBox {
+                min: triple(&t["min"]).map_err(|m| format!("min: {m}"))?,
+                max: triple(max).map_err(|m| format!("max: {m}"))?,
+            }
+        }
+        _ => {
+            if !matches!(shape, Shape::Mesh(_)) {
+                return Err(mismatch());
+            }
+            let radius = t
+                .get("radius")
+                .ok_or("radius: missing (the ball's radius, m)")?;
+            Patch::WithinBall {
+                centre: triple(&t["centre"]).map_err(|m| format!("centre: {m}"))?,
+                radius: number(radius).map_err(|m| format!("radius: {m}"))?,
+            }
+        }
+    })
 }

@@ -68,7 +68,7 @@ pub enum Shape {
     Mesh(Arc<Mesh>),
 }
 
-/// A face of a box, named by its outward normal in O.
+/// A face of a box, named by its outward normal in O (serialised as `"+x"`, ...).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BoxFace {
     PlusX,
@@ -141,8 +141,16 @@ impl BoxFace {
     }
 }
 
-/// Which end of an axial shape (cylinder, capsule, beam): the one at +axis or -axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+impl serde::Serialize for BoxFace {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// Which end of an axial shape (cylinder, capsule, beam): the one at +axis or -axis
+/// (serialised as `"plus"`, `"minus"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum End {
     Plus,
     Minus,
@@ -162,7 +170,8 @@ impl End {
 /// box: `Face`; cylinder and beam: `Side`, `Cap`; sphere: `Sphere`; capsule: `Side`,
 /// `Dome`; mesh: `Mesh`. This generalises the planner's beam `Side` (the four sides
 /// +y, +z, -y, -z are `Side` angles 0, pi/2, pi, -pi/2) and `Placement::Beam`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "surface", rename_all = "snake_case")]
 pub enum SurfacePoint {
     /// Box face and centred coordinates (m) along its (u, v) axes
     /// ([`BoxFace::uv_axes`]), |u|, |v| at most the half extents.

@@ -26,7 +26,8 @@ use crate::error::{Error, Result, Source};
 pub const SUBDIVISION_DEPTH: u32 = 6;
 
 /// A piece of a shape's surface, in its surface coordinates (ranges [min, max]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "patch", rename_all = "snake_case")]
 pub enum Patch {
     /// Box: a rectangle of a face, (u, v) in m ([`super::SurfacePoint::Face`]).
     Face {
@@ -59,7 +60,7 @@ pub enum Patch {
 }
 
 /// A search region: the union of its patches (overlapping patches are sampled twice).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Region {
     pub patches: Vec<Patch>,
 }
@@ -156,7 +157,7 @@ impl PreparedRegion {
         let mut areas = Vec::new();
         let mut missed = 0.0;
         for (k, patch) in region.patches.iter().enumerate() {
-            let f = format!("{field}.patch[{k}]");
+            let f = format!("{field}[{k}]");
             let f = f.as_str();
             let before = pieces.len();
             let wrong = || {

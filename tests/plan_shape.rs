@@ -1,0 +1,399 @@
+//! Placement search on a shape (issue 9, step 2): `[[search.contact]]` regions of a
+//! box's faces sampled through the shape's charts, the planner against an exhaustive
+//! grid over the same face (within 1 %), byte-identical results for 1 and 2 threads
+//! (library and `graspwell plan --threads`), and refusals of bad regions.
+//!
+//! The hand is a three-finger gripper written here: each finger a Cartesian chain of
+//! three prismatic joints (x, y, z of W); "left" faces +x from x = -0.07 m, "upper" and
+//! "lower" face -x from x = +0.07 m at z = +-0.015 m. The object is a rigid
+//! 0.10 x 0.06 x 0.04 m box centred on W's origin. The case is symmetric under the
+//! mirrors y -> -y and z -> -z (hand, box, the right contacts and the task's +-y and
+//! +-z directions map onto themselves), so the grid's optimum for the left contact on
+//! the -x face lies on the face's centre lines.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use graspwell::analysis::{Direction, TaskDirection};
+use graspwell::io::{Scenario, load_scenario};
+use graspwell::planner::{
+    Design, Outcome, Placement, Planner, SearchSpace, evaluate_candidate, workspace,
+};
+use graspwell::shape::{BoxFace, SurfacePoint};
+
+fn finger_urdf(name: &str, x: f64, z: f64, axis: f64) -> String {
+    format!(
+        r#"  <link name="{name}_x"/><link name="{name}_y"/><link name="{name}_tip"/>
+  <joint name="{name}_jx" type="prismatic">
+    <parent link="palm"/><child link="{name}_x"/>
+    <origin xyz="{x} 0 {z}"/><axis xyz="{axis} 0 0"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+  <joint name="{name}_jy" type="prismatic">
+    <parent link="{name}_x"/><child link="{name}_y"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+  <joint name="{name}_jz" type="prismatic">
+    <parent link="{name}_y"/><child link="{name}_tip"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+"#
+    )
+}
+
+fn finger_toml(name: &str, kp: [f64; 3]) -> String {
+    format!(
+        r#"[[finger]]
+name = "{name}"
+base = "palm"
+tip = "{name}_tip"
+tip_offset = [0.0, 0.0, 0.0]
+pad_radius = 0.005
+pad_compliance = {{ normal = 1.0e-5, tangential = 2.0e-5 }}
+kp = {kp:?}
+mu = 0.5
+
+"#
+    )
+}
+
+const BOX: &str = r#"[object]
+kind = "rigid"
+shape = "box"
+size = [0.10, 0.06, 0.04]
+"#;
+
+const CONTACTS: &str = r#"
+[[contact]]
+finger = "left"
+face = "-x"
+uv = [0.0, 0.0]
+
+[[contact]]
+finger = "upper"
+face = "+x"
+uv = [0.0, 0.015]
+
+[[contact]]
+finger = "lower"
+face = "+x"
+uv = [0.0, -0.015]
+
+[squeeze]
+lambda = 10.0
+"#;
+
+const TASK: &str = r#"[[direction]]
+name = "+y"
+force = [0.0, 1.0, 0.0]
+
+[[direction]]
+name = "-y"
+force = [0.0, -1.0, 0.0]
+
+[[direction]]
+name = "+z"
+force = [0.0, 0.0, 1.0]
+
+[[direction]]
+name = "-z"
+force = [0.0, 0.0, -1.0]
+"#;
+
+/// The hand, a scenario with `search` appended and the task, in a fresh directory.
+fn setup(name: &str, search: &str) -> (PathBuf, PathBuf) {
+    let d = std::env::temp_dir().join(format!(
+        "graspwell-plan-shape-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let urdf = format!(
+        "<robot name=\"tri\">\n  <link name=\"palm\"/>\n{}{}{}</robot>\n",
+        finger_urdf("left", -0.07, 0.0, 1.0),
+        finger_urdf("upper", 0.07, 0.015, -1.0),
+        finger_urdf("lower", 0.07, -0.015, -1.0)
+    );
+    std::fs::write(d.join("tri.urdf"), urdf).unwrap();
+    let hand = format!(
+        "name = \"tri\"\nurdf = \"tri.urdf\"\n\n{}{}{}",
+        finger_toml("left", [2000.0, 800.0, 800.0]),
+        finger_toml("upper", [1000.0, 400.0, 400.0]),
+        finger_toml("lower", [1000.0, 400.0, 400.0])
+    );
+    std::fs::write(d.join("tri.toml"), hand).unwrap();
+    let sc = d.join("scenario.toml");
+    std::fs::write(
+        &sc,
+        format!("hand = \"tri.toml\"\n\n{BOX}{CONTACTS}\n{search}"),
+    )
+    .unwrap();
+    let task = d.join("task.toml");
+    std::fs::write(&task, TASK).unwrap();
+    (sc, task)
+}
+
+const SEARCH: &str = r#"[search]
+budget = 300
+seed = 2
+refine = 0.3
+
+[[search.contact]]
+finger = "left"
+region = [{ face = "-x", u = [-0.015, 0.015], v = [-0.025, 0.025] }]
+"#;
+
+fn directions() -> Vec<TaskDirection> {
+    [
+        ("+y", [0.0, 1.0, 0.0]),
+        ("-y", [0.0, -1.0, 0.0]),
+        ("+z", [0.0, 0.0, 1.0]),
+        ("-z", [0.0, 0.0, -1.0]),
+    ]
+    .iter()
+    .map(|(n, f)| TaskDirection {
+        name: n.to_string(),
+        direction: Direction::force(*f),
+        required: 1.0,
+    })
+    .collect()
+}
+
+fn load(p: &Path) -> Scenario {
+    load_scenario(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn placement_search_on_a_box_face_finds_the_grid_optimum_within_one_percent() {
+    let (path, _) = setup("grid", SEARCH);
+    let sc = load(&path);
+    let dirs = directions();
+    // Exhaustive grid over the same rectangle of the -x face, by evaluate_candidate on
+    // designs built here (independent of the search's sampling), in two threads. The
+    // -x face's (u, v) are (z, y).
+    const N: usize = 21;
+    let points: Vec<(f64, f64)> = (0..N * N)
+        .map(|k| {
+            let (i, j) = (k / N, k % N);
+            (
+                -0.015 + 0.03 * i as f64 / (N - 1) as f64,
+                -0.025 + 0.05 * j as f64 / (N - 1) as f64,
+            )
+        })
+        .collect();
+    let grid = std::thread::scope(|s| {
+        let handles: Vec<_> = points
+            .chunks(points.len().div_ceil(2))
+            .map(|chunk| {
+                let (sc, dirs) = (&sc, &dirs);
+                s.spawn(move || {
+                    let mut ws = workspace(sc).unwrap();
+                    chunk
+                        .iter()
+                        .map(|&(u, v)| {
+                            let mut d = Design::from_scenario(sc);
+                            d.placements[0] = Placement::Surface {
+                                point: SurfacePoint::Face {
+                                    face: BoxFace::MinusX,
+                                    u,
+                                    v,
+                                },
+                            };
+                            match evaluate_candidate(sc, &d, dirs, &mut ws).unwrap() {
+                                Outcome::Feasible(c) => (c.score, u, v),
+                                _ => (f64::NEG_INFINITY, u, v),
+                            }
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect::<Vec<_>>()
+    });
+    let best =
+        grid.iter().copied().fold(
+            (f64::NEG_INFINITY, 0.0, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        );
+    assert!(best.0 > 0.0, "the grid has a feasible grasp");
+    // Symmetry: the score is even in u and in v (mirrors z -> -z and y -> -y), so the
+    // grid's values at (u, v) and (-u, -v) agree.
+    for &(s, u, v) in &grid {
+        let m = grid
+            .iter()
+            .find(|g| (g.1 + u).abs() < 1e-12 && (g.2 + v).abs() < 1e-12)
+            .unwrap();
+        assert!(
+            (s - m.0).abs() <= 1e-6 * s.abs().max(1e-12),
+            "score at ({u}, {v}) {s} vs at the mirror point {}",
+            m.0
+        );
+    }
+    // The known optimum: the face's centre, where the symmetric case puts it.
+    assert!(
+        best.1.abs() < 1e-12 && best.2.abs() < 1e-12,
+        "grid optimum {best:?} is not at the face's centre"
+    );
+    let result = Planner::from_scenario(&sc, &dirs)
+        .unwrap()
+        .threads(2)
+        .run()
+        .unwrap();
+    let found = result.best.as_ref().expect("a feasible candidate");
+    eprintln!(
+        "grid best {:.6} at (u, v) = ({:.4}, {:.4}); planner {:.6} at {:?}",
+        best.0, best.1, best.2, found.score, found.contacts[0].surface
+    );
+    assert!(
+        found.score >= 0.99 * best.0,
+        "planner {} vs grid {}",
+        found.score,
+        best.0
+    );
+    // The reported best is a real evaluation of its design, and its contact lies in the
+    // region searched.
+    let mut ws = workspace(&sc).unwrap();
+    let Outcome::Feasible(again) = evaluate_candidate(&sc, &found.design, &dirs, &mut ws).unwrap()
+    else {
+        panic!("the best design is feasible again")
+    };
+    assert_eq!(again.score, found.score);
+    let Some(SurfacePoint::Face { face, u, v }) = found.contacts[0].surface else {
+        panic!("a face placement: {:?}", found.contacts[0])
+    };
+    assert_eq!(face, BoxFace::MinusX);
+    assert!(u.abs() <= 0.015 && v.abs() <= 0.025);
+    assert!(result.counts.refine > 0 && result.counts.global > 0);
+}
+
+#[test]
+fn same_plan_whatever_the_thread_count_library_and_cli() {
+    let search = r#"[search]
+budget = 120
+seed = 5
+lambda = [5.0, 20.0]
+gain_scale = [0.5, 2.0]
+
+[[search.contact]]
+finger = "left"
+region = [{ face = "-x" }, { face = "-y", u = [-0.04, -0.03], v = [-0.01, 0.01] }]
+
+[[search.contact]]
+finger = "upper"
+region = [{ face = "+x", u = [-0.02, 0.02], v = [0.005, 0.02] }]
+"#;
+    let (path, task) = setup("threads", search);
+    let sc = load(&path);
+    let dirs = directions();
+    let run = |threads: usize| {
+        Planner::from_scenario(&sc, &dirs)
+            .unwrap()
+            .batch_size(16)
+            .top(5)
+            .threads(threads)
+            .run()
+            .unwrap()
+    };
+    let one = serde_json::to_string(&run(1)).unwrap();
+    let two = serde_json::to_string(&run(2)).unwrap();
+    assert_eq!(one, two);
+    assert!(
+        one.contains("\"surface\""),
+        "contacts carry their surface point"
+    );
+    // The binary: --threads 1 and 2 give the same bytes.
+    let exe = env!("CARGO_BIN_EXE_graspwell");
+    let out = |threads: &str| {
+        let o = Command::new(exe)
+            .args([
+                "plan",
+                path.to_str().unwrap(),
+                "--task",
+                task.to_str().unwrap(),
+            ])
+            .args(["--threads", threads, "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "plan --threads {threads}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        o.stdout
+    };
+    assert_eq!(out("1"), out("2"));
+    // Global designs sample the regions: every left contact on -x or the -y strip.
+    let space = SearchSpace::from_scenario(&sc).unwrap();
+    for d in space.global_designs(&sc, 5, 64).unwrap() {
+        match d.placements[0] {
+            Placement::Surface {
+                point:
+                    SurfacePoint::Face {
+                        face: BoxFace::MinusX,
+                        ..
+                    },
+            } => {}
+            Placement::Surface {
+                point:
+                    SurfacePoint::Face {
+                        face: BoxFace::MinusY,
+                        u,
+                        v,
+                    },
+            } => assert!(v.abs() <= 0.01 + 1e-15 && (-0.04 - 1e-15..=-0.03 + 1e-15).contains(&u)),
+            other => panic!("left placement {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_regions_are_refused_with_the_file_and_field() {
+    for (name, region, needles) in [
+        (
+            "off_face",
+            "region = [{ face = \"-x\", u = [-0.03, 0.0] }]",
+            &["scenario.toml", "search.contact[0].region", "outside"][..],
+        ),
+        (
+            "wrong_kind",
+            "region = [{ axis = [1.0, 0.0, 0.0], half_angle = 0.3 }]",
+            &["search.contact[0].region[0]", "does not apply to a box"][..],
+        ),
+        (
+            "bad_face",
+            "region = [{ face = \"x\" }]",
+            &["search.contact[0].region[0]", "is not one of"][..],
+        ),
+        (
+            "empty",
+            "region = [{ face = \"-x\", u = [0.01, 0.01] }]",
+            &["search.contact[0].region", "no surface"][..],
+        ),
+        (
+            "mixed_keys",
+            "region = [{ face = \"-x\", r = [0.0, 0.01] }]",
+            &["search.contact[0].region[0]", "'r' does not go with 'face'"][..],
+        ),
+        (
+            "beam_ranges",
+            "x = [0.0, 0.01]",
+            &[
+                "search.contact[0].x",
+                "give the object a shape and search a region",
+            ][..],
+        ),
+    ] {
+        let search = format!("[search]\n[[search.contact]]\nfinger = \"left\"\n{region}\n");
+        let (path, _) = setup(name, &search);
+        let sc = load(&path);
+        let e = SearchSpace::from_scenario(&sc).unwrap_err().to_string();
+        for n in needles {
+            assert!(e.contains(n), "{name}: '{n}' not in: {e}");
+        }
+    }
+}
