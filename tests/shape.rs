@@ -86,11 +86,14 @@ fn beam() -> Shape {
 
 // ---------------------------------------------------------------- surface frames
 
+/// A shape, a surface point on it, and the expected point, inward normal and tangent.
+type Case = (Shape, SurfacePoint, [f64; 3], [f64; 3], [f64; 3]);
+
 #[test]
 fn surface_frames_match_closed_forms_on_every_primitive() {
     let (s3, h) = (3f64.sqrt() / 2.0, 0.5f64.sqrt());
     // (shape, point, expected p, expected inward n, expected tangent x)
-    let cases: Vec<(Shape, SurfacePoint, [f64; 3], [f64; 3], [f64; 3])> = vec![
+    let cases: Vec<Case> = vec![
         // Box face +y: u along z, v along x.
         (
             bx(),

@@ -336,7 +336,7 @@ impl SearchSpace {
                     return Err(bad(
                         field(if c.x.is_some() { "x" } else { "sides" }),
                         format!(
-                            "x and sides are a beam's placement ranges, not a {kind} object's (give the object a shape and search a region of it)"
+                            "x and sides are placement ranges on a beam, not on a {kind} object (give the object a shape and search a region of it)"
                         ),
                     ));
                 }

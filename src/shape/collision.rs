@@ -21,7 +21,9 @@ use crate::error::{Error, Result, Source};
 /// in O (a cylinder's axis is y in parry, z in O; x for the beam).
 #[derive(Clone)]
 pub struct Collider {
+    /// parry's shape, in its local frame S.
     pub shape: SharedShape,
+    /// X_OS: the pose of S in O.
     pub x_os: Pose,
 }
 

@@ -49,7 +49,10 @@ pub enum NormalMode {
     /// Angle-weighted vertex normals interpolated barycentrically, each vertex normal
     /// gathered only from the triangles around it whose normal is within
     /// `crease_angle` (rad) of the triangle's own.
-    Smooth { crease_angle: f64 },
+    Smooth {
+        /// Largest angle (rad) between facet normals smoothed across.
+        crease_angle: f64,
+    },
 }
 
 /// The default crease angle of smoothed normals: 30 degrees. A cylinder or sphere
@@ -70,6 +73,7 @@ pub struct MeshOptions {
     /// Factor from file units to m along x, y, z of O (e.g. 0.001 for a mesh in mm);
     /// each positive and finite.
     pub scale: [f64; 3],
+    /// How normals are computed.
     pub normals: NormalMode,
 }
 
@@ -97,15 +101,28 @@ impl MeshOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Repair {
     /// Degenerate (zero-area) triangles removed.
-    DegenerateRemoved { count: usize, first: usize },
+    DegenerateRemoved {
+        /// Triangles removed.
+        count: usize,
+        /// The first of them.
+        first: usize,
+    },
     /// Triangles flipped to agree with their neighbours' orientation.
     OrientationFixed {
+        /// Connected component, from 0.
         component: usize,
+        /// Triangles flipped.
         flipped: usize,
+        /// The first of them.
         first: usize,
     },
     /// A connected component whose normals all pointed inward, flipped whole.
-    InsideOut { component: usize, triangles: usize },
+    InsideOut {
+        /// Connected component, from 0.
+        component: usize,
+        /// Its triangles.
+        triangles: usize,
+    },
 }
 
 impl std::fmt::Display for Repair {
@@ -207,7 +224,7 @@ pub fn read_mesh(path: &Path, options: &MeshOptions) -> Result<(Mesh, Vec<Repair
     Mesh::from_triangles(vertices, triangles, options, &origin)
 }
 
-fn read_stl(bytes: &[u8], origin: &Source) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+fn read_stl(bytes: &[u8], origin: &Source) -> Result<Soup> {
     let mut cursor = std::io::Cursor::new(bytes);
     let m = stl_io::read_stl(&mut cursor)
         .map_err(|e| err(origin, format!("not a readable STL mesh: {e}")))?;
@@ -227,14 +244,16 @@ fn read_stl(bytes: &[u8], origin: &Source) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3
     Ok((vertices, triangles))
 }
 
-fn read_obj(bytes: &[u8], origin: &Source) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+/// Vertices (file units) and triangles as read, before validation.
+type Soup = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
+fn read_obj(bytes: &[u8], origin: &Source) -> Result<Soup> {
     let mut reader = std::io::BufReader::new(bytes);
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     // Materials are irrelevant to the geometry: never open .mtl files.
     let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| {
@@ -472,7 +491,10 @@ impl Mesh {
             volume[component[t]] += a.dot(&b.cross(&c)) / 6.0;
         }
         for (c, v) in volume.iter().enumerate() {
-            if !(v.abs() > 1e-12 * diag * diag * diag) {
+            // NaN-safe: a NaN volume is refused too.
+            if v.abs().partial_cmp(&(1e-12 * diag * diag * diag))
+                != Some(std::cmp::Ordering::Greater)
+            {
                 return Err(err(
                     origin,
                     format!(

@@ -52,18 +52,39 @@ use crate::grasp::contact_frame;
 #[derive(Debug, Clone)]
 pub enum Shape {
     /// A box centred on O's origin with these half extents along x, y, z of O (m).
-    Box { half_extents: [f64; 3] },
+    Box {
+        /// Half extents along x, y, z of O (m, > 0).
+        half_extents: [f64; 3],
+    },
     /// A cylinder of `radius` (m) around the z axis of O, from z = -half_height to
     /// +half_height (m), caps included.
-    Cylinder { radius: f64, half_height: f64 },
+    Cylinder {
+        /// Radius (m, > 0).
+        radius: f64,
+        /// Half the height along z of O (m, > 0).
+        half_height: f64,
+    },
     /// A sphere of `radius` (m) centred on O's origin.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius (m, > 0).
+        radius: f64,
+    },
     /// A capsule: the segment z in [-half_height, half_height] of O's z axis swept by a
     /// ball of `radius` (m); total length 2 (half_height + radius).
-    Capsule { radius: f64, half_height: f64 },
+    Capsule {
+        /// Radius of the swept ball (m, > 0).
+        radius: f64,
+        /// Half the length of the segment along z of O (m, > 0).
+        half_height: f64,
+    },
     /// A beam: a cylinder of `radius` (m) whose axis is the x axis of O, from
     /// x = -length/2 to +length/2 (m), O at the middle of the axis (MODEL.md).
-    Beam { radius: f64, length: f64 },
+    Beam {
+        /// Radius (m, > 0).
+        radius: f64,
+        /// Length along x of O (m, > 0).
+        length: f64,
+    },
     /// A validated closed triangle mesh (shared: meshes are large and immutable).
     Mesh(Arc<Mesh>),
 }
@@ -71,15 +92,22 @@ pub enum Shape {
 /// A face of a box, named by its outward normal in O (serialised as `"+x"`, ...).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BoxFace {
+    /// Outward normal +x.
     PlusX,
+    /// Outward normal -x.
     MinusX,
+    /// Outward normal +y.
     PlusY,
+    /// Outward normal -y.
     MinusY,
+    /// Outward normal +z.
     PlusZ,
+    /// Outward normal -z.
     MinusZ,
 }
 
 impl BoxFace {
+    /// The six faces, +x, -x, +y, -y, +z, -z.
     pub const ALL: [BoxFace; 6] = [
         BoxFace::PlusX,
         BoxFace::MinusX,
@@ -152,7 +180,9 @@ impl serde::Serialize for BoxFace {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum End {
+    /// The end at +axis.
     Plus,
+    /// The end at -axis.
     Minus,
 }
 
@@ -175,28 +205,60 @@ impl End {
 pub enum SurfacePoint {
     /// Box face and centred coordinates (m) along its (u, v) axes
     /// ([`BoxFace::uv_axes`]), |u|, |v| at most the half extents.
-    Face { face: BoxFace, u: f64, v: f64 },
+    Face {
+        /// The face.
+        face: BoxFace,
+        /// Coordinate along the face's u axis (m).
+        u: f64,
+        /// Coordinate along the face's v axis (m).
+        v: f64,
+    },
     /// Lateral surface of a cylinder, capsule or beam: `angle` (rad) around the axis
     /// and axial position `h` (m). Outward normal (cos a, sin a, 0) for a cylinder or
     /// capsule (angle from +x towards +y), (0, cos a, sin a) for a beam (angle from +y
     /// towards +z); h is z, or x for the beam.
-    Side { angle: f64, h: f64 },
+    Side {
+        /// Angle around the axis (rad).
+        angle: f64,
+        /// Axial position (m).
+        h: f64,
+    },
     /// Flat end disc of a cylinder or beam: polar coordinates `r` (m, 0 to the radius)
     /// and `phi` (rad, measured like `Side`'s angle).
-    Cap { end: End, r: f64, phi: f64 },
+    Cap {
+        /// Which end disc.
+        end: End,
+        /// Distance from the axis (m).
+        r: f64,
+        /// Polar angle (rad).
+        phi: f64,
+    },
     /// Sphere: `azimuth` (rad, from +x towards +y) and `elevation` (rad, from the xy
     /// plane towards +z, in [-pi/2, pi/2]).
-    Sphere { azimuth: f64, elevation: f64 },
+    Sphere {
+        /// Azimuth (rad).
+        azimuth: f64,
+        /// Elevation (rad).
+        elevation: f64,
+    },
     /// Hemispherical end of a capsule: `azimuth` as a sphere's and `elevation` (rad, in
     /// [0, pi/2]) from the equator towards that end's pole.
     Dome {
+        /// Which end.
         end: End,
+        /// Azimuth (rad).
         azimuth: f64,
+        /// Elevation from the equator towards the pole (rad).
         elevation: f64,
     },
     /// Mesh: triangle index and barycentric coordinates (each >= 0, sum 1) on its
     /// three vertices.
-    Mesh { triangle: u32, bary: [f64; 3] },
+    Mesh {
+        /// Triangle index (after validation).
+        triangle: u32,
+        /// Barycentric coordinates on the triangle's vertices.
+        bary: [f64; 3],
+    },
 }
 
 /// A surface point evaluated: position and normals in O.

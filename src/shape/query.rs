@@ -14,6 +14,7 @@ use crate::error::{Error, Result, Source};
 /// The closest surface point to a query point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Projection {
+    /// The closest surface point.
     pub point: SurfacePoint,
     /// Position and normals there ([`super::surface_geometry`] of `point`).
     pub geometry: SurfaceGeometry,
@@ -29,7 +30,9 @@ pub struct Projection {
 /// passes, a normal typed to 3 digits passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceTolerance {
+    /// Largest distance from the surface (m).
     pub distance: f64,
+    /// Largest angle between the normals (rad).
     pub angle: f64,
 }
 

@@ -31,37 +31,67 @@ pub const SUBDIVISION_DEPTH: u32 = 6;
 pub enum Patch {
     /// Box: a rectangle of a face, (u, v) in m ([`super::SurfacePoint::Face`]).
     Face {
+        /// The face.
         face: BoxFace,
+        /// Range of u (m).
         u: [f64; 2],
+        /// Range of v (m).
         v: [f64; 2],
     },
     /// Cylinder, capsule or beam side: angle (rad, width at most 2 pi) and axial
     /// position h (m).
-    Side { angle: [f64; 2], h: [f64; 2] },
+    Side {
+        /// Range of the angle (rad).
+        angle: [f64; 2],
+        /// Range of the axial position (m).
+        h: [f64; 2],
+    },
     /// Cylinder or beam end disc: radius r (m) and polar angle phi (rad) ranges.
     Cap {
+        /// Which end disc.
         end: End,
+        /// Range of the distance from the axis (m).
         r: [f64; 2],
+        /// Range of the polar angle (rad).
         phi: [f64; 2],
     },
     /// Capsule dome: elevation (rad, within [0, pi/2]) and azimuth ranges.
     Dome {
+        /// Which end.
         end: End,
+        /// Range of the elevation (rad).
         elevation: [f64; 2],
+        /// Range of the azimuth (rad).
         azimuth: [f64; 2],
     },
     /// Sphere: the directions within `half_angle` (rad, in (0, pi]) of `axis` (any
     /// non-zero length).
-    Cone { axis: [f64; 3], half_angle: f64 },
+    Cone {
+        /// Axis of the cone in O.
+        axis: [f64; 3],
+        /// Half angle (rad).
+        half_angle: f64,
+    },
     /// Mesh: the surface inside an axis-aligned box of O (m).
-    WithinBox { min: [f64; 3], max: [f64; 3] },
+    WithinBox {
+        /// Lower corner in O (m).
+        min: [f64; 3],
+        /// Upper corner in O (m).
+        max: [f64; 3],
+    },
     /// Mesh: the surface inside a ball of O (m).
-    WithinBall { centre: [f64; 3], radius: f64 },
+    WithinBall {
+        /// Centre in O (m).
+        centre: [f64; 3],
+        /// Radius (m).
+        radius: f64,
+    },
 }
 
 /// A search region: the union of its patches (overlapping patches are sampled twice).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Region {
+    /// The patches (at least one).
     pub patches: Vec<Patch>,
 }
 
@@ -323,7 +353,8 @@ impl PreparedRegion {
                 _ => return Err(wrong()),
             }
             let area: f64 = areas[before..].iter().sum();
-            if !(area > 0.0) {
+            // NaN-safe: a NaN area is refused too.
+            if area.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(fail(
                     origin,
                     f,
