@@ -276,6 +276,14 @@ pub enum Error {
         value: f64,
     },
 
+    /// Placement: a link of the hand (not the pad link of a finger in contact)
+    /// intersects the object at the placed configuration.
+    #[error("link '{link}' of the hand intersects the object")]
+    Collision {
+        /// The URDF link.
+        link: String,
+    },
+
     /// A bug: something the library should never produce.
     #[error("internal error: {0}")]
     Internal(String),

@@ -244,6 +244,9 @@ pub struct Scenario {
     pub surface_points: Vec<SurfacePoint>,
     /// Repairs made while reading the object's mesh (empty for primitives).
     pub mesh_repairs: Vec<Repair>,
+    /// The hand's URDF collision geometry, when the object has a shape (a candidate
+    /// whose links other than the pad links intersect the object is infeasible).
+    pub collision: Option<std::sync::Arc<crate::planner::HandCollision>>,
     /// Friction coefficient per contact.
     pub mu: Vec<f64>,
     /// Servo gains of every joint variable after the scenario's overrides.
@@ -822,6 +825,13 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         directions.push(NamedDirection { name, direction });
     }
 
+    let collision = match &shape {
+        Some(_) => Some(std::sync::Arc::new(
+            crate::planner::HandCollision::from_urdf(&hand.model, &hand.urdf_path)?,
+        )),
+        None => None,
+    };
+
     Ok(Scenario {
         path: path.to_path_buf(),
         hand,
@@ -834,6 +844,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         shape,
         surface_points,
         mesh_repairs,
+        collision,
         mu,
         kp,
         squeeze: Squeeze {
@@ -1296,6 +1307,7 @@ impl Scenario {
                 }
             },
             Error::ComplianceNotPositiveDefinite { contact, .. } => format!("contact[{contact}]"),
+            Error::Collision { .. } => "contact (or object.position)".to_string(),
             Error::GraspStiffnessNotPositiveDefinite
             | Error::GeometricStiffnessCancels
             | Error::RankChanged { .. } => "contact".to_string(),

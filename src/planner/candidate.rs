@@ -218,19 +218,22 @@ pub enum Reason {
     NoSqueeze,
     /// The grasp stiffness is not positive definite.
     Unstable,
+    /// A link of the hand other than a pad link intersects the object.
+    Collision,
     /// Any other failure of the evaluation.
     Other,
 }
 
 impl Reason {
     /// Every reason, in the order of reports.
-    pub const ALL: [Reason; 7] = [
+    pub const ALL: [Reason; 8] = [
         Reason::Unreachable,
         Reason::Singular,
         Reason::Energy,
         Reason::Layout,
         Reason::NoSqueeze,
         Reason::Unstable,
+        Reason::Collision,
         Reason::Other,
     ];
 
@@ -243,6 +246,7 @@ impl Reason {
             | Error::ContactsUnreachable { .. }
             | Error::CannotFollow { .. } => Reason::Unreachable,
             Error::SingularFinger { .. } => Reason::Singular,
+            Error::Collision { .. } => Reason::Collision,
             Error::PreloadEnergy { .. } => Reason::Energy,
             Error::Object(o) => match o {
                 ObjectError::Layout(_) => Reason::Layout,
@@ -287,6 +291,7 @@ impl Reason {
             Reason::Layout => "layout",
             Reason::NoSqueeze => "no_squeeze",
             Reason::Unstable => "unstable",
+            Reason::Collision => "collision",
             Reason::Other => "other",
         }
     }
@@ -564,6 +569,20 @@ fn prepare<'s>(
     };
     let preloaded =
         preload(&grasp, &squeeze, &scenario.q_start, &scenario.settings).map_err(with_reason)?;
+    if let (Some(col), Some(shape)) = (&scenario.collision, &scenario.shape)
+        && let Some(link) = col
+            .first_hit(
+                &scenario.hand.model,
+                &preloaded.q_placed,
+                &scenario.fingers,
+                shape,
+                &scenario.x_wo,
+            )
+            .map_err(with_reason)?
+    {
+        let e = Error::Collision { link };
+        return Err((Reason::of(&e), e));
+    }
     let energy = grasp
         .object
         .energy(&DVector::from_column_slice(&preloaded.f_c));

@@ -91,6 +91,7 @@
 //! its memory does not grow with the budget ([`PlanResult::retained`]).
 
 mod candidate;
+mod collision;
 mod halton;
 mod space;
 
@@ -99,6 +100,7 @@ pub use candidate::{
     Phase, Placement, PreparedGrasp, Reason, check_grasp, evaluate_candidate, validate_directions,
     workspace,
 };
+pub use collision::HandCollision;
 pub use space::{
     ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace, Side,
     beam_contact_frame,
@@ -683,8 +685,8 @@ struct State {
     pruned: usize,
     global: usize,
     refine: usize,
-    infeasible: [usize; 7],
-    examples: [Option<InfeasibleExample>; 7],
+    infeasible: [usize; 8],
+    examples: [Option<InfeasibleExample>; 8],
     alpha_max_evaluations: usize,
 }
 
@@ -703,7 +705,7 @@ impl State {
             pruned: 0,
             global: 0,
             refine: 0,
-            infeasible: [0; 7],
+            infeasible: [0; 8],
             examples: Default::default(),
             alpha_max_evaluations: 0,
         }
@@ -756,7 +758,7 @@ impl State {
                 let r = Reason::ALL
                     .iter()
                     .position(|&r| r == inf.reason)
-                    .unwrap_or(6);
+                    .unwrap_or(Reason::ALL.len() - 1);
                 self.infeasible[r] += 1;
                 if self.examples[r].is_none() {
                     self.examples[r] = Some(InfeasibleExample {
@@ -835,6 +837,7 @@ impl State {
                 layout: f(Reason::Layout),
                 no_squeeze: f(Reason::NoSqueeze),
                 unstable: f(Reason::Unstable),
+                collision: f(Reason::Collision),
                 other: f(Reason::Other),
             },
             alpha_max_evaluations: self.alpha_max_evaluations,
@@ -868,6 +871,8 @@ pub struct InfeasibleCounts {
     pub no_squeeze: usize,
     /// [`Reason::Unstable`].
     pub unstable: usize,
+    /// [`Reason::Collision`] (the first example's message names the link).
+    pub collision: usize,
     /// [`Reason::Other`].
     pub other: usize,
 }
