@@ -397,3 +397,44 @@ fn bad_regions_are_refused_with_the_file_and_field() {
         }
     }
 }
+
+/// The bundled shape examples (a box, a cylinder and the bottle mesh, each held by the
+/// bundled four-finger hand): each loads, its own grasp holds against gravity, and a
+/// small plan against examples/shape_task.toml finds a feasible grasp whose contacts
+/// lie on the shape.
+#[test]
+fn the_bundled_shape_examples_plan_a_feasible_grasp() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let task = graspwell::io::load_task(&root.join("examples/shape_task.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    for name in ["box_plan.toml", "cylinder_plan.toml", "bottle_plan.toml"] {
+        let sc = load(&root.join("examples").join(name));
+        assert!(sc.shape.is_some(), "{name}");
+        let mut ws = workspace(&sc).unwrap();
+        let own = evaluate_candidate(&sc, &Design::from_scenario(&sc), &task.directions, &mut ws)
+            .unwrap();
+        assert!(
+            matches!(own, Outcome::Feasible(ref c) if c.score > 1.0),
+            "{name}: {own:?}"
+        );
+        let r = Planner::from_scenario(&sc, &task.directions)
+            .unwrap()
+            .budget(60)
+            .threads(2)
+            .run()
+            .unwrap();
+        let best = r
+            .best
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: no feasible grasp"));
+        assert!(best.score > 1.0, "{name}: {}", best.score);
+        for c in &best.contacts {
+            let sp = c.surface.expect("a surface point");
+            let p = graspwell::shape::surface_frame(sc.shape.as_ref().unwrap(), &sp).unwrap();
+            assert!(
+                (p.translation.vector - nalgebra::Vector3::from(c.p_oc)).norm() < 1e-12,
+                "{name}: {c:?}"
+            );
+        }
+    }
+}
