@@ -438,3 +438,47 @@ fn the_bundled_shape_examples_plan_a_feasible_grasp() {
         }
     }
 }
+
+/// The shape examples with public hands of `../shared/robots` (Allegro and LEAP, each
+/// holding a sphere between thumb, index and middle fingertips): each loads, its own
+/// grasp is feasible (reach and collision checked) and holds against gravity, and a
+/// small plan finds a feasible grasp. Skipped, with a message, where `../shared/robots`
+/// is absent.
+#[test]
+fn the_shared_robot_examples_plan_a_feasible_grasp_where_present() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shared = root.join("../shared/robots");
+    if !shared.is_dir() {
+        eprintln!(
+            "skipped: {} is absent (the Allegro and LEAP examples need the shared robots)",
+            shared.display()
+        );
+        return;
+    }
+    let task = graspwell::io::load_task(&root.join("examples/shape_task.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (name, urdf) in [
+        ("allegro_sphere.toml", "allegro_right.urdf"),
+        ("leap_sphere.toml", "leap_right.urdf"),
+    ] {
+        if !shared.join(urdf).is_file() {
+            eprintln!("skipped {name}: {urdf} is not in {}", shared.display());
+            continue;
+        }
+        let sc = load(&root.join("examples").join(name));
+        let mut ws = workspace(&sc).unwrap();
+        let own = evaluate_candidate(&sc, &Design::from_scenario(&sc), &task.directions, &mut ws)
+            .unwrap();
+        assert!(
+            matches!(own, Outcome::Feasible(ref c) if c.score > 1.0),
+            "{name}: {own:?}"
+        );
+        let r = Planner::from_scenario(&sc, &task.directions)
+            .unwrap()
+            .budget(30)
+            .threads(2)
+            .run()
+            .unwrap();
+        assert!(r.best.is_some_and(|b| b.score > 1.0), "{name}");
+    }
+}

@@ -3,9 +3,10 @@
 //! W, and the links of each finger's chain), posed by forward kinematics at the
 //! candidate's placed configuration q, tested against the object's shape at X_WO.
 //!
-//! The pad link (the tip link of a finger in contact) is not tested: it carries the pad,
-//! which touches the object by design, and its collision geometry usually encloses the
-//! pad. Links that no finger's chain moves and that are not fixed in W (a finger the
+//! The pad's body (the tip link of a finger in contact and every link fixed to it, e.g.
+//! the distal link when the URDF's tip is a fixed child link) is not tested: it carries
+//! the pad, which touches the object by design, and its collision geometry usually
+//! encloses the pad or reaches past it. Links that no finger's chain moves and that are not fixed in W (a finger the
 //! hand file does not name) have no known pose and are not tested either.
 
 use std::collections::HashMap;
@@ -157,8 +158,8 @@ impl HandCollision {
     }
 
     /// The first link (in URDF order) whose collision geometry intersects `object` at
-    /// X_WO `x_wo` at the configuration `q` (touching counts), skipping the tip links
-    /// of the fingers in `contact_fingers`. `None` when the hand is clear.
+    /// X_WO `x_wo` at the configuration `q` (touching counts), skipping the pad bodies
+    /// (the tip link and the links fixed to it) of the fingers in `contact_fingers`. `None` when the hand is clear.
     pub fn first_hit(
         &self,
         model: &HandModel,
@@ -191,10 +192,12 @@ impl HandCollision {
             frames.push(seg);
         }
         for link in &self.links {
-            if contact_fingers
-                .iter()
-                .any(|&k| model.fingers[k].tip_link == link.name)
-            {
+            // The pad's own rigid body: the tip link and every link fixed to it (the
+            // distal link and the tip link of a URDF that puts the tip on a fixed joint).
+            let pad_body = link.finger.is_some_and(|k| {
+                contact_fingers.contains(&k) && link.segment == model.fingers[k].joints.len()
+            });
+            if pad_body {
                 continue;
             }
             let x_wl = match link.finger {
