@@ -220,6 +220,7 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
         ("layout", b.layout),
         ("no squeeze", b.no_squeeze),
         ("unstable", b.unstable),
+        ("collision", b.collision),
         ("other", b.other),
     ]
     .iter()
