@@ -109,6 +109,7 @@ pub mod io;
 pub mod linalg;
 pub mod object;
 pub mod planner;
+pub mod shape;
 pub mod study;
 pub mod view;
 
