@@ -277,6 +277,98 @@ pub enum LayoutError {
     LoadNotBetween { x_load: f64, x_supports: [f64; 2] },
 }
 
+/// Why a finite-element rod (src/object/fe_rod.rs, docs/model.md section 11.1)
+/// cannot be built on its data and contact layout.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FeRodError {
+    /// A length or section size (m, m^2, m^4) is not a finite normal number > 0.
+    #[error("rod {field} {} {problem}", crate::analysis::validate::show(*value))]
+    Size {
+        /// The quantity: length, diameter, inner_diameter, width, height, area, ...
+        field: &'static str,
+        /// Its value (SI).
+        value: f64,
+        /// What is wrong.
+        problem: &'static str,
+    },
+    /// A tube's inner diameter is not below its outer diameter (m).
+    #[error("tube inner diameter {inner} m must be below its outer diameter {outer} m")]
+    TubeInner {
+        /// Inner diameter (m).
+        inner: f64,
+        /// Outer diameter (m).
+        outer: f64,
+    },
+    /// A modulus (Pa) is not a finite normal number > 0.
+    #[error("rod {field} {} Pa {problem}", crate::analysis::validate::show(*value))]
+    Modulus {
+        /// young_modulus or shear_modulus.
+        field: &'static str,
+        /// Its value (Pa).
+        value: f64,
+        /// What is wrong.
+        problem: &'static str,
+    },
+    /// Poisson's ratio outside (-1, 0.5).
+    #[error("Poisson's ratio {value} must lie in (-1, 0.5)")]
+    PoissonRatio {
+        /// The value given.
+        value: f64,
+    },
+    /// Element count outside the allowed range.
+    #[error(
+        "element count {got} must lie in [{}, {}]",
+        crate::object::fe_rod::ELEMENTS_MIN,
+        crate::object::fe_rod::ELEMENTS_MAX
+    )]
+    Elements {
+        /// The count given.
+        got: usize,
+    },
+    /// Fewer than two contacts: a rod cannot be squeezed by one.
+    #[error("a rod needs at least two contacts, got {got}")]
+    ContactCount {
+        /// The number of contacts.
+        got: usize,
+    },
+    /// A contact lies beyond the rod's ends.
+    #[error("contact {contact} at x = {x} m is off the rod (|x| <= {half_length} m)")]
+    OffRod {
+        /// Contact index.
+        contact: usize,
+        /// Its axial position (m, in O).
+        x: f64,
+        /// Half the rod's length (m).
+        half_length: f64,
+    },
+    /// A contact point is not on the section's surface.
+    #[error(
+        "contact {contact} is {distance} m from the rod's axis, not on its surface ({expected})"
+    )]
+    OffSurface {
+        /// Contact index.
+        contact: usize,
+        /// Distance of the point from the axis (m).
+        distance: f64,
+        /// The surface it should lie on.
+        expected: String,
+    },
+    /// A contact normal is not the surface's inward normal at the contact point.
+    #[error("contact {contact}'s normal is not the rod surface's inward normal there")]
+    NotInwardNormal {
+        /// Contact index.
+        contact: usize,
+    },
+    /// The stiffness cannot be factored (stiffnesses that underflow or overflow).
+    #[error(
+        "the rod's stiffness matrix cannot be factored: its stiffnesses leave the range of f64"
+    )]
+    Singular,
+    /// The compliances are not finite (stiffness too small).
+    #[error("the rod's compliances at the contacts are not finite: its stiffness is too small")]
+    Overflow,
+}
+
 /// Why an object model cannot be built from its data.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectError {
@@ -321,6 +413,9 @@ pub enum ObjectError {
     },
     #[error("contact {contact}: stiffness is not symmetric positive definite")]
     StiffnessNotPositiveDefinite { contact: usize },
+    /// A finite-element rod cannot be built (section, material, mesh or layout).
+    #[error("{0}")]
+    FeRod(#[from] FeRodError),
 }
 
 impl Error {

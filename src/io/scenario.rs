@@ -37,11 +37,13 @@ use crate::analysis::validate::{
     direction_problem, gain_problem, normal_positive_problem, pattern_problem, show,
 };
 use crate::analysis::{Direction, Grasp, Settings, Squeeze};
+use crate::error::FeRodError;
 use crate::error::{Error, ObjectError, Result, Source};
 use crate::fsio::read_text;
 use crate::grasp::contact_frame;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
-use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
+use crate::object::fe_rod::{ELEMENTS_DEFAULT, POISSON_DEFAULT, RodSpec};
+use crate::object::{ObjectModel, SectionShape, circle_second_moment, material_young_modulus};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -91,6 +93,15 @@ struct ObjectEntry {
     e_max: Option<f64>,
     compliance: Option<Vec<Vec<f64>>>,
     contact_stiffness: Option<Vec<[[f64; 3]; 3]>>,
+    // --- The finite-element rod (docs/model.md section 11.1), beams only. ---
+    /// "paper" (default) or "fe".
+    model: Option<String>,
+    /// FE: element count.
+    elements: Option<usize>,
+    /// FE: a tube's inner diameter (m).
+    inner_diameter: Option<f64>,
+    /// FE: Poisson's ratio (G = E / (2 (1 + nu))).
+    poisson_ratio: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -137,10 +148,12 @@ pub enum ObjectSpec {
     Rigid,
     /// Compliance in contact frames, 3n x 3n (m/N).
     Matrix(DMatrix<f64>),
-    /// The paper's beam: second moment of area (m^4), length (m).
+    /// A beam: second moment of area (m^4), length (m); the paper's model, or the FE
+    /// rod when `fe` is given (`model = "fe"`).
     Beam {
         j_z: f64,
         length: f64,
+        fe: Option<RodSpec>,
     },
 }
 
@@ -257,9 +270,23 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         ("material", o.material.is_some()),
         ("compliance", o.compliance.is_some()),
         ("contact_stiffness", o.contact_stiffness.is_some()),
+        ("model", o.model.is_some()),
+        ("elements", o.elements.is_some()),
+        ("inner_diameter", o.inner_diameter.is_some()),
+        ("poisson_ratio", o.poisson_ratio.is_some()),
     ];
     let allowed: &[&str] = match kind {
-        "beam" => &["length", "diameter", "j_z", "young_modulus", "material"],
+        "beam" => &[
+            "length",
+            "diameter",
+            "j_z",
+            "young_modulus",
+            "material",
+            "model",
+            "elements",
+            "inner_diameter",
+            "poisson_ratio",
+        ],
         "matrix" => &["compliance", "contact_stiffness"],
         _ => &[],
     };
@@ -521,10 +548,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     "a beam needs young_modulus (Pa) or material".into(),
                 ));
             }
+            let fe = fe_rod_spec(o, d, length, &variants, &x0_oc, &bad)?;
             // The layout must be one the beam model covers, and every variant's beam
             // buildable: the same checks the library makes, named by this file's fields.
             let n_given = o.young_modulus.as_ref().map_or(0, |e| e.to_vec().len());
-            for (k, v) in variants.iter().enumerate() {
+            for (k, v) in variants.iter().enumerate().filter(|_| fe.is_none()) {
                 let e = v.young_modulus.unwrap_or(f64::NAN);
                 if let Err(err) = ObjectModel::beam(x0_oc.clone(), e, j_z) {
                     let variant = if k < n_given {
@@ -548,7 +576,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     return Err(bad(&field, err.to_string()));
                 }
             }
-            (ObjectSpec::Beam { j_z, length }, variants)
+            (ObjectSpec::Beam { j_z, length, fe }, variants)
         }
     };
 
@@ -752,6 +780,7 @@ impl Scenario {
                 | ObjectError::StiffnessNotPositiveDefinite { .. } => {
                     "object.contact_stiffness".to_string()
                 }
+                ObjectError::FeRod(r) => fe_rod_field(r),
             },
             Error::ComplianceNotPositiveDefinite { contact, .. } => format!("contact[{contact}]"),
             Error::GraspStiffnessNotPositiveDefinite
@@ -783,11 +812,11 @@ impl Scenario {
             ObjectSpec::Rigid => ObjectModel::rigid(self.x0_oc.clone()),
             ObjectSpec::Matrix(c) => ObjectModel::matrix(self.x0_oc.clone(), c.clone())
                 .map_err(|e| self.locate_error(e.into()))?,
-            ObjectSpec::Beam { j_z, .. } => {
+            ObjectSpec::Beam { j_z, fe, .. } => {
                 let e = young_modulus
                     .or(self.variants[0].young_modulus)
                     .ok_or_else(|| Error::input(src.clone(), "object.young_modulus", "missing"))?;
-                ObjectModel::beam(self.x0_oc.clone(), e, *j_z)
+                beam_object(self.x0_oc.clone(), e, *j_z, fe.as_ref())
                     .map_err(|err| self.locate_error(err.into()))?
             }
         };
@@ -801,4 +830,119 @@ impl Scenario {
             mu: self.mu.clone(),
         })
     }
+}
+
+// --- The finite-element rod (docs/model.md section 11.1): the scenario fields
+// `model`, `elements`, `inner_diameter`, `poisson_ratio` of a beam. ---
+
+/// The object model of a beam of Young modulus `e` (Pa): the FE rod when `fe` is
+/// given, the paper's beam of second moment `j_z` (m^4) otherwise.
+pub fn beam_object(
+    x0_oc: Vec<Isometry3<f64>>,
+    e: f64,
+    j_z: f64,
+    fe: Option<&RodSpec>,
+) -> std::result::Result<ObjectModel, ObjectError> {
+    match fe {
+        Some(spec) => spec.object(x0_oc, e),
+        None => ObjectModel::beam(x0_oc, e, j_z),
+    }
+}
+
+/// The scenario field an FE rod error blames.
+fn fe_rod_field(r: &FeRodError) -> String {
+    match r {
+        FeRodError::Size { field, .. } => match *field {
+            "length" => "object.length".into(),
+            "inner_diameter" => "object.inner_diameter".into(),
+            _ => "object.diameter".into(),
+        },
+        FeRodError::TubeInner { .. } => "object.inner_diameter".into(),
+        FeRodError::Modulus { .. } | FeRodError::Singular | FeRodError::Overflow => {
+            "object.young_modulus".into()
+        }
+        FeRodError::PoissonRatio { .. } => "object.poisson_ratio".into(),
+        FeRodError::Elements { .. } => "object.elements".into(),
+        FeRodError::ContactCount { .. } => "contact".into(),
+        FeRodError::OffRod { contact, .. }
+        | FeRodError::OffSurface { contact, .. }
+        | FeRodError::NotInwardNormal { contact } => format!("contact[{contact}]"),
+    }
+}
+
+/// The FE rod of a beam entry, `None` for the paper's model (`model` absent or
+/// "paper"; then no FE field may be given). Every variant's rod is built on the
+/// layout, so a file is checked by the library's rules.
+fn fe_rod_spec(
+    o: &ObjectEntry,
+    diameter: f64,
+    length: f64,
+    variants: &[Variant],
+    x0_oc: &[Isometry3<f64>],
+    bad: &dyn Fn(&str, String) -> Error,
+) -> Result<Option<RodSpec>> {
+    match o.model.as_deref() {
+        None | Some("paper") => {
+            for (name, set) in [
+                ("elements", o.elements.is_some()),
+                ("inner_diameter", o.inner_diameter.is_some()),
+                ("poisson_ratio", o.poisson_ratio.is_some()),
+            ] {
+                if set {
+                    return Err(bad(
+                        &format!("object.{name}"),
+                        "applies to model = \"fe\" only (the paper's beam takes diameter or j_z)"
+                            .into(),
+                    ));
+                }
+            }
+            return Ok(None);
+        }
+        Some("fe") => {}
+        Some(m) => {
+            return Err(bad(
+                "object.model",
+                format!("'{m}' is not \"paper\" or \"fe\""),
+            ));
+        }
+    }
+    if o.j_z.is_some() {
+        return Err(bad(
+            "object.j_z",
+            "the FE rod takes its section from diameter (and inner_diameter), not j_z".into(),
+        ));
+    }
+    let shape = match o.inner_diameter {
+        None => SectionShape::Circle { d: diameter },
+        Some(inner) => SectionShape::Tube {
+            outer: diameter,
+            inner,
+        },
+    };
+    let spec = RodSpec {
+        length,
+        shape,
+        poisson_ratio: o.poisson_ratio.unwrap_or(POISSON_DEFAULT),
+        elements: o.elements.unwrap_or(ELEMENTS_DEFAULT),
+    };
+    for (k, v) in variants.iter().enumerate() {
+        let e = v.young_modulus.unwrap_or(f64::NAN);
+        if let Err(err) = spec.object(x0_oc.to_vec(), e) {
+            let n_given = o.young_modulus.as_ref().map_or(0, |e| e.to_vec().len());
+            let field = match &err {
+                ObjectError::FeRod(FeRodError::Modulus { .. } | FeRodError::Singular)
+                    if k >= n_given =>
+                {
+                    format!("object.material[{}]", k - n_given)
+                }
+                ObjectError::FeRod(FeRodError::Modulus { .. } | FeRodError::Singular) => {
+                    format!("object.young_modulus[{k}]")
+                }
+                ObjectError::FeRod(r) => fe_rod_field(r),
+                _ => "object".into(),
+            };
+            return Err(bad(&field, err.to_string()));
+        }
+    }
+    Ok(Some(spec))
 }

@@ -7,10 +7,12 @@
 //! the forces directly, never accumulated.
 
 pub mod beam;
+pub mod fe_rod;
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Vector3};
 
 pub use beam::{Beam, BeamLayout, circle_second_moment};
+pub use fe_rod::{FeContacts, FeRod, RodMaterial, SectionShape};
 
 use crate::error::ObjectError;
 
@@ -38,6 +40,9 @@ pub enum ObjectKind {
     Matrix,
     /// The paper's Euler-Bernoulli beam.
     Beam(Beam),
+    /// A finite-element rod held at O (docs/model.md section 11.1): full 3n x 3n
+    /// compliance, frames that turn with their sections.
+    Fe(Box<FeContacts>),
 }
 
 /// An object model on a fixed contact layout.
@@ -183,6 +188,22 @@ impl ObjectModel {
         })
     }
 
+    /// A finite-element rod `rod` on contacts `x0_oc` (docs/model.md section 11.1):
+    /// C_obj is the full 3n x 3n compliance of the contact points relative to the
+    /// section at O, in the undeformed contact frames. Errors: fewer than two
+    /// contacts, contacts off the rod or its surface, normals that are not the
+    /// surface's inward normals.
+    pub fn fe(x0_oc: Vec<Isometry3<f64>>, rod: FeRod) -> Result<Self, ObjectError> {
+        let fe = FeContacts::new(rod, &x0_oc)?;
+        let c = fe.c_obj(&x0_oc);
+        Ok(ObjectModel {
+            kind: ObjectKind::Fe(Box::new(fe)),
+            x0_oc,
+            c_obj: Some(c),
+            e_max: f64::INFINITY,
+        })
+    }
+
     /// Number of contacts.
     pub fn n_contacts(&self) -> usize {
         self.x0_oc.len()
@@ -205,6 +226,8 @@ impl ObjectModel {
         match &self.kind {
             ObjectKind::Rigid => out.copy_from_slice(&self.x0_oc),
             ObjectKind::Beam(b) => b.deformed_frames(&self.x0_oc, f_o, w_f_o, out),
+            // Held at O, where the external load acts: it does not deform the rod.
+            ObjectKind::Fe(fe) => fe.deformed_frames(&self.x0_oc, f_o, out),
             ObjectKind::Matrix => {
                 // Frames do not rotate, so the contact-frame components are fixed.
                 for i in 0..self.x0_oc.len() {
@@ -236,6 +259,7 @@ impl ObjectModel {
             ObjectKind::Beam(b) => {
                 b.contact_points_jvp(&self.x0_oc, frames, f_o, w_f_o, df_o, dw_f, out)
             }
+            ObjectKind::Fe(fe) => fe.points_jvp(df_o, out),
             // The displacement is linear in the forces: its derivative is itself.
             ObjectKind::Matrix => {
                 for (i, o) in out.iter_mut().enumerate() {

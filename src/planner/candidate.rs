@@ -10,7 +10,7 @@ use crate::analysis::{
     Binding, ConstraintKind, Grasp, Preloaded, Squeeze, TaskDirection, Workspace, alpha_max,
     alpha_max_linear, label, preload,
 };
-use crate::error::{Error, ObjectError, Result, Source};
+use crate::error::{Error, FeRodError, ObjectError, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
 use crate::object::ObjectModel;
 
@@ -143,11 +143,11 @@ impl Design {
         let mut object = match &scenario.object {
             ObjectSpec::Rigid => ObjectModel::rigid(x0),
             ObjectSpec::Matrix(c) => ObjectModel::matrix(x0, c.clone())?,
-            ObjectSpec::Beam { j_z, .. } => {
+            ObjectSpec::Beam { j_z, fe, .. } => {
                 let e = scenario.variants[0].young_modulus.ok_or_else(|| {
                     Error::Internal("a beam scenario without a Young modulus".into())
                 })?;
-                ObjectModel::beam(x0, e, *j_z)?
+                crate::io::scenario::beam_object(x0, e, *j_z, fe.as_ref())?
             }
         };
         object.e_max = scenario.e_max;
@@ -218,6 +218,20 @@ impl Reason {
                 | ObjectError::RigidCoupling { .. }
                 | ObjectError::StiffnessEntry { .. }
                 | ObjectError::StiffnessNotPositiveDefinite { .. } => Reason::Other,
+                // The FE rod: contacts that the rod cannot carry are the layout's fault.
+                ObjectError::FeRod(r) => match r {
+                    FeRodError::ContactCount { .. }
+                    | FeRodError::OffRod { .. }
+                    | FeRodError::OffSurface { .. }
+                    | FeRodError::NotInwardNormal { .. } => Reason::Layout,
+                    FeRodError::Size { .. }
+                    | FeRodError::TubeInner { .. }
+                    | FeRodError::Modulus { .. }
+                    | FeRodError::PoissonRatio { .. }
+                    | FeRodError::Elements { .. }
+                    | FeRodError::Singular
+                    | FeRodError::Overflow => Reason::Other,
+                },
             },
             Error::PatternNotInternal { .. }
             | Error::PatternPulls { .. }

@@ -1,0 +1,497 @@
+//! The finite-element rod (src/object/fe_rod.rs, docs/model.md section 11.1) against
+//! closed forms of beam theory, energy, symmetry and convergence; never against
+//! numbers the code produced.
+//!
+//! The rod is held at the section through O's origin (x = 0), so each half is a
+//! cantilever of the length from O to the load. Textbook results used (Gere,
+//! Mechanics of Materials; Roark, table 8.1):
+//!
+//! * cantilever of length a, tip force P: deflection P a^3 / (3 E I), slope
+//!   P a^2 / (2 E I);
+//! * axial force P at distance a: P a / (E A); torque T: twist T a / (G J);
+//! * a force P at the surface, arm r from the axis: the section's rigid rotation
+//!   theta adds theta x r to the displacement (section rigid in its plane);
+//! * simply supported span L, central load P: central deflection relative to the
+//!   supports P L^3 / (48 E I), support slope P L^2 / (16 E I); a load at a from one
+//!   support (b = L - a): deflection under it P a^2 b^2 / (3 E I L).
+
+use std::f64::consts::PI;
+
+use graspwell::error::{FeRodError, ObjectError};
+use graspwell::grasp::contact_frame;
+use graspwell::object::beam::Beam;
+use graspwell::object::fe_rod::{
+    FeContacts, FeRod, PointLoad, RodMaterial, SectionShape, element_stiffness,
+};
+use graspwell::object::{ObjectKind, ObjectModel};
+use nalgebra::{DMatrix, DVector, Isometry3, Point3, SMatrix, Vector3};
+
+const E: f64 = 69e9;
+const NU: f64 = 0.33;
+const D: f64 = 0.012;
+const L: f64 = 0.3;
+
+fn mat(e: f64) -> RodMaterial {
+    RodMaterial::from_poisson(e, NU).unwrap()
+}
+
+fn circle_rod(elements: usize) -> FeRod {
+    FeRod::new(L, SectionShape::Circle { d: D }, mat(E), elements).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// The compliance block (point i displacement per unit force at point j, O axes).
+fn block(c: &DMatrix<f64>, i: usize, j: usize, r: usize, s: usize) -> f64 {
+    c[(3 * i + r, 3 * j + s)]
+}
+
+/// Contact on the round surface at axial position `x` and angle `phi` around the axis
+/// (phi = 0 at +y, pi/2 at +z), pushing inwards.
+fn round_contact(x: f64, phi: f64) -> Isometry3<f64> {
+    let out = Vector3::new(0.0, phi.cos(), phi.sin());
+    contact_frame(
+        Point3::from(Vector3::new(x, 0.0, 0.0) + out * (0.5 * D)),
+        &-out,
+        &Vector3::x(),
+    )
+}
+
+#[test]
+fn element_has_the_six_rigid_modes_in_its_null_space() {
+    let sec = SectionShape::Rectangle {
+        width: 0.02,
+        height: 0.01,
+    }
+    .properties()
+    .unwrap();
+    let l = 0.05;
+    let k = element_stiffness(&sec, &mat(E), l);
+    assert!((k - k.transpose()).abs().max() <= 1e-12 * k.abs().max());
+    // Rigid motion (u0, theta0) of the element: node at x moves by u0 + theta0 x (x,0,0)
+    // and turns by theta0.
+    for m in 0..6 {
+        let mut u0 = Vector3::zeros();
+        let mut th = Vector3::zeros();
+        if m < 3 {
+            u0[m] = 1.0;
+        } else {
+            th[m - 3] = 1.0;
+        }
+        let mut q = SMatrix::<f64, 12, 1>::zeros();
+        for (end, x) in [(0, 0.0), (1, l)] {
+            let p = u0 + th.cross(&Vector3::new(x, 0.0, 0.0));
+            for r in 0..3 {
+                q[6 * end + r] = p[r];
+                q[6 * end + 3 + r] = th[r];
+            }
+        }
+        let f = k * q;
+        assert!(
+            f.abs().max() <= 1e-9 * k.abs().max(),
+            "rigid mode {m} loads the element: {f}"
+        );
+    }
+}
+
+#[test]
+fn cantilever_tip_deflection_and_slope_in_both_planes() {
+    // A rectangle, so that I_y != I_z and a swapped plane cannot pass.
+    let (w, h) = (0.02, 0.008);
+    let shape = SectionShape::Rectangle {
+        width: w,
+        height: h,
+    };
+    let sec = shape.properties().unwrap();
+    let rod = FeRod::new(L, shape, mat(E), 10).unwrap();
+    // Points on the axis at the ends (nodes): pure bending, no arm.
+    let a = 0.5 * L;
+    let pts = [Vector3::new(a, 0.0, 0.0), Vector3::new(-a, 0.0, 0.0)];
+    let (c, t) = rod.point_compliance(&pts);
+    for i in 0..2 {
+        let s = if i == 0 { 1.0 } else { -1.0 };
+        // y deflection: E I_z; z deflection: E I_y.
+        assert!(rel(block(&c, i, i, 1, 1), a.powi(3) / (3.0 * E * sec.i_z)) < 1e-12);
+        assert!(rel(block(&c, i, i, 2, 2), a.powi(3) / (3.0 * E * sec.i_y)) < 1e-12);
+        // Slopes: theta_z = v' (sign with the direction away from O), theta_y = -w'.
+        assert!(rel(block(&t, i, i, 2, 1), s * a * a / (2.0 * E * sec.i_z)) < 1e-12);
+        assert!(rel(block(&t, i, i, 1, 2), -s * a * a / (2.0 * E * sec.i_y)) < 1e-12);
+        // The two halves are independent cantilevers.
+        let j = 1 - i;
+        for r in 0..3 {
+            for q in 0..3 {
+                assert_eq!(block(&c, i, j, r, q), 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn axial_and_torsion_of_a_round_bar() {
+    let rod = circle_rod(12);
+    let sec = *rod.section();
+    let g = E / (2.0 * (1.0 + NU));
+    let a = 0.1; // a node (12 elements of 25 mm)
+    // On the axis: axial P a / (E A).
+    let (c, _) = rod.point_compliance(&[Vector3::new(a, 0.0, 0.0)]);
+    assert!(rel(block(&c, 0, 0, 0, 0), a / (E * sec.area)) < 1e-12);
+    // Surface point at +y: a torque from a force along z, T = R P about x.
+    let r = 0.5 * D;
+    let (c, t) = rod.point_compliance(&[Vector3::new(a, r, 0.0)]);
+    let twist = r * a / (g * sec.j);
+    assert!(rel(block(&t, 0, 0, 0, 2), twist) < 1e-12);
+    // z displacement: cantilever bending plus the twist's R theta_x.
+    assert!(
+        rel(
+            block(&c, 0, 0, 2, 2),
+            a.powi(3) / (3.0 * E * sec.i_y) + r * twist
+        ) < 1e-12
+    );
+    // Axial force at the surface: also a bending moment R P about z, so the surface
+    // point moves by P a (1 / (E A) + R^2 / (E I_z)) along x.
+    let axial = a * (1.0 / (E * sec.area) + r * r / (E * sec.i_z));
+    assert!(rel(block(&c, 0, 0, 0, 0), axial) < 1e-12);
+    // J of a circle is its polar moment pi d^4 / 32.
+    assert!(rel(sec.j, PI * D.powi(4) / 32.0) < 1e-15);
+}
+
+#[test]
+fn simply_supported_centre_load_relative_to_the_supports() {
+    // Supports on +y at +-s (pushing -y), load at O on -y pushing +y: held at the load
+    // section, the supports move relative to it as the simply supported beam's
+    // supports relative to its centre.
+    let s = 0.12;
+    let span = 2.0 * s;
+    let rod = circle_rod(40);
+    let sec = *rod.section();
+    let x0 = vec![
+        round_contact(0.0, PI),
+        round_contact(-s, 0.0),
+        round_contact(s, 0.0),
+    ];
+    let fe = FeContacts::new(rod, &x0).unwrap();
+    let p = 10.0;
+    let f = [
+        Vector3::new(0.0, p, 0.0),
+        Vector3::new(0.0, -p / 2.0, 0.0),
+        Vector3::new(0.0, -p / 2.0, 0.0),
+    ];
+    let u = fe.rod.nodal_displacements(&[
+        PointLoad {
+            point: x0[0].translation.vector,
+            force: f[0],
+        },
+        PointLoad {
+            point: x0[1].translation.vector,
+            force: f[1],
+        },
+        PointLoad {
+            point: x0[2].translation.vector,
+            force: f[2],
+        },
+    ]);
+    let delta = p * span.powi(3) / (48.0 * E * sec.i_z);
+    let slope = p * span * span / (16.0 * E * sec.i_z);
+    // The load pushes +y at the centre: the span bows towards +y, so v' < 0 right of
+    // the centre and > 0 left of it.
+    for (k, sign) in [(1, 1.0), (2, -1.0)] {
+        let (d, th) = fe.rod.surface_motion(&u, &x0[k].translation.vector);
+        // Relative to the centre the supports move against the load, by delta.
+        assert!(
+            rel(d.y, -delta) < 1e-10,
+            "support {k}: {} vs {}",
+            d.y,
+            -delta
+        );
+        // Their sections turn by the support slope (theta_z = v').
+        assert!(rel(th.z, sign * slope) < 1e-10);
+    }
+    // The same through C_obj: the stored energy is half the work P delta, and the
+    // contact-frame compliance energy agrees with the O-frame one.
+    let energy = fe.energy_o(&f);
+    assert!(
+        rel(energy, 0.5 * p * delta) < 1e-10,
+        "{energy} vs {}",
+        0.5 * p * delta
+    );
+    assert!(rel(fe.rod.strain_energy(&u), 0.5 * p * delta) < 1e-10);
+}
+
+/// Three contacts in the paper's layout (supports on +y pushing -y at x2 < x3, load
+/// on -y pushing +y at x1 between them) and a self-equilibrated normal load.
+fn three_point(x1: f64, x2: f64, x3: f64, p: f64) -> (Vec<Isometry3<f64>>, [Vector3<f64>; 3]) {
+    let x0 = vec![
+        round_contact(x1, PI),
+        round_contact(x2, 0.0),
+        round_contact(x3, 0.0),
+    ];
+    let l = x3 - x2;
+    let f = [
+        Vector3::new(0.0, p, 0.0),
+        Vector3::new(0.0, -p * (x3 - x1) / l, 0.0),
+        Vector3::new(0.0, -p * (x1 - x2) / l, 0.0),
+    ];
+    (x0, f)
+}
+
+#[test]
+fn three_point_bending_agrees_with_the_paper_where_the_paper_is_exact() {
+    // For self-equilibrated normal loads on the paper's layout, rigid motions do no
+    // work, so the stored energy does not depend on where the rod is held: the
+    // paper's 1/2 sum k_i^-1 f_i^2 (eq. 22) and the FE energy are both the simply
+    // supported beam's P^2 a^2 b^2 / (6 E I L). The load's deflection relative to the
+    // chord through the supports is P a^2 b^2 / (3 E I L). Off-centre load, load
+    // between nodes, hold at O between the supports but not at the load.
+    let (x1, x2, x3, p) = (0.0371, -0.09, 0.11, 7.0);
+    let (x0, f) = three_point(x1, x2, x3, p);
+    let rod = circle_rod(400);
+    let i = rod.section().i_z;
+    let fe = FeContacts::new(rod, &x0).unwrap();
+    let (a, b, l) = (x1 - x2, x3 - x1, x3 - x2);
+    let exact = p * p * a * a * b * b / (6.0 * E * i * l);
+    let beam = Beam::new(E, i, &x0).unwrap();
+    let fz = [p, p * b / l, p * a / l];
+    let paper: f64 = (0..3).map(|k| 0.5 * beam.k_inv[k] * fz[k] * fz[k]).sum();
+    assert!(rel(paper, exact) < 1e-12, "paper {paper} vs {exact}");
+    // The FE converges as h^3 at loads between nodes; 400 elements: 1e-7.
+    let fe_energy = fe.energy_o(&f);
+    assert!(rel(fe_energy, exact) < 1e-6, "fe {fe_energy} vs {exact}");
+    let d: Vec<Vector3<f64>> = (0..3)
+        .map(|k| {
+            (0..3)
+                .map(|j| fe.c_o.fixed_view::<3, 3>(3 * k, 3 * j) * f[j])
+                .sum()
+        })
+        .collect();
+    let chord = (b * d[1].y + a * d[2].y) / l;
+    let exact_delta = p * a * a * b * b / (3.0 * E * i * l);
+    assert!(rel(d[0].y - chord, exact_delta) < 1e-6);
+}
+
+#[test]
+fn compliance_is_symmetric_and_positive_definite_on_any_layout() {
+    // Five contacts at assorted positions and angles (none at the hold, none sharing a
+    // section), loads between nodes.
+    let x0: Vec<Isometry3<f64>> = [
+        (-0.131, 0.3),
+        (-0.052, 2.0),
+        (0.013, -1.1),
+        (0.077, 3.9),
+        (0.144, 5.5),
+    ]
+    .iter()
+    .map(|&(x, phi)| round_contact(x, phi))
+    .collect();
+    let rod = circle_rod(30);
+    let fe = FeContacts::new(rod, &x0).unwrap();
+    let scale = fe.c_o.abs().max();
+    let asym = (&fe.c_o - fe.c_o.transpose()).abs().max();
+    assert!(
+        asym <= 1e-12 * scale,
+        "Maxwell-Betti: asymmetry {asym:e} of {scale:e}"
+    );
+    let model = ObjectModel::fe(x0.clone(), circle_rod(30)).unwrap();
+    let c = model.c_obj.clone().unwrap();
+    let eig = c.clone().symmetric_eigen();
+    assert!(eig.eigenvalues.min() > 0.0, "{}", eig.eigenvalues);
+    // The energy 1/2 f^T C_obj f, in contact frames, equals the element strain energy
+    // of the FE solution for the same loads (several load sets).
+    for seed in 0..4 {
+        let f_c = DVector::from_fn(15, |k, _| ((k * 7 + seed * 13) % 11) as f64 - 5.0);
+        let loads: Vec<PointLoad> = (0..5)
+            .map(|k| PointLoad {
+                point: x0[k].translation.vector,
+                force: x0[k].rotation * Vector3::new(f_c[3 * k], f_c[3 * k + 1], f_c[3 * k + 2]),
+            })
+            .collect();
+        let u = fe.rod.nodal_displacements(&loads);
+        let strain = fe.rod.strain_energy(&u);
+        assert!(rel(model.energy(&f_c), strain) < 1e-11);
+    }
+}
+
+#[test]
+fn deflection_converges_at_third_order_at_a_load_between_nodes() {
+    // The load sits at an element's midpoint for every mesh (element counts 2 x 3^m,
+    // the load at (k + 1/2) of the coarsest h): nodal values are exact for Hermite
+    // elements, the interpolated deflection under the load is in error by c h^3.
+    // Coarsest mesh: 2 elements of L / 2; the load at the right one's midpoint.
+    let a = 0.25 * L;
+    let i = PI * D.powi(4) / 64.0;
+    let exact = a.powi(3) / (3.0 * E * i);
+    let mut errors = Vec::new();
+    for m in 0..5 {
+        let n = 2 * 3usize.pow(m);
+        let rod = circle_rod(n);
+        let (c, t) = rod.point_compliance(&[Vector3::new(a, 0.0, 0.0)]);
+        errors.push((rel(block(&c, 0, 0, 1, 1), exact), t[(2, 1)]));
+    }
+    for w in errors.windows(2) {
+        let order = (w[0].0 / w[1].0).ln() / 3f64.ln();
+        assert!(
+            (order - 3.0).abs() < 0.05,
+            "observed order {order}: {errors:?}"
+        );
+    }
+    // And the finest is accurate.
+    assert!(errors[4].0 < 1e-5);
+}
+
+#[test]
+fn compliance_scales_as_one_over_e_and_vanishes_in_the_rigid_limit() {
+    let x0 = three_point(0.02, -0.1, 0.1, 1.0).0;
+    let c1 = ObjectModel::fe(
+        x0.clone(),
+        FeRod::new(L, SectionShape::Circle { d: D }, mat(E), 20).unwrap(),
+    )
+    .unwrap()
+    .c_obj
+    .unwrap();
+    for k in [10.0, 1e3, 1e6] {
+        let ck = ObjectModel::fe(
+            x0.clone(),
+            FeRod::new(L, SectionShape::Circle { d: D }, mat(E * k), 20).unwrap(),
+        )
+        .unwrap()
+        .c_obj
+        .unwrap();
+        let diff = (&ck * k - &c1).abs().max();
+        assert!(diff <= 1e-12 * c1.abs().max(), "E x {k}: {diff:e}");
+        assert!(ck.abs().max() <= c1.abs().max() / k * (1.0 + 1e-12));
+    }
+}
+
+#[test]
+fn deformed_frames_follow_the_forces_linearly_and_turn_with_the_section() {
+    // 30 elements of 10 mm: the supports at +-0.1 m are nodes, where the slope is
+    // exact.
+    let (x0, f) = three_point(0.0, -0.1, 0.1, 5.0);
+    let model = ObjectModel::fe(x0.clone(), circle_rod(30)).unwrap();
+    let ObjectKind::Fe(fe) = &model.kind else {
+        panic!("an FE object")
+    };
+    let mut out = x0.clone();
+    model.contact_frames(&f, &Vector3::zeros(), &mut out);
+    let i = fe.rod.section().i_z;
+    let slope = 5.0 * 0.2 * 0.2 / (16.0 * E * i);
+    // The load pushes +y at O: support 2 (x = +0.1) turns by -slope about z
+    // (theta_z = v' < 0), support 1 by +slope.
+    for (k, s) in [(1, 1.0), (2, -1.0)] {
+        let turn = out[k].rotation * x0[k].rotation.inverse();
+        let v = turn.scaled_axis();
+        assert!(
+            rel(v.z, s * slope) < 1e-10,
+            "contact {k}: {v} vs {}",
+            s * slope
+        );
+        assert!(v.x.abs() + v.y.abs() < 1e-12 * slope, "{v}");
+    }
+    // The contact at O does not move.
+    assert!((out[0].translation.vector - x0[0].translation.vector).norm() == 0.0);
+    // The directional derivative of the points is the compliance times dF.
+    let df = [
+        Vector3::new(0.1, 0.2, -0.3),
+        Vector3::new(-0.2, 0.05, 0.1),
+        Vector3::new(0.0, 0.3, 0.0),
+    ];
+    let mut jvp = [Vector3::zeros(); 3];
+    model.contact_points_jvp(
+        &out,
+        &f,
+        &Vector3::zeros(),
+        &df,
+        &Vector3::zeros(),
+        &mut jvp,
+    );
+    // The points are linear in the forces, so a difference of any size is exact up to
+    // the round-off of p0 (0.1 m) over h.
+    let h = 1.0;
+    let fp: Vec<Vector3<f64>> = (0..3).map(|k| f[k] + df[k] * h).collect();
+    let mut outp = x0.clone();
+    model.contact_frames(&fp, &Vector3::zeros(), &mut outp);
+    for k in 0..3 {
+        let fd = (outp[k].translation.vector - out[k].translation.vector) / h;
+        assert!(
+            (fd - jvp[k]).norm() <= 1e-8 * jvp[k].norm(),
+            "{fd} vs {}",
+            jvp[k]
+        );
+    }
+}
+
+#[test]
+fn bad_sections_materials_meshes_and_layouts_are_refused() {
+    let m = mat(E);
+    let err = |r: Result<FeRod, FeRodError>| r.err().expect("refused");
+    assert!(matches!(
+        err(FeRod::new(
+            L,
+            SectionShape::Tube {
+                outer: 0.01,
+                inner: 0.01
+            },
+            m,
+            10
+        )),
+        FeRodError::TubeInner { .. }
+    ));
+    assert!(matches!(
+        err(FeRod::new(L, SectionShape::Circle { d: -1.0 }, m, 10)),
+        FeRodError::Size {
+            field: "diameter",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(FeRod::new(f64::NAN, SectionShape::Circle { d: D }, m, 10)),
+        FeRodError::Size {
+            field: "length",
+            ..
+        }
+    ));
+    assert!(matches!(
+        err(FeRod::new(L, SectionShape::Circle { d: D }, m, 1)),
+        FeRodError::Elements { got: 1 }
+    ));
+    assert!(matches!(
+        err(FeRod::new(
+            L,
+            SectionShape::Circle { d: D },
+            RodMaterial::new(0.0, 1e9),
+            10
+        )),
+        FeRodError::Modulus { .. }
+    ));
+    assert!(matches!(
+        RodMaterial::from_poisson(E, 0.5),
+        Err(FeRodError::PoissonRatio { .. })
+    ));
+    let fe = |x0: Vec<Isometry3<f64>>| match ObjectModel::fe(x0, circle_rod(10)) {
+        Err(ObjectError::FeRod(e)) => e,
+        other => panic!("expected an FE rod error, got {other:?}"),
+    };
+    assert!(matches!(
+        fe(vec![round_contact(0.1, 0.0)]),
+        FeRodError::ContactCount { got: 1 }
+    ));
+    assert!(matches!(
+        fe(vec![round_contact(0.1, 0.0), round_contact(0.2, 0.0)]),
+        FeRodError::OffRod { contact: 1, .. }
+    ));
+    let off = contact_frame(Point3::new(0.05, 0.01, 0.0), &-Vector3::y(), &Vector3::x());
+    assert!(matches!(
+        fe(vec![round_contact(0.1, 0.0), off]),
+        FeRodError::OffSurface { contact: 1, .. }
+    ));
+    let tilted = contact_frame(
+        Point3::new(0.05, 0.5 * D, 0.0),
+        &Vector3::new(0.3, -1.0, 0.0),
+        &Vector3::z(),
+    );
+    assert!(matches!(
+        fe(vec![tilted, round_contact(0.1, 0.0)]),
+        FeRodError::NotInwardNormal { contact: 0 }
+    ));
+}
