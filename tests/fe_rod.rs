@@ -308,7 +308,12 @@ fn compliance_is_symmetric_and_positive_definite_on_any_layout() {
             .collect();
         let u = fe.rod.nodal_displacements(&loads);
         let strain = fe.rod.strain_energy(&u);
-        assert!(rel(model.energy(&f_c), strain) < 1e-11);
+        // Round-off of the solve, whose condition grows as (L / h)^3.
+        assert!(
+            rel(model.energy(&f_c), strain) < 1e-9,
+            "{} vs {strain}",
+            model.energy(&f_c)
+        );
     }
 }
 
@@ -358,8 +363,8 @@ fn compliance_scales_as_one_over_e_and_vanishes_in_the_rigid_limit() {
         .c_obj
         .unwrap();
         let diff = (&ck * k - &c1).abs().max();
-        assert!(diff <= 1e-12 * c1.abs().max(), "E x {k}: {diff:e}");
-        assert!(ck.abs().max() <= c1.abs().max() / k * (1.0 + 1e-12));
+        assert!(diff <= 1e-10 * c1.abs().max(), "E x {k}: {diff:e}");
+        assert!(ck.abs().max() <= c1.abs().max() / k * (1.0 + 1e-10));
     }
 }
 
@@ -494,4 +499,165 @@ fn bad_sections_materials_meshes_and_layouts_are_refused() {
         fe(vec![tilted, round_contact(0.1, 0.0)]),
         FeRodError::NotInwardNormal { contact: 0 }
     ));
+}
+
+// ---------------------------------------------------------------------------------
+// The FE rod as the analysis' object model, on the paper's grasp
+// (examples/paper_table1_fe.toml: the Table 1 scenario with model = "fe").
+// ---------------------------------------------------------------------------------
+
+mod analysis {
+    use std::path::{Path, PathBuf};
+
+    use graspwell::Error;
+    use graspwell::analysis::{Settings, Workspace, alpha_max, alpha_max_linear, preload};
+    use graspwell::io::{Scenario, load_scenario, parse_scenario};
+    use graspwell::object::ObjectModel;
+
+    fn fe_path() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1_fe.toml")
+    }
+
+    /// The FE scenario with `edits` (exact text replacements) applied, parsed as if it
+    /// were a file beside the original (so that its hand path resolves).
+    fn edited(edits: &[(&str, &str)]) -> graspwell::Result<Scenario> {
+        let mut text = std::fs::read_to_string(fe_path()).unwrap();
+        for (from, to) in edits {
+            assert!(text.contains(from), "{from} in the scenario");
+            text = text.replacen(from, to, 1);
+        }
+        parse_scenario(&text, &fe_path().with_file_name("fe_edited.toml"))
+    }
+
+    fn alpha(sc: &Scenario, e: f64, dir: usize, s: &Settings) -> f64 {
+        let g = sc.grasp(Some(e)).unwrap();
+        let pre = preload(&g, &sc.squeeze, &sc.q_start, s).unwrap();
+        let mut ws = Workspace::new(&g);
+        alpha_max(&g, &pre, &sc.directions[dir].direction, s, &mut ws)
+            .unwrap()
+            .alpha_max
+    }
+
+    /// alpha_max along (-s, 0, -s) at 15 GPa against the element count. The mesh has
+    /// nodes at O and at every contact section, where a prismatic Euler-Bernoulli rod's
+    /// response to point loads is represented exactly (cubic, resp. linear, between
+    /// loads): the compliance is beam theory's at any element count, so alpha_max must
+    /// not change with it beyond round-off. The contacts at x = +-0.1 m are nodes of no
+    /// 2^k mesh of the 0.3 m rod, so the refinement is what is tested.
+    #[test]
+    fn alpha_max_does_not_depend_on_the_element_count() {
+        let s = Settings {
+            alpha_tolerance: 1e-10,
+            step_tolerance: 1e-8,
+            ..load_scenario(&fe_path()).unwrap().settings
+        };
+        // Up to 256: the solve's round-off grows as elements^3 (1e-9 relative at 256).
+        let counts = [2usize, 3, 4, 16, 64, 256];
+        let mut a = Vec::new();
+        for n in counts {
+            let sc = edited(&[("elements = 16", &format!("elements = {n}"))]).unwrap();
+            a.push(alpha(&sc, 15e9, 0, &s));
+        }
+        for (n, v) in counts.iter().zip(&a) {
+            println!("elements {n:4}: alpha_max {v:.10} N");
+        }
+        for v in &a {
+            assert!((v - a[0]).abs() <= 1e-8 * a[0], "{a:?}");
+        }
+    }
+
+    /// As E grows the FE rod's alpha_max tends to the rigid object's, with
+    /// (alpha(E) - alpha_rigid) E constant (C_obj is exactly proportional to 1/E).
+    #[test]
+    fn alpha_max_tends_to_the_rigid_result_as_one_over_e() {
+        let sc = load_scenario(&fe_path()).unwrap();
+        let s = Settings {
+            alpha_tolerance: 1e-11,
+            step_tolerance: 1e-8,
+            ..sc.settings
+        };
+        let mut rg = sc.grasp(None).unwrap();
+        rg.object = ObjectModel::rigid(sc.x0_oc.clone());
+        let rpre = preload(&rg, &sc.squeeze, &sc.q_start, &s).unwrap();
+        let mut rws = Workspace::new(&rg);
+        let dir = &sc.directions[0].direction;
+        let rigid_l = alpha_max_linear(&rg, &rpre, dir, &s, &mut rws)
+            .unwrap()
+            .alpha_max;
+        let rigid_c = alpha_max(&rg, &rpre, dir, &s, &mut rws).unwrap().alpha_max;
+        let mut consts = Vec::new();
+        for e in [1e13, 1e14, 1e15] {
+            let g = sc.grasp(Some(e)).unwrap();
+            let pre = preload(&g, &sc.squeeze, &sc.q_start, &s).unwrap();
+            let mut ws = Workspace::new(&g);
+            let a_l = alpha_max_linear(&g, &pre, dir, &s, &mut ws)
+                .unwrap()
+                .alpha_max;
+            let a_c = alpha_max(&g, &pre, dir, &s, &mut ws).unwrap().alpha_max;
+            let (cl, cc) = ((a_l - rigid_l) * e, (a_c - rigid_c) * e);
+            println!(
+                "E {e:e}: (alpha - rigid) E = {cl:.6e} (linear), {cc:.6e} (continuation) N Pa"
+            );
+            assert!(((a_l - rigid_l) / rigid_l).abs() > 1e-8, "resolved");
+            consts.push((cl, cc));
+        }
+        for (name, c) in [
+            ("linear", consts.iter().map(|p| p.0).collect::<Vec<_>>()),
+            ("continuation", consts.iter().map(|p| p.1).collect()),
+        ] {
+            let (lo, hi) = (
+                c.iter().copied().fold(f64::INFINITY, f64::min),
+                c.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            );
+            assert!(
+                lo * hi > 0.0 && hi - lo <= 0.05 * lo.abs().min(hi.abs()),
+                "{name}: {c:?} not constant within 5 %"
+            );
+        }
+    }
+
+    fn assert_field(r: graspwell::Result<Scenario>, field: &str) {
+        match r {
+            Err(Error::Input { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("expected an input error on {field}, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_fe_fields_are_refused_naming_the_field() {
+        assert_field(
+            edited(&[("model = \"fe\"", "model = \"tet\"")]),
+            "object.model",
+        );
+        assert_field(
+            edited(&[("elements = 16", "elements = 1")]),
+            "object.elements",
+        );
+        assert_field(
+            edited(&[("elements = 16", "elements = 16\ninner_diameter = 0.01")]),
+            "object.inner_diameter",
+        );
+        assert_field(
+            edited(&[("poisson_ratio = 0.3", "poisson_ratio = 0.7")]),
+            "object.poisson_ratio",
+        );
+        // FE fields on the paper's model would be ignored: refused.
+        assert_field(
+            edited(&[("model = \"fe\"", "model = \"paper\"")]),
+            "object.elements",
+        );
+        assert_field(
+            edited(&[("model = \"fe\"", "model = \"fe\"\nj_z = 1e-9")]),
+            "object.j_z",
+        );
+        // A contact beyond the rod.
+        assert_field(
+            edited(&[("length = 0.3 ", "length = 0.15 ")]),
+            "contact[1].x",
+        );
+        // A tube is accepted.
+        let sc = edited(&[("elements = 16", "elements = 16\ninner_diameter = 0.006")]).unwrap();
+        assert!(sc.grasp(Some(15e9)).is_ok());
+        let _ = Path::new("");
+    }
 }

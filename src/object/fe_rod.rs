@@ -15,9 +15,10 @@
 //! axis point (x, 0, 0) through a rigid arm r = p_OC - (x, 0, 0) (the section is rigid
 //! in its plane): a force F and a moment r x F. The surface point moves by
 //! u + theta x r. Within an element, axial displacement and twist are interpolated
-//! linearly, the deflections by cubic Hermite polynomials, so a contact may sit
-//! anywhere along the rod, also between nodes (consistent loads, interpolated
-//! displacements; C_obj stays symmetric).
+//! linearly, the deflections by cubic Hermite polynomials, so a load may sit anywhere
+//! along the rod, also between nodes (consistent loads, interpolated displacements;
+//! the compliance stays symmetric). On a contact layout ([`FeContacts`]) the mesh is
+//! refined with a node at every contact section, where the elements are exact.
 //!
 //! The stiffness is assembled and factored once per rod (a block-tridiagonal Cholesky
 //! factorisation, 6 x 6 blocks, O(elements)); the compliance of a contact layout is
@@ -29,12 +30,13 @@ use crate::error::FeRodError;
 
 /// Fewest elements a rod may have.
 pub const ELEMENTS_MIN: usize = 2;
-/// Most elements a rod may have (the factorisation is O(elements); beyond this the
-/// mesh is far finer than any contact layout resolves).
-pub const ELEMENTS_MAX: usize = 100_000;
-/// Default element count: the deflection error at a load between nodes falls as
-/// (L / elements)^3, below 1e-6 relative at 64 elements on the paper grasp (README).
-pub const ELEMENTS_DEFAULT: usize = 64;
+/// Most elements a rod may have: the condition of the stiffness grows as
+/// elements^3, and the compliances' round-off reaches about 1e-8 relative at this
+/// count (point loads at nodes are exact at any count, so more buys nothing).
+pub const ELEMENTS_MAX: usize = 1000;
+/// Default element count of the uniform mesh (before the nodes at the hold and the
+/// contacts are added, which make point loads exact at any count).
+pub const ELEMENTS_DEFAULT: usize = 16;
 
 /// Relative tolerance of "on the surface" and "along the inward normal" for contacts.
 const SURFACE_TOL: f64 = 1e-6;
@@ -435,21 +437,43 @@ impl FeRod {
         } else {
             nodes.insert(elements.div_ceil(2), 0.0);
         }
-        let hold = nodes.iter().position(|&x| x == 0.0).expect("a node at 0");
-        let k_el: Vec<_> = nodes
-            .windows(2)
-            .map(|w| element_stiffness(&section, &material, w[1] - w[0]))
-            .collect();
         let mut rod = FeRod {
             shape,
             section,
             material,
             length,
             nodes,
-            hold,
-            k_el,
+            hold: 0,
+            k_el: Vec::new(),
             pivots: Vec::new(),
             couplings: Vec::new(),
+        };
+        rod.factor()?;
+        Ok(rod)
+    }
+
+    /// The same rod with a node added at each axial position of `xs` (m, within the
+    /// rod) that is not within 1e-9 of the length of an existing node. Point loads at
+    /// nodes are solved exactly: for a prismatic Euler-Bernoulli rod the response to
+    /// a point load is cubic (bending) or linear (axial, twist) between loads, which
+    /// the elements represent exactly, so the nodal values are those of beam theory
+    /// whatever the element count (docs/model.md section 11.1).
+    pub fn with_nodes_at(&self, xs: &[f64]) -> Result<Self, FeRodError> {
+        let mut nodes = self.nodes.clone();
+        let tol = 1e-9 * self.length;
+        for &x in xs {
+            let x = x.clamp(-0.5 * self.length, 0.5 * self.length);
+            if nodes.iter().all(|&n| (n - x).abs() > tol) {
+                nodes.push(x);
+            }
+        }
+        nodes.sort_by(f64::total_cmp);
+        let mut rod = FeRod {
+            nodes,
+            k_el: Vec::new(),
+            pivots: Vec::new(),
+            couplings: Vec::new(),
+            ..self.clone()
         };
         rod.factor()?;
         Ok(rod)
@@ -458,6 +482,16 @@ impl FeRod {
     /// Assemble and factor the stiffness of the free nodes (all but the hold), a
     /// block-tridiagonal matrix: S_0 = D_0, S_k = D_k - E_{k-1}^T S_{k-1}^-1 E_{k-1}.
     fn factor(&mut self) -> Result<(), FeRodError> {
+        self.hold = self
+            .nodes
+            .iter()
+            .position(|&x| x == 0.0)
+            .expect("a node at 0");
+        self.k_el = self
+            .nodes
+            .windows(2)
+            .map(|w| element_stiffness(&self.section, &self.material, w[1] - w[0]))
+            .collect();
         let nn = self.nodes.len();
         let free: Vec<usize> = (0..nn).filter(|&i| i != self.hold).collect();
         let mut pivots = Vec::with_capacity(free.len());
@@ -679,7 +713,9 @@ pub struct FeContacts {
 }
 
 impl FeContacts {
-    /// The rod `rod` on contacts `x0_oc` (undeformed frames in O, z = inward normal).
+    /// The rod `rod` on contacts `x0_oc` (undeformed frames in O, z = inward normal),
+    /// its mesh refined with a node at every contact section
+    /// ([`FeRod::with_nodes_at`]), so that the compliances are beam theory's.
     /// Errors: fewer than two contacts, a contact off the rod's length or surface, a
     /// normal that is not the surface's inward normal, compliances that overflow.
     pub fn new(rod: FeRod, x0_oc: &[Isometry3<f64>]) -> Result<Self, FeRodError> {
@@ -708,6 +744,8 @@ impl FeContacts {
             }
         }
         let points: Vec<Vector3<f64>> = x0_oc.iter().map(|x| x.translation.vector).collect();
+        let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+        let rod = rod.with_nodes_at(&xs)?;
         let (c_o, t_o) = rod.point_compliance(&points);
         if c_o.iter().chain(t_o.iter()).any(|v| !v.is_finite()) {
             return Err(FeRodError::Overflow);
