@@ -359,6 +359,14 @@ pub enum FeRodError {
         /// Contact index.
         contact: usize,
     },
+    /// An allowable stress (Pa) that is not a finite normal number > 0.
+    #[error("allowable stress {} Pa {problem}", crate::analysis::validate::show(*value))]
+    AllowableStress {
+        /// The value given (Pa).
+        value: f64,
+        /// What is wrong.
+        problem: &'static str,
+    },
     /// The stiffness cannot be factored (stiffnesses that underflow or overflow).
     #[error(
         "the rod's stiffness matrix cannot be factored: its stiffnesses leave the range of f64"

@@ -429,7 +429,7 @@ fn deformed_frames_follow_the_forces_linearly_and_turn_with_the_section() {
 #[test]
 fn bad_sections_materials_meshes_and_layouts_are_refused() {
     let m = mat(E);
-    let err = |r: Result<FeRod, FeRodError>| r.err().expect("refused");
+    let err = |r: Result<FeRod, FeRodError>| r.expect_err("refused");
     assert!(matches!(
         err(FeRod::new(
             L,
@@ -659,5 +659,236 @@ mod analysis {
         let sc = edited(&[("elements = 16", "elements = 16\ninner_diameter = 0.006")]).unwrap();
         assert!(sc.grasp(Some(15e9)).is_ok());
         let _ = Path::new("");
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// The stress limit (docs/model.md section 11.1, "Stress").
+// ---------------------------------------------------------------------------------
+
+mod stress {
+    use super::*;
+    use graspwell::analysis::{
+        ConstraintKind, Settings, Workspace, alpha_max, alpha_max_linear, preload,
+    };
+    use graspwell::io::parse_scenario;
+    use graspwell::object::fe_rod::material_allowable_stress;
+    use std::path::PathBuf;
+
+    fn fe_contacts(x0: &[Isometry3<f64>]) -> FeContacts {
+        FeContacts::new(circle_rod(12), x0).unwrap()
+    }
+
+    /// Contact-frame components of forces given in O, for frames `x0`.
+    fn in_frames(x0: &[Isometry3<f64>], f: &[Vector3<f64>]) -> Vec<f64> {
+        x0.iter()
+            .zip(f)
+            .flat_map(|(x, f)| {
+                let v = x.rotation.inverse() * f;
+                [v.x, v.y, v.z]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn cantilever_bending_and_axial_stress_closed_forms() {
+        // One contact at x = a on +y (and a dummy one at O, which loads only the hold).
+        let a = 0.1;
+        let x0 = vec![round_contact(a, 0.0), round_contact(0.0, PI)];
+        let fe = fe_contacts(&x0);
+        let sec = *fe.rod.section();
+        let (r, c) = (0.5 * D, 0.5 * D);
+        // Transverse push along -y at the surface: M = P a at O, sigma = P a c / I.
+        let p = 10.0;
+        let f = [Vector3::new(0.0, -p, 0.0), Vector3::zeros()];
+        let site = fe.max_stress(&x0, &x0, &in_frames(&x0, &f));
+        assert!(rel(site.stress, p * a * c / sec.i_z) < 1e-12);
+        assert_eq!((site.x, site.contact), (0.0, None));
+        // A tangential force along z also bends (in the x-z plane) and twists (no
+        // normal stress from the twist): M_y = P a at O.
+        let f = [Vector3::new(0.0, 0.0, p), Vector3::zeros()];
+        let site = fe.max_stress(&x0, &x0, &in_frames(&x0, &f));
+        assert!(rel(site.stress, p * a * c / sec.i_y) < 1e-12);
+        // An axial force at the surface: N = P and a moment R P all along [0, a].
+        let f = [Vector3::new(p, 0.0, 0.0), Vector3::zeros()];
+        let site = fe.max_stress(&x0, &x0, &in_frames(&x0, &f));
+        assert!(rel(site.stress, p / sec.area + p * r * c / sec.i_z) < 1e-12);
+    }
+
+    #[test]
+    fn section_forces_from_statics_equal_the_fe_element_forces() {
+        // Assorted loads on five contacts: the stress of every contact section, from
+        // the statics of the hold, against the section forces the FE solution carries
+        // (element end forces K_e u_e).
+        let x0: Vec<Isometry3<f64>> = [
+            (-0.131, 0.3),
+            (-0.052, 2.0),
+            (0.013, -1.1),
+            (0.077, 3.9),
+            (0.144, 5.5),
+        ]
+        .iter()
+        .map(|&(x, phi)| round_contact(x, phi))
+        .collect();
+        let fe = fe_contacts(&x0);
+        let f: Vec<Vector3<f64>> = (0..5)
+            .map(|k| Vector3::new(1.0 + k as f64, -2.0 + 0.7 * k as f64, 3.0 - k as f64))
+            .collect();
+        let loads: Vec<PointLoad> = (0..5)
+            .map(|k| PointLoad {
+                point: x0[k].translation.vector,
+                force: f[k],
+            })
+            .collect();
+        let u = fe.rod.nodal_displacements(&loads);
+        let f_c = in_frames(&x0, &f);
+        for k in 0..5 {
+            let x = x0[k].translation.vector.x;
+            let node = fe
+                .rod
+                .nodes()
+                .iter()
+                .position(|&n| n == x)
+                .expect("a node at the contact");
+            let w = fe.element_end_forces(&u, node);
+            let from_fe = fe.section_stress(w[0], w[4], w[5]);
+            let (from_statics, sx, contact) = fe.stress_at(k, &x0, &x0, &f_c);
+            assert_eq!((sx, contact), (x, Some(k)));
+            assert!(
+                rel(from_statics, from_fe) < 1e-9,
+                "contact {k}: {from_statics} vs {from_fe}"
+            );
+        }
+    }
+
+    #[test]
+    fn named_materials_have_documented_allowable_stresses() {
+        // Strength / 1.5: 100 MPa (wood), 276 MPa (6061-T6), 235 MPa (S235).
+        assert!(rel(material_allowable_stress("wood").unwrap(), 100e6 / 1.5) < 1e-15);
+        assert!(rel(material_allowable_stress("aluminum").unwrap(), 276e6 / 1.5) < 1e-15);
+        assert!(rel(material_allowable_stress("steel").unwrap(), 235e6 / 1.5) < 1e-15);
+        assert!(material_allowable_stress("glass").is_none());
+    }
+
+    fn scenario(edits: &[(&str, &str)]) -> graspwell::Result<graspwell::io::Scenario> {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1_fe.toml");
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        for (from, to) in edits {
+            assert!(text.contains(from));
+            text = text.replacen(from, to, 1);
+        }
+        parse_scenario(&text, &path.with_file_name("fe_stress.toml"))
+    }
+
+    /// With an allowable stress of 12 MPa (the preload alone puts 10.2 MPa at O: the
+    /// supports' 10 N at 0.1 m), the stress binds. Linear mode's alpha_max must put the
+    /// stress at O, recomputed here by hand from the limit forces (M = sum x_i x F_i
+    /// of the contacts right of O, sigma = |N| / A + |M| c / I), at the allowable value;
+    /// the continuation with geometry updates off must find the same limit within its
+    /// bracket.
+    #[test]
+    fn the_stress_constraint_binds_where_the_section_reaches_the_allowable_stress() {
+        let sc = scenario(&[(
+            "poisson_ratio = 0.3",
+            "poisson_ratio = 0.3\nallowable_stress = 1.2e7",
+        )])
+        .unwrap();
+        let s = Settings {
+            alpha_tolerance: 1e-9,
+            step_tolerance: 1e-8,
+            ..sc.settings
+        };
+        let g = sc.grasp(Some(15e9)).unwrap();
+        let pre = preload(&g, &sc.squeeze, &sc.q_start, &s).unwrap();
+        let mut ws = Workspace::new(&g);
+        let dir = &sc.directions[0].direction;
+        let lin = alpha_max_linear(&g, &pre, dir, &s, &mut ws).unwrap();
+        assert_eq!(
+            lin.binding.kind,
+            ConstraintKind::Stress,
+            "{:?}",
+            lin.binding
+        );
+        let (sec_area, i) = (PI * 0.01f64.powi(2) / 4.0, PI * 0.01f64.powi(4) / 64.0);
+        let stress_at_o = |frames: &[Isometry3<f64>], f_c: &[[f64; 3]]| {
+            let mut worst: f64 = 0.0;
+            for side in [1.0, -1.0] {
+                let (mut n, mut m) = (Vector3::zeros(), Vector3::zeros());
+                for (x, f) in frames.iter().zip(f_c) {
+                    let p = g.object.x0_oc[frames.iter().position(|y| y == x).unwrap()]
+                        .translation
+                        .vector;
+                    if p.x * side > 0.0 {
+                        let fo = x.rotation * Vector3::from(*f);
+                        n += fo;
+                        m += p.cross(&fo);
+                    }
+                }
+                worst = worst.max(n.x.abs() / sec_area + m.y.hypot(m.z) * 0.005 / i);
+            }
+            worst
+        };
+        let sigma = stress_at_o(&pre.frames, &lin.limit.f_c);
+        assert!(rel(sigma, 1.2e7) < 1e-6, "stress at the limit {sigma} Pa");
+        let frozen = Settings {
+            update_geometry: false,
+            ..s
+        };
+        let mut ws2 = Workspace::new(&g);
+        let cont = alpha_max(&g, &pre, dir, &frozen, &mut ws2).unwrap();
+        assert_eq!(cont.binding.kind, ConstraintKind::Stress);
+        assert!(
+            cont.alpha_max <= lin.alpha_max * (1.0 + 1e-9)
+                && cont.alpha_max >= lin.alpha_max * (1.0 - 3e-9),
+            "continuation {} vs linear {}",
+            cont.alpha_max,
+            lin.alpha_max
+        );
+        // With geometry updates the limit moves little (the rod turns by 1e-4 rad).
+        let full = alpha_max(&g, &pre, dir, &s, &mut ws2).unwrap();
+        assert_eq!(full.binding.kind, ConstraintKind::Stress);
+        assert!(rel(full.alpha_max, lin.alpha_max) < 0.02);
+        // No limit given: friction binds as before.
+        let free = scenario(&[]).unwrap();
+        let g = free.grasp(Some(15e9)).unwrap();
+        let pre = preload(&g, &free.squeeze, &free.q_start, &s).unwrap();
+        let mut ws = Workspace::new(&g);
+        let r = alpha_max_linear(&g, &pre, dir, &s, &mut ws).unwrap();
+        assert_eq!(r.binding.kind, ConstraintKind::Friction);
+    }
+
+    #[test]
+    fn bad_allowable_stresses_are_refused_naming_the_field() {
+        for (edit, field) in [
+            ("allowable_stress = -1.0", "object.allowable_stress"),
+            ("allowable_stress = \"yield\"", "object.allowable_stress"),
+            // "material" needs the variants given by material.
+            ("allowable_stress = \"material\"", "object.allowable_stress"),
+        ] {
+            match scenario(&[(
+                "poisson_ratio = 0.3",
+                &format!("poisson_ratio = 0.3\n{edit}"),
+            )]) {
+                Err(graspwell::Error::Input { field: f, .. }) => assert_eq!(f, field, "{edit}"),
+                other => panic!("{edit}: {other:?}"),
+            }
+        }
+        // By material: wood's documented value applies to the wood column.
+        let sc = scenario(&[
+            (
+                "young_modulus = [15.0e9, 69.0e9]",
+                "material = [\"wood\", \"aluminium\"]",
+            ),
+            (
+                "poisson_ratio = 0.3",
+                "poisson_ratio = 0.3\nallowable_stress = \"material\"",
+            ),
+        ])
+        .unwrap();
+        let g = sc.grasp(Some(15e9)).unwrap();
+        let ObjectKind::Fe(fe) = &g.object.kind else {
+            panic!("FE")
+        };
+        assert_eq!(fe.rod.allowable_stress(), 100e6 / 1.5);
     }
 }

@@ -17,6 +17,9 @@ pub enum ConstraintKind {
     Friction,
     /// The object stores E_max.
     Energy,
+    /// The FE rod's largest bending plus axial stress reaches its allowable stress
+    /// (docs/model.md section 11.1), at a contact's section or at O's.
+    Stress,
     /// K_O loses positive definiteness on range(G) (G loses rank).
     Stability,
     /// A joint reaches a URDF limit.
@@ -36,6 +39,7 @@ impl ConstraintKind {
             ConstraintKind::Contact => "contact lost",
             ConstraintKind::Friction => "friction",
             ConstraintKind::Energy => "object energy",
+            ConstraintKind::Stress => "object stress",
             ConstraintKind::Stability => "unstable",
             ConstraintKind::JointLimit => "joint limit",
             ConstraintKind::Effort => "joint effort",
@@ -106,6 +110,27 @@ pub(crate) struct Constraints {
     pub ids: Vec<Binding>,
     pub margin: Vec<f64>,
     torques: Vec<f64>,
+    /// Index in `ids` of the first stress section (stress sections are consecutive).
+    first_stress: usize,
+}
+
+/// The FE rod of a grasp whose object has a stress limit.
+pub(crate) fn stress_limited<'g>(grasp: &'g Grasp) -> Option<&'g crate::object::FeContacts> {
+    match &grasp.object.kind {
+        crate::object::ObjectKind::Fe(fe) if fe.rod.allowable_stress().is_finite() => Some(fe),
+        _ => None,
+    }
+}
+
+/// Margin 1 - sigma / sigma_allow of stress section `k` at the evaluated state.
+pub(crate) fn stress_margin(grasp: &Grasp, k: usize, ws: &Evaluation) -> f64 {
+    match stress_limited(grasp) {
+        Some(fe) => {
+            let (s, _, _) = fe.stress_at(k, &grasp.object.x0_oc, &ws.frames, ws.f_c.as_slice());
+            1.0 - s / fe.rod.allowable_stress()
+        }
+        None => f64::INFINITY,
+    }
 }
 
 /// Stability margin below which K_O counts as singular.
@@ -126,6 +151,23 @@ impl Constraints {
         }
         if grasp.object.e_max.is_finite() {
             ids.push(Binding::of(ConstraintKind::Energy));
+        }
+        // The FE rod's stress limit: one constraint per section where the stress can
+        // peak (a contact's, O's from either side; docs/model.md section 11.1).
+        if let Some(fe) = stress_limited(grasp) {
+            let n = grasp.n_contacts();
+            for k in 0..crate::object::FeContacts::sections(n) {
+                let (_, _, contact) = fe.stress_at(
+                    k,
+                    &grasp.object.x0_oc,
+                    &grasp.object.x0_oc,
+                    &vec![0.0; 3 * n],
+                );
+                ids.push(Binding {
+                    contact,
+                    ..Binding::of(ConstraintKind::Stress)
+                });
+            }
         }
         ids.push(Binding::of(ConstraintKind::Stability));
         let mut used = vec![false; grasp.hand.nq()];
@@ -151,10 +193,15 @@ impl Constraints {
             }
         }
         let n = ids.len();
+        let first_stress = ids
+            .iter()
+            .position(|b| b.kind == ConstraintKind::Stress)
+            .unwrap_or(n);
         Constraints {
             ids,
             margin: vec![0.0; n],
             torques: vec![0.0; grasp.hand.nq()],
+            first_stress,
         }
     }
 
@@ -175,6 +222,7 @@ impl Constraints {
                     (grasp.mu[c] * fz - fx.hypot(fy)) / f_scale
                 }
                 ConstraintKind::Energy => 1.0 - object_energy(grasp, ws) / grasp.object.e_max,
+                ConstraintKind::Stress => stress_margin(grasp, k - self.first_stress, ws),
                 ConstraintKind::Stability => ws.stability - STABILITY_FLOOR,
                 ConstraintKind::JointLimit => {
                     let j = id.joint.unwrap_or(0);

@@ -103,6 +103,27 @@ pub fn alpha_max_linear(
                         first_root(qa, qb, qc)
                     }
                 },
+                // The stress of a section is convex in alpha along the straight path
+                // (a norm of affine section forces): one crossing, found by bisection.
+                ConstraintKind::Stress => match super::constraints::stress_limited(grasp) {
+                    None => f64::INFINITY,
+                    Some(fe) => {
+                        let sec = k - cons
+                            .ids
+                            .iter()
+                            .position(|b| b.kind == ConstraintKind::Stress)
+                            .unwrap_or(k);
+                        let allow = fe.rod.allowable_stress();
+                        let mut fa = f0.clone();
+                        let mut excess = |alpha: f64| {
+                            fa.copy_from(&f0);
+                            fa.axpy(alpha, &d1.df_c, 1.0);
+                            let x0 = &grasp.object.x0_oc;
+                            fe.stress_at(sec, x0, &ws.frames, fa.as_slice()).0 - allow
+                        };
+                        convex_root(&mut excess, settings.alpha_cap)
+                    }
+                },
                 ConstraintKind::Stability => f64::INFINITY,
                 ConstraintKind::JointLimit => {
                     let jv = &grasp.hand.joints[id.joint.unwrap_or(0)];
@@ -173,6 +194,27 @@ pub fn alpha_max_linear(
         steps: 0,
         evaluations: 2,
     })
+}
+
+/// The root in (0, cap] of a convex `g` with g(0) < 0 (infinite if g(cap) <= 0), by
+/// bisection to the last bit.
+fn convex_root(g: &mut dyn FnMut(f64) -> f64, cap: f64) -> f64 {
+    if g(cap) <= 0.0 {
+        return f64::INFINITY;
+    }
+    let (mut lo, mut hi) = (0.0, cap);
+    for _ in 0..2000 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if g(mid) <= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 #[cfg(test)]

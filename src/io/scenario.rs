@@ -102,6 +102,16 @@ struct ObjectEntry {
     inner_diameter: Option<f64>,
     /// FE: Poisson's ratio (G = E / (2 (1 + nu))).
     poisson_ratio: Option<f64>,
+    /// FE: allowable stress, Pa, or "material" (each named material's documented value).
+    allowable_stress: Option<AllowableEntry>,
+}
+
+/// `object.allowable_stress`: a stress (Pa) or "material".
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum AllowableEntry {
+    Pa(f64),
+    Named(String),
 }
 
 #[derive(Debug, Deserialize)]
@@ -274,6 +284,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         ("elements", o.elements.is_some()),
         ("inner_diameter", o.inner_diameter.is_some()),
         ("poisson_ratio", o.poisson_ratio.is_some()),
+        ("allowable_stress", o.allowable_stress.is_some()),
     ];
     let allowed: &[&str] = match kind {
         "beam" => &[
@@ -286,6 +297,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             "elements",
             "inner_diameter",
             "poisson_ratio",
+            "allowable_stress",
         ],
         "matrix" => &["compliance", "contact_stiffness"],
         _ => &[],
@@ -863,6 +875,7 @@ fn fe_rod_field(r: &FeRodError) -> String {
         }
         FeRodError::PoissonRatio { .. } => "object.poisson_ratio".into(),
         FeRodError::Elements { .. } => "object.elements".into(),
+        FeRodError::AllowableStress { .. } => "object.allowable_stress".into(),
         FeRodError::ContactCount { .. } => "contact".into(),
         FeRodError::OffRod { contact, .. }
         | FeRodError::OffSurface { contact, .. }
@@ -887,6 +900,7 @@ fn fe_rod_spec(
                 ("elements", o.elements.is_some()),
                 ("inner_diameter", o.inner_diameter.is_some()),
                 ("poisson_ratio", o.poisson_ratio.is_some()),
+                ("allowable_stress", o.allowable_stress.is_some()),
             ] {
                 if set {
                     return Err(bad(
@@ -919,11 +933,42 @@ fn fe_rod_spec(
             inner,
         },
     };
+    let (allowable_stress, material_stress) = match &o.allowable_stress {
+        None => (None, Vec::new()),
+        Some(AllowableEntry::Pa(v)) => (Some(*v), Vec::new()),
+        Some(AllowableEntry::Named(m)) if m == "material" => {
+            let names = o.material.as_ref().map(|m| m.to_vec()).unwrap_or_default();
+            if o.young_modulus.is_some() || names.is_empty() {
+                return Err(bad(
+                    "object.allowable_stress",
+                    "\"material\" takes each named material's allowable stress: give the variants by material, not young_modulus".into(),
+                ));
+            }
+            let pairs = names
+                .iter()
+                .filter_map(|n| {
+                    Some((
+                        material_young_modulus(n)?,
+                        crate::object::fe_rod::material_allowable_stress(n)?,
+                    ))
+                })
+                .collect();
+            (None, pairs)
+        }
+        Some(AllowableEntry::Named(m)) => {
+            return Err(bad(
+                "object.allowable_stress",
+                format!("'{m}' is not a stress in Pa or \"material\""),
+            ));
+        }
+    };
     let spec = RodSpec {
         length,
         shape,
         poisson_ratio: o.poisson_ratio.unwrap_or(POISSON_DEFAULT),
         elements: o.elements.unwrap_or(ELEMENTS_DEFAULT),
+        allowable_stress,
+        material_stress,
     };
     for (k, v) in variants.iter().enumerate() {
         let e = v.young_modulus.unwrap_or(f64::NAN);

@@ -229,6 +229,7 @@ impl Reason {
                     | FeRodError::Modulus { .. }
                     | FeRodError::PoissonRatio { .. }
                     | FeRodError::Elements { .. }
+                    | FeRodError::AllowableStress { .. }
                     | FeRodError::Singular
                     | FeRodError::Overflow => Reason::Other,
                 },
