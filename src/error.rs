@@ -359,6 +359,11 @@ pub enum FeRodError {
         /// Contact index.
         contact: usize,
     },
+    /// The contacts all push to one side of the axis: they cannot squeeze the rod.
+    #[error(
+        "the contacts all push the rod to one side (their normals lie in a half-plane across the axis): they cannot squeeze it and hold it still"
+    )]
+    OneSided,
     /// An allowable stress (Pa) that is not a finite normal number > 0.
     #[error("allowable stress {} Pa {problem}", crate::analysis::validate::show(*value))]
     AllowableStress {

@@ -490,6 +490,27 @@ fn bad_sections_materials_meshes_and_layouts_are_refused() {
         fe(vec![round_contact(0.1, 0.0), off]),
         FeRodError::OffSurface { contact: 1, .. }
     ));
+    // Two contacts on the same side, or at 100 degrees around the section: no squeeze.
+    assert!(matches!(
+        fe(vec![round_contact(0.1, 0.0), round_contact(-0.1, 0.0)]),
+        FeRodError::OneSided
+    ));
+    assert!(matches!(
+        fe(vec![round_contact(0.1, 0.0), round_contact(-0.1, 1.75)]),
+        FeRodError::OneSided
+    ));
+    // Three at 120 degrees hold it.
+    assert!(
+        ObjectModel::fe(
+            vec![
+                round_contact(0.1, 0.0),
+                round_contact(-0.1, 2.1),
+                round_contact(0.05, 4.2)
+            ],
+            circle_rod(10)
+        )
+        .is_ok()
+    );
     let tilted = contact_frame(
         Point3::new(0.05, 0.5 * D, 0.0),
         &Vector3::new(0.3, -1.0, 0.0),

@@ -876,7 +876,7 @@ fn fe_rod_field(r: &FeRodError) -> String {
         FeRodError::PoissonRatio { .. } => "object.poisson_ratio".into(),
         FeRodError::Elements { .. } => "object.elements".into(),
         FeRodError::AllowableStress { .. } => "object.allowable_stress".into(),
-        FeRodError::ContactCount { .. } => "contact".into(),
+        FeRodError::ContactCount { .. } | FeRodError::OneSided => "contact".into(),
         FeRodError::OffRod { contact, .. }
         | FeRodError::OffSurface { contact, .. }
         | FeRodError::NotInwardNormal { contact } => format!("contact[{contact}]"),

@@ -720,6 +720,27 @@ impl FeRod {
     }
 }
 
+/// Whether every contact pushes to one side: the inward normals' components across the
+/// axis (in O's y-z plane) all lie in an open half-plane (their largest angular gap
+/// exceeds pi), or some normal has none. Such contacts cannot squeeze the rod: no
+/// combination of pushes (f_z >= 0) cancels across the axis.
+fn one_sided(x0_oc: &[Isometry3<f64>]) -> bool {
+    let mut angles: Vec<f64> = Vec::with_capacity(x0_oc.len());
+    for x in x0_oc {
+        let n = x.rotation * Vector3::z();
+        if n.y.hypot(n.z) < 1e-9 {
+            return true;
+        }
+        angles.push(n.z.atan2(n.y));
+    }
+    angles.sort_by(f64::total_cmp);
+    let mut gap: f64 = angles[0] + 2.0 * std::f64::consts::PI - angles[angles.len() - 1];
+    for w in angles.windows(2) {
+        gap = gap.max(w[1] - w[0]);
+    }
+    gap > std::f64::consts::PI + 1e-9
+}
+
 /// An FE rod on a contact layout: the compliances the analysis uses, computed once.
 #[derive(Debug, Clone)]
 pub struct FeContacts {
@@ -738,7 +759,8 @@ impl FeContacts {
     /// its mesh refined with a node at every contact section
     /// ([`FeRod::with_nodes_at`]), so that the compliances are beam theory's.
     /// Errors: fewer than two contacts, a contact off the rod's length or surface, a
-    /// normal that is not the surface's inward normal, compliances that overflow.
+    /// normal that is not the surface's inward normal, contacts that all push to one
+    /// side, compliances that overflow.
     pub fn new(rod: FeRod, x0_oc: &[Isometry3<f64>]) -> Result<Self, FeRodError> {
         if x0_oc.len() < 2 {
             return Err(FeRodError::ContactCount { got: x0_oc.len() });
@@ -763,6 +785,9 @@ impl FeContacts {
             if let Some(e) = rod.shape.surface_problem(i, x0) {
                 return Err(e);
             }
+        }
+        if one_sided(x0_oc) {
+            return Err(FeRodError::OneSided);
         }
         let points: Vec<Vector3<f64>> = x0_oc.iter().map(|x| x.translation.vector).collect();
         let xs: Vec<f64> = points.iter().map(|p| p.x).collect();

@@ -223,7 +223,8 @@ impl Reason {
                     FeRodError::ContactCount { .. }
                     | FeRodError::OffRod { .. }
                     | FeRodError::OffSurface { .. }
-                    | FeRodError::NotInwardNormal { .. } => Reason::Layout,
+                    | FeRodError::NotInwardNormal { .. }
+                    | FeRodError::OneSided => Reason::Layout,
                     FeRodError::Size { .. }
                     | FeRodError::TubeInner { .. }
                     | FeRodError::Modulus { .. }
