@@ -913,3 +913,33 @@ mod stress {
         assert_eq!(fe.rod.allowable_stress(), 100e6 / 1.5);
     }
 }
+
+/// The cone programme does not model the stress limit: a stress-limited rod is refused
+/// with that reason, not optimised as if it had none.
+#[test]
+fn the_cone_programme_refuses_a_stress_limited_rod() {
+    use graspwell::analysis::{TaskDirection, Workspace, optimal_squeeze, preload};
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1_fe.toml");
+    let text = std::fs::read_to_string(&path).unwrap().replacen(
+        "poisson_ratio = 0.3",
+        "poisson_ratio = 0.3\nallowable_stress = 1e8",
+        1,
+    );
+    let sc = graspwell::io::parse_scenario(&text, &path).unwrap();
+    let g = sc.grasp(Some(15e9)).unwrap();
+    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+    let mut ws = Workspace::new(&g);
+    let dirs = [TaskDirection {
+        name: "d".into(),
+        direction: sc.directions[0].direction,
+        required: 1.0,
+    }];
+    match optimal_squeeze(&g, &pre, &dirs, &sc.settings, &mut ws) {
+        Err(graspwell::Error::Input { field, message, .. }) => {
+            assert_eq!(field, "grasp.object");
+            assert!(message.contains("stress"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -304,6 +304,15 @@ pub fn optimal_squeeze_with(
             ),
         ));
     }
+    // The FE rod's stress limit (docs/model.md section 11.1) is not a constraint of
+    // the programme yet: refuse rather than return a squeeze that may overstress.
+    if super::constraints::stress_limited(grasp).is_some() {
+        return Err(bad(
+            "grasp.object",
+            "the cone programme does not model the FE rod's stress limit (allowable_stress) yet: \
+             remove it to optimise the squeeze, then check the result with alpha_max",
+        ));
+    }
     let lin = linearise(grasp, pre, directions, settings, ws)?;
     let fixed = match &options.fixed_internal {
         Some(f) => Some(fixed_force(&lin, f)?),
