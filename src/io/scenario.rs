@@ -161,8 +161,11 @@ pub enum ObjectSpec {
     /// A beam: second moment of area (m^4), length (m); the paper's model, or the FE
     /// rod when `fe` is given (`model = "fe"`).
     Beam {
+        /// Second moment of area J_z (m^4), the paper's model's.
         j_z: f64,
+        /// Length (m).
         length: f64,
+        /// The FE rod (docs/model.md section 11.1), `None` for the paper's model.
         fe: Option<RodSpec>,
     },
 }
