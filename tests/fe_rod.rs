@@ -637,6 +637,29 @@ mod analysis {
         }
     }
 
+    /// The paper hand and grasp are mirror-symmetric in the plane x = 0
+    /// (robots/README.md), and so is the FE rod held at O: mirrored directions give
+    /// equal alpha_max (within 3 brackets) at both moduli.
+    #[test]
+    fn mirrored_directions_give_equal_alpha_max() {
+        let sc = load_scenario(&fe_path()).unwrap();
+        let s = sc.settings;
+        let name = |n: &str| sc.directions.iter().position(|d| d.name == n).unwrap();
+        for e in [15e9, 69e9] {
+            for (a, b) in [
+                ("(-s, 0, -s)", "(s, 0, -s)"),
+                ("(s, 0, s)", "(-s, 0, s)"),
+                ("(-1, 0, 0)", "(1, 0, 0)"),
+            ] {
+                let (x, y) = (alpha(&sc, e, name(a), &s), alpha(&sc, e, name(b), &s));
+                assert!(
+                    (x - y).abs() <= 3.0 * s.alpha_tolerance * x,
+                    "E {e:e}: {a} {x} vs {b} {y}"
+                );
+            }
+        }
+    }
+
     fn assert_field(r: graspwell::Result<Scenario>, field: &str) {
         match r {
             Err(Error::Input { field: f, .. }) => assert_eq!(f, field),
