@@ -34,7 +34,10 @@
 //! - [`planner`]: the grasp planner (scrambled Halton sampling, then a pattern-search
 //!   refinement; parallel and deterministic whatever the thread count), and
 //!   [`planner::PreparedGrasp`] to check a chosen grasp against new directions;
-//! - [`cli`]: the command line, rendering for people and pipelines.
+//! - [`view`]: the scene of a grasp as plain data (links, object, contacts, cones,
+//!   forces, direction), drawn as an offline HTML page (three.js) and a three-view SVG;
+//! - `cli` (feature `cli`, on by default): the command line, rendering for people and
+//!   pipelines.
 //!
 //! # Example: plan a grasp, then check it
 //!
@@ -92,9 +95,11 @@
 
 // Numerical kernels index several arrays with one index (contact i's rows of J, its
 // frame, its force); iterator chains would hide the algebra they implement.
+#![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod fsio;
@@ -105,5 +110,6 @@ pub mod linalg;
 pub mod object;
 pub mod planner;
 pub mod study;
+pub mod view;
 
 pub use error::{Error, Result};

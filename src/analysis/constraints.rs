@@ -1,4 +1,4 @@
-//! The constraints of MODEL.md section 5 as margins: each is >= 0 while it holds, is
+//! The constraints of docs/model.md section 5 as margins: each is >= 0 while it holds, is
 //! dimensionless, and is continuous along the path, so the first crossing of any of
 //! them is the root of their minimum.
 
@@ -52,6 +52,7 @@ impl ConstraintKind {
 /// One constraint: its kind and the contact or joint it concerns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct Binding {
+    /// Which constraint.
     pub kind: ConstraintKind,
     /// Contact index (contact, friction).
     pub contact: Option<usize>,

@@ -1,4 +1,4 @@
-//! alpha_max by continuation (MODEL.md sections 2 and 5, the paper's Algorithm 2):
+//! alpha_max by continuation (docs/model.md sections 2 and 5, the paper's Algorithm 2):
 //! the quasi-static path from the preloaded state under a growing world-fixed load,
 //! integrated by Heun's method under step control, with the equilibrium residual fed
 //! back at every step and the first constraint crossing located by safeguarded
@@ -47,9 +47,11 @@ pub struct AlphaMax {
     pub binding: Binding,
     /// Every constraint at (or within tolerance of) its bound at the limit.
     pub active: Vec<Binding>,
+    /// The deformed state at alpha_max.
     pub limit: LimitState,
-    /// Accepted steps, and state evaluations in all.
+    /// Accepted steps.
     pub steps: usize,
+    /// State evaluations in all (accepted and rejected steps, crossing search).
     pub evaluations: usize,
 }
 
@@ -285,7 +287,7 @@ fn step_factor(err: f64, tol: f64) -> f64 {
     }
 }
 
-/// alpha_max along `dir` from the preloaded state (MODEL.md section 5).
+/// alpha_max along `dir` from the preloaded state (docs/model.md section 5).
 ///
 /// Integrates the quasi-static path with geometry updates (unless
 /// `settings.update_geometry` is false) by Heun's method, step size controlled to

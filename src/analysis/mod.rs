@@ -1,4 +1,4 @@
-//! Stability analysis (MODEL.md sections 2, 4 and 5): the preload, the quasi-static
+//! Stability analysis (docs/model.md sections 2, 4 and 5): the preload, the quasi-static
 //! response to a disturbance ramp, and alpha_max.
 //!
 //! The constant problem is a [`Grasp`] (hand, object, which finger touches which
@@ -34,6 +34,7 @@ use crate::object::ObjectModel;
 /// The constant data of one grasp.
 #[derive(Debug, Clone)]
 pub struct Grasp<'h> {
+    /// The hand holding the object.
     pub hand: &'h HandModel,
     /// The object model on this grasp's contact layout (holds the undeformed contact
     /// frames X0_OC, C_obj and E_max).
@@ -59,6 +60,7 @@ impl Grasp<'_> {
 /// used as given (not normalised). alpha scales it: w_ext,W = alpha d_W.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Direction {
+    /// (force N; moment N m about O's origin) in W per unit alpha.
     pub wrench_w: Vector6<f64>,
 }
 
@@ -81,6 +83,7 @@ impl Direction {
 /// A direction of a task with the magnitude the grasp must withstand along it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskDirection {
+    /// Name for reports.
     pub name: String,
     /// Unit (or as given) direction, wrench in W.
     pub direction: Direction,
@@ -92,7 +95,7 @@ pub struct TaskDirection {
 /// Settings of the analysis.
 #[derive(Debug, Clone, Copy)]
 pub struct Settings {
-    /// Geometry updated along the path (MODEL.md section 2). `false` freezes G, J, K
+    /// Geometry updated along the path (docs/model.md section 2). `false` freezes G, J, K
     /// and the load's frame at the preloaded state: the continuation then follows
     /// linear mode exactly.
     pub update_geometry: bool,
@@ -108,7 +111,7 @@ pub struct Settings {
     /// default 3e-5 keeps that integration error (<= 5e-7 relative) below the
     /// bracket `alpha_tolerance`.
     pub step_tolerance: f64,
-    /// Number of preload increments (MODEL.md section 4).
+    /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
     /// Inverse kinematics used for placement and preload.
     pub ik: IkSettings,

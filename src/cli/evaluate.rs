@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, result_label};
+use crate::analysis::{AlphaMax, label, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
 use crate::study::{SweepParam, Table};
@@ -150,17 +150,135 @@ pub fn sweep_csv_row(out: &mut String, sc: &Scenario, value: f64, results: &[Alp
     out.push('\n');
 }
 
-/// Plot alpha_max against the parameter, one line per direction: the SVG text (`path`,
-/// the `--plot` file, names drawing errors).
+/// A unit prefix for an axis whose values reach `max_abs`: the factor to divide by and
+/// the unit to print (GPa rather than `1.500e10` Pa).
+pub fn engineering_unit(max_abs: f64, unit: &str) -> (f64, String) {
+    if unit == "-" || unit.is_empty() {
+        return (1.0, unit.to_string());
+    }
+    let (f, p) = if max_abs >= 1e9 {
+        (1e9, "G")
+    } else if max_abs >= 1e6 {
+        (1e6, "M")
+    } else if max_abs >= 1e3 {
+        (1e3, "k")
+    } else if max_abs > 0.0 && max_abs < 1e-3 {
+        (1e-6, "u")
+    } else if max_abs > 0.0 && max_abs < 1.0 {
+        (1e-3, "m")
+    } else {
+        (1.0, "")
+    };
+    (f, format!("{p}{unit}"))
+}
+
+/// A tick label: at most 4 significant digits, no exponent, no trailing zeros.
+pub fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    let decimals = if a == 0.0 || a >= 1000.0 {
+        0
+    } else {
+        (3 - a.log10().floor() as i32).clamp(0, 6) as usize
+    };
+    let t = format!("{v:.decimals$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" { "0".into() } else { t }
+}
+
+/// Where the binding constraint changes along a sweep, per direction, kept as the sweep
+/// streams its points (memory: one label per direction, plus one per change).
 ///
-/// `values` are the parameter's values and `alpha` alpha_max at each, direction by
-/// direction (`alpha[k * n + j]` for value k and direction j of n): only what is drawn
-/// is kept.
+/// Labels are [`crate::analysis::label`] of each point's binding constraint: the CSV's
+/// labels without the stored-energy amounts [`result_label`] adds when the preload
+/// alone exceeds E_max (those amounts change from point to point while the constraint
+/// does not).
+#[derive(Debug, Clone, Default)]
+pub struct BindingChanges {
+    /// Points seen so far.
+    points: usize,
+    /// Per direction: the label at the last point seen.
+    last: Vec<String>,
+    /// Per direction: (index of the first point with the new binding, its label).
+    changes: Vec<Vec<(usize, String)>>,
+}
+
+impl BindingChanges {
+    /// Take the next point's limit states (one per direction of `sc`, in order).
+    pub fn push(&mut self, sc: &Scenario, results: &[AlphaMax]) {
+        if self.points == 0 {
+            self.last = vec![String::new(); results.len()];
+            self.changes = vec![Vec::new(); results.len()];
+        }
+        for (k, r) in results.iter().enumerate() {
+            let l = label(&r.binding, &sc.hand.model, &sc.fingers);
+            if self.points > 0 && l != self.last[k] {
+                self.changes[k].push((self.points, l.clone()));
+            }
+            self.last[k] = l;
+        }
+        self.points += 1;
+    }
+
+    /// Per direction: (index of the first point with the new binding, its label).
+    pub fn changes(&self) -> &[Vec<(usize, String)>] {
+        &self.changes
+    }
+
+    /// The label of direction `k` at the last point (empty before any point).
+    pub fn last(&self, k: usize) -> &str {
+        self.last.get(k).map_or("", String::as_str)
+    }
+}
+
+/// Line colours of the sweep plot, one per direction in turn: Tableau 10, whose colours
+/// stay apart on white and for most colour-blind readers (plotters' Palette99 starts
+/// with a yellow that hardly shows on white).
+const LINE_COLOURS: [(u8, u8, u8); 10] = [
+    (0x1f, 0x77, 0xb4),
+    (0xff, 0x7f, 0x0e),
+    (0x2c, 0xa0, 0x2c),
+    (0xd6, 0x27, 0x28),
+    (0x94, 0x67, 0xbd),
+    (0x8c, 0x56, 0x4b),
+    (0xe3, 0x77, 0xc2),
+    (0x7f, 0x7f, 0x7f),
+    (0xbc, 0xbd, 0x22),
+    (0x17, 0xbe, 0xcf),
+];
+
+/// Directions the sweep plot's legend lists one by one (36 px each beside a 520 px
+/// plot); beyond, the last row says how many more there are.
+const LEGEND_ROWS: usize = 12;
+
+/// The last-drawn direction j > k whose curve lies within `tol` (N) of direction k's at
+/// every value, so that it hides k's (`alpha[i * n + k]`: value i, direction k of n).
+pub fn hidden_under(alpha: &[f64], n: usize, k: usize, tol: f64) -> Option<usize> {
+    (k + 1..n).rev().find(|&j| {
+        alpha
+            .chunks_exact(n)
+            .all(|row| (row[k] - row[j]).abs() <= tol)
+    })
+}
+
+/// Plot alpha_max against the parameter, one line per direction, as SVG (the text;
+/// `path`, the `--plot` file, names drawing errors): engineering units on the axis, a
+/// ring (and the new label) where the binding constraint changes, and the legend beside
+/// the plot, where it cannot cover a curve.
+///
+/// `values` are the parameter's values and `alpha` alpha_max (N for a unit force
+/// direction) at each, direction by direction (`alpha[k * n + j]` for value k and
+/// direction j of n), and `bindings` where the binding constraint changes: only what is
+/// drawn is kept.
 pub fn sweep_svg(
     sc: &Scenario,
     param: SweepParam,
     values: &[f64],
     alpha: &[f64],
+    bindings: &BindingChanges,
     path: &Path,
 ) -> Result<String> {
     let n = sc.directions.len();
@@ -189,46 +307,115 @@ pub fn sweep_svg(
     } else {
         (x0 - 0.5, x0 + 0.5)
     };
+    let (xf, xunit) = engineering_unit(x0.abs().max(x1.abs()), param.unit());
+    let changes = bindings.changes();
+    // Two curves closer than half a pixel everywhere (of the about 400 px of the plot's
+    // height) draw as one: the legend says which one hides which.
+    let coincide = 0.5 * (yhi - ylo) / 400.0;
+    let n_changes: usize = changes.iter().map(|c| c.len()).sum();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 520)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (900, 520)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        let title = format!("alpha_max against {} ({})", param.name(), sc.path.display());
-        let mut chart = ChartBuilder::on(&root)
+        let (plot, side) = root.split_horizontally(640);
+        let file = sc.path.file_name().map_or_else(
+            || sc.path.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        );
+        let title = format!("alpha_max vs {} ({file})", param.name());
+        let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 18))
             .margin(15)
-            .margin_right(45)
+            .margin_right(25)
             .x_label_area_size(45)
             .y_label_area_size(60)
             .build_cartesian_2d(x0..x1, ylo..yhi)
             .map_err(|e| fail(e.to_string()))?;
         chart
             .configure_mesh()
-            .x_desc(format!("{} ({})", param.name(), param.unit()))
+            .x_desc(format!("{} ({xunit})", param.name()))
             .y_desc("alpha_max (N)")
-            .x_label_formatter(&|v| format!("{v:.3e}"))
+            .x_label_formatter(&|v| tick_label(v / xf))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()
             .map_err(|e| fail(e.to_string()))?;
-        for (k, d) in sc.directions.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
+        let color = |k: usize| {
+            let (r, g, b) = LINE_COLOURS[k % LINE_COLOURS.len()];
+            RGBColor(r, g, b).to_rgba()
+        };
+        for k in 0..n {
+            let c = color(k);
             let series = values
                 .iter()
                 .enumerate()
                 .map(|(i, &v)| (v, alpha[i * n + k]));
             chart
-                .draw_series(LineSeries::new(series, color.stroke_width(2)))
-                .map_err(|e| fail(e.to_string()))?
-                .label(d.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .draw_series(LineSeries::new(series, c.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            for (i, what) in changes.get(k).into_iter().flatten() {
+                let pt = (values[*i], alpha[*i * n + k]);
+                chart
+                    .draw_series(std::iter::once(Circle::new(pt, 5, c.stroke_width(2))))
+                    .map_err(|e| fail(e.to_string()))?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        what.clone(),
+                        pt,
+                        ("sans-serif", 11).into_font().color(&c),
+                    )))
+                    .map_err(|e| fail(e.to_string()))?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
+        // The legend, beside the plot: as many directions as fit, then how many more.
+        let font = ("sans-serif", 13).into_font();
+        let small = ("sans-serif", 10).into_font().color(&BLACK.mix(0.7));
+        let shown = if n <= LEGEND_ROWS { n } else { LEGEND_ROWS - 1 };
+        let mut y = 60;
+        for (k, d) in sc.directions.iter().enumerate().take(shown) {
+            let c = color(k);
+            side.draw(&PathElement::new(vec![(5, y), (30, y)], c.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            let binding = bindings.last(k);
+            side.draw(&Text::new(d.name.clone(), (36, y - 7), font.clone()))
+                .map_err(|e| fail(e.to_string()))?;
+            let under = hidden_under(alpha, n, k, coincide)
+                .map(|j| format!("; under {}", sc.directions[j].name))
+                .unwrap_or_default();
+            side.draw(&Text::new(
+                format!("at the end: {binding}{under}"),
+                (36, y + 8),
+                small.clone(),
+            ))
             .map_err(|e| fail(e.to_string()))?;
+            y += 36;
+        }
+        if shown < n {
+            side.draw(&Text::new(
+                format!("and {} more directions", n - shown),
+                (36, y - 7),
+                font.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new(
+                format!("(colours repeat every {})", LINE_COLOURS.len()),
+                (36, y + 8),
+                small.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+            y += 36;
+        }
+        if n_changes > 0 {
+            side.draw(&Circle::new((17, y), 5, BLACK.stroke_width(2)))
+                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new("binding constraint", (36, y - 7), font.clone()))
+                .map_err(|e| fail(e.to_string()))?;
+            side.draw(&Text::new(
+                "changes (to the label)",
+                (36, y + 8),
+                font.clone(),
+            ))
+            .map_err(|e| fail(e.to_string()))?;
+        }
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     Ok(svg)
@@ -265,5 +452,16 @@ mod tests {
         t.cells[0][0].limit.energy = f64::INFINITY;
         let e = render_table(&sc, &t, true).unwrap_err();
         assert!(e.to_string().contains("cells[0][0].limit.energy"), "{e}");
+    }
+
+    #[test]
+    fn engineering_units_and_ticks_read_like_a_person_writes_them() {
+        assert_eq!(engineering_unit(5e10, "Pa"), (1e9, "GPa".to_string()));
+        assert_eq!(engineering_unit(80.0, "N"), (1.0, "N".to_string()));
+        assert_eq!(engineering_unit(2.0, "-"), (1.0, "-".to_string()));
+        assert_eq!(tick_label(15.0), "15");
+        assert_eq!(tick_label(22.66), "22.66");
+        assert_eq!(tick_label(0.125), "0.125");
+        assert_eq!(tick_label(-0.0), "0");
     }
 }

@@ -1,5 +1,5 @@
-//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`
-//! and `optimize-squeeze`.
+//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`,
+//! `batch` and `optimize-squeeze`.
 //!
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
@@ -10,11 +10,13 @@
 //! it reaches the kinematics, which assert their preconditions; every output path is
 //! checked before the computation, and every number before it is printed (`output`).
 
+mod batch;
 mod evaluate;
 mod input;
 mod kinematics;
 mod output;
 mod plan;
+mod show;
 mod summary;
 
 use std::path::{Path, PathBuf};
@@ -139,7 +141,34 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The cone programme alone (MODEL.md section 6): the internal forces that
+    /// Many independent plans, one result file each (`OUT/NAME.json`, the format of
+    /// `plan --out`): resumable, a rerun skips every job whose result exists.
+    #[command(
+        after_help = "JOBS is a JSON Lines file, one job per line:\n  {\"name\": \"beam1\", \"scenario\": \"a.toml\", \"task\": \"t.toml\", \"budget\": 500, \"seed\": 1}\n(paths relative to the jobs file; name, budget, seed and top optional), or a directory\nwhere each NAME.task.toml pairs with NAME.toml.\n\nExample:\n  graspwell batch examples/batch/jobs.jsonl --out results/"
+    )]
+    Batch {
+        /// Jobs: a JSON Lines file, or a directory of NAME.toml + NAME.task.toml pairs.
+        jobs: PathBuf,
+        /// Directory for the results (created if absent).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Candidates per plan, where a job does not say (overrides search.budget).
+        #[arg(long)]
+        budget: Option<usize>,
+        /// Worker threads of each plan (default: all cores). Results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Seed, where a job does not say (overrides search.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Length of each plan's ranked list, where a job does not say.
+        #[arg(long)]
+        top: Option<usize>,
+        /// Print the report as JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The cone programme alone (docs/model.md section 6): the internal forces that
     /// maximise the worst-case linear margin over a task, for the scenario's grasp.
     OptimizeSqueeze {
         /// Scenario file (.toml).
@@ -150,6 +179,37 @@ enum Command {
         /// Print JSON instead of a summary.
         #[arg(long)]
         json: bool,
+    },
+    /// Draw the grasp: a self-contained interactive HTML page (hand links, object,
+    /// contact frames, friction cones, forces at the preload and at the limit, the
+    /// binding contact, the disturbance), and optionally an SVG or PNG with three
+    /// orthographic views.
+    #[command(
+        after_help = "Examples:\n  graspwell show examples/paper_table1.toml --out grasp.html --svg grasp.svg\n  graspwell show examples/paper_plan.toml --plan best.json --direction 1"
+    )]
+    Show {
+        /// Scenario file (.toml).
+        scenario: PathBuf,
+        /// A plan's JSON (`graspwell plan --out`): show its best grasp and the task's
+        /// directions instead of the scenario's own.
+        #[arg(long, value_name = "FILE.json")]
+        plan: Option<PathBuf>,
+        /// Index of the direction whose limit state is shown (default: the smallest
+        /// margin alpha_max / required).
+        #[arg(long, value_name = "K")]
+        direction: Option<usize>,
+        /// Factor on a flexible object's deflection (default: so that it shows as about 20 mm).
+        #[arg(long, value_name = "F", allow_hyphen_values = true)]
+        exaggerate: Option<f64>,
+        /// The HTML page to write (default grasp.html).
+        #[arg(long, value_name = "FILE.html")]
+        out: Option<PathBuf>,
+        /// Also write the three orthographic views as SVG.
+        #[arg(long, value_name = "FILE.svg")]
+        svg: Option<PathBuf>,
+        /// Also write them as PNG (needs rsvg-convert or ImageMagick).
+        #[arg(long, value_name = "FILE.png")]
+        png: Option<PathBuf>,
     },
 }
 
@@ -319,11 +379,12 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             let values: Vec<f64> = (0..*steps)
                 .map(|k| from + (to - from) * k as f64 / (*steps - 1) as f64)
                 .collect();
-            // Keep the CSV text and, for a plot, the values drawn; each point's limit
-            // states are dropped as soon as its row is written (after the non-finite
-            // backstop has seen them).
+            // Keep the CSV text and, for a plot, the values drawn and where the binding
+            // constraint changes; each point's limit states are dropped as soon as its
+            // row is written (after the non-finite backstop has seen them).
             let mut text = evaluate::sweep_csv_header(&sc, p);
             let mut alpha = Vec::with_capacity(if plot.is_some() { steps * n_dir } else { 0 });
+            let mut bindings = evaluate::BindingChanges::default();
             let mut not_finite = None;
             let input = inputs(&[&sc.path]);
             let mut k = 0;
@@ -352,13 +413,16 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
                 evaluate::sweep_csv_row(&mut text, &sc, v, results);
                 if plot.is_some() {
                     alpha.extend(results.iter().map(|r| r.alpha_max));
+                    bindings.push(&sc, results);
                 }
             })?;
             if let Some(e) = not_finite {
                 return Err(e);
             }
             if let Some(out) = &plot {
-                out.write(evaluate::sweep_svg(&sc, p, &values, &alpha, out.path())?.as_bytes())?;
+                out.write(
+                    evaluate::sweep_svg(&sc, p, &values, &alpha, &bindings, out.path())?.as_bytes(),
+                )?;
                 output::note(format_args!("wrote {}", out.path().display()));
             }
             match &csv {
@@ -391,11 +455,47 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
                 json: *json,
             });
         }
+        Command::Batch {
+            jobs,
+            out,
+            budget,
+            threads,
+            seed,
+            top,
+            json,
+        } => {
+            return batch::batch(&batch::BatchArgs {
+                jobs,
+                out,
+                budget: *budget,
+                threads: *threads,
+                seed: *seed,
+                top: *top,
+                json: *json,
+            });
+        }
         Command::OptimizeSqueeze {
             scenario,
             task,
             json,
         } => plan::optimize_squeeze(scenario, task, *json),
+        Command::Show {
+            scenario,
+            plan,
+            direction,
+            exaggerate,
+            out,
+            svg,
+            png,
+        } => show::show(&show::ShowArgs {
+            scenario,
+            plan: plan.as_ref(),
+            direction: *direction,
+            exaggerate: *exaggerate,
+            out: out.as_ref(),
+            svg: svg.as_ref(),
+            png: png.as_ref(),
+        }),
     }?;
     Ok((text, 0))
 }

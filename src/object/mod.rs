@@ -1,4 +1,4 @@
-//! Object models (MODEL.md section 3): the local compliance C_obj at the contacts and
+//! Object models (docs/model.md section 3): the local compliance C_obj at the contacts and
 //! how the contact frames move as the object deforms.
 //!
 //! An [`ObjectModel`] is built for one contact layout (its undeformed contact frames
@@ -48,6 +48,7 @@ pub enum ObjectKind {
 /// An object model on a fixed contact layout.
 #[derive(Debug, Clone)]
 pub struct ObjectModel {
+    /// How it deforms.
     pub kind: ObjectKind,
     /// Undeformed contact frames X0_OC, in O (z = inward normal).
     pub x0_oc: Vec<Isometry3<f64>>,
