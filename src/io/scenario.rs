@@ -37,11 +37,13 @@ use crate::analysis::validate::{
     direction_problem, gain_problem, normal_positive_problem, pattern_problem, show,
 };
 use crate::analysis::{Direction, Grasp, Settings, Squeeze};
+use crate::error::FeRodError;
 use crate::error::{Error, ObjectError, Result, Source};
 use crate::fsio::read_text;
 use crate::grasp::contact_frame;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
-use crate::object::{ObjectModel, circle_second_moment, material_young_modulus};
+use crate::object::fe_rod::{ELEMENTS_DEFAULT, POISSON_DEFAULT, RodSpec};
+use crate::object::{ObjectModel, SectionShape, circle_second_moment, material_young_modulus};
 use crate::shape::{
     BoxFace, End, MeshOptions, NormalMode, Repair, Shape, SurfacePoint, SurfaceTolerance,
     on_surface, project, read_mesh, surface_frame,
@@ -102,6 +104,17 @@ struct ObjectEntry {
     file: Option<PathBuf>,
     scale: Option<Scale>,
     normals: Option<String>,
+    // --- The finite-element rod (docs/model.md section 11.2), beams only. ---
+    /// "paper" (default) or "fe".
+    model: Option<String>,
+    /// FE: element count.
+    elements: Option<usize>,
+    /// FE: a tube's inner diameter (m).
+    inner_diameter: Option<f64>,
+    /// FE: Poisson's ratio (G = E / (2 (1 + nu))).
+    poisson_ratio: Option<f64>,
+    /// FE: allowable stress, Pa, or "material" (each named material's documented value).
+    allowable_stress: Option<AllowableEntry>,
 }
 
 /// A mesh's scale: one factor or one per axis.
@@ -110,6 +123,14 @@ struct ObjectEntry {
 enum Scale {
     One(f64),
     PerAxis([f64; 3]),
+}
+
+/// `object.allowable_stress`: a stress (Pa) or "material".
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum AllowableEntry {
+    Pa(f64),
+    Named(String),
 }
 
 #[derive(Debug, Deserialize)]
@@ -167,12 +188,15 @@ pub enum ObjectSpec {
     Rigid,
     /// Compliance in contact frames, 3n x 3n (m/N).
     Matrix(DMatrix<f64>),
-    /// The paper's beam: second moment of area (m^4), length (m).
+    /// A beam: second moment of area (m^4), length (m); the paper's model, or the FE
+    /// rod when `fe` is given (`model = "fe"`).
     Beam {
-        /// Second moment of area J_z (m^4).
+        /// Second moment of area J_z (m^4), the paper's model's.
         j_z: f64,
         /// Length (m).
         length: f64,
+        /// The FE rod (docs/model.md section 11.2), `None` for the paper's model.
+        fe: Option<RodSpec>,
     },
 }
 
@@ -190,8 +214,8 @@ impl ObjectSpec {
         let mut object = match self {
             ObjectSpec::Rigid => ObjectModel::rigid(x0_oc),
             ObjectSpec::Matrix(c) => ObjectModel::matrix(x0_oc, c.clone())?,
-            ObjectSpec::Beam { j_z, .. } => {
-                ObjectModel::beam(x0_oc, young_modulus.unwrap_or(f64::NAN), *j_z)?
+            ObjectSpec::Beam { j_z, fe, .. } => {
+                beam_object(x0_oc, young_modulus.unwrap_or(f64::NAN), *j_z, fe.as_ref())?
             }
         };
         object.e_max = e_max;
@@ -359,6 +383,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         ("material", o.material.is_some()),
         ("compliance", o.compliance.is_some()),
         ("contact_stiffness", o.contact_stiffness.is_some()),
+        ("model", o.model.is_some()),
+        ("elements", o.elements.is_some()),
+        ("inner_diameter", o.inner_diameter.is_some()),
+        ("poisson_ratio", o.poisson_ratio.is_some()),
+        ("allowable_stress", o.allowable_stress.is_some()),
     ];
     let shape_fields: &[&str] = match shape_name {
         Some("box") => &["size"],
@@ -369,7 +398,16 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         _ => &[],
     };
     let model_fields: &[&str] = match kind {
-        "beam" => &["j_z", "young_modulus", "material"],
+        "beam" => &[
+            "j_z",
+            "young_modulus",
+            "material",
+            "model",
+            "elements",
+            "inner_diameter",
+            "poisson_ratio",
+            "allowable_stress",
+        ],
         "matrix" => &["compliance", "contact_stiffness"],
         _ => &[],
     };
@@ -674,10 +712,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     "a beam needs young_modulus (Pa) or material".into(),
                 ));
             }
+            let fe = fe_rod_spec(o, d, length, &variants, &x0_oc, &bad)?;
             // The layout must be one the beam model covers, and every variant's beam
             // buildable: the same checks the library makes, named by this file's fields.
             let n_given = o.young_modulus.as_ref().map_or(0, |e| e.to_vec().len());
-            for (k, v) in variants.iter().enumerate() {
+            for (k, v) in variants.iter().enumerate().filter(|_| fe.is_none()) {
                 let e = v.young_modulus.unwrap_or(f64::NAN);
                 if let Err(err) = ObjectModel::beam(x0_oc.clone(), e, j_z) {
                     let variant = if k < n_given {
@@ -701,7 +740,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     return Err(bad(&field, err.to_string()));
                 }
             }
-            (ObjectSpec::Beam { j_z, length }, variants)
+            (ObjectSpec::Beam { j_z, length, fe }, variants)
         }
     };
     let shape = match shape {
@@ -1305,6 +1344,7 @@ impl Scenario {
                 | ObjectError::StiffnessNotPositiveDefinite { .. } => {
                     "object.contact_stiffness".to_string()
                 }
+                ObjectError::FeRod(r) => fe_rod_field(r),
             },
             Error::ComplianceNotPositiveDefinite { contact, .. } => format!("contact[{contact}]"),
             Error::Collision { .. } => "contact (or object.position)".to_string(),
@@ -1346,4 +1386,152 @@ impl Scenario {
             mu: self.mu.clone(),
         })
     }
+}
+
+// --- The finite-element rod (docs/model.md section 11.2): the scenario fields
+// `model`, `elements`, `inner_diameter`, `poisson_ratio` of a beam. ---
+
+/// The object model of a beam of Young modulus `e` (Pa): the FE rod when `fe` is
+/// given, the paper's beam of second moment `j_z` (m^4) otherwise.
+pub fn beam_object(
+    x0_oc: Vec<Isometry3<f64>>,
+    e: f64,
+    j_z: f64,
+    fe: Option<&RodSpec>,
+) -> std::result::Result<ObjectModel, ObjectError> {
+    match fe {
+        Some(spec) => spec.object(x0_oc, e),
+        None => ObjectModel::beam(x0_oc, e, j_z),
+    }
+}
+
+/// The scenario field an FE rod error blames.
+fn fe_rod_field(r: &FeRodError) -> String {
+    match r {
+        FeRodError::Size { field, .. } => match *field {
+            "length" => "object.length".into(),
+            "inner_diameter" => "object.inner_diameter".into(),
+            _ => "object.diameter".into(),
+        },
+        FeRodError::TubeInner { .. } => "object.inner_diameter".into(),
+        FeRodError::Modulus { .. } | FeRodError::Singular | FeRodError::Overflow => {
+            "object.young_modulus".into()
+        }
+        FeRodError::PoissonRatio { .. } => "object.poisson_ratio".into(),
+        FeRodError::Elements { .. } => "object.elements".into(),
+        FeRodError::AllowableStress { .. } => "object.allowable_stress".into(),
+        FeRodError::ContactCount { .. } | FeRodError::OneSided => "contact".into(),
+        FeRodError::OffRod { contact, .. }
+        | FeRodError::OffSurface { contact, .. }
+        | FeRodError::NotInwardNormal { contact } => format!("contact[{contact}]"),
+    }
+}
+
+/// The FE rod of a beam entry, `None` for the paper's model (`model` absent or
+/// "paper"; then no FE field may be given). Every variant's rod is built on the
+/// layout, so a file is checked by the library's rules.
+fn fe_rod_spec(
+    o: &ObjectEntry,
+    diameter: f64,
+    length: f64,
+    variants: &[Variant],
+    x0_oc: &[Isometry3<f64>],
+    bad: &dyn Fn(&str, String) -> Error,
+) -> Result<Option<RodSpec>> {
+    match o.model.as_deref() {
+        None | Some("paper") => {
+            for (name, set) in [
+                ("elements", o.elements.is_some()),
+                ("inner_diameter", o.inner_diameter.is_some()),
+                ("poisson_ratio", o.poisson_ratio.is_some()),
+                ("allowable_stress", o.allowable_stress.is_some()),
+            ] {
+                if set {
+                    return Err(bad(
+                        &format!("object.{name}"),
+                        "applies to model = \"fe\" only (the paper's beam takes diameter or j_z)"
+                            .into(),
+                    ));
+                }
+            }
+            return Ok(None);
+        }
+        Some("fe") => {}
+        Some(m) => {
+            return Err(bad(
+                "object.model",
+                format!("'{m}' is not \"paper\" or \"fe\""),
+            ));
+        }
+    }
+    if o.j_z.is_some() {
+        return Err(bad(
+            "object.j_z",
+            "the FE rod takes its section from diameter (and inner_diameter), not j_z".into(),
+        ));
+    }
+    let shape = match o.inner_diameter {
+        None => SectionShape::Circle { d: diameter },
+        Some(inner) => SectionShape::Tube {
+            outer: diameter,
+            inner,
+        },
+    };
+    let (allowable_stress, material_stress) = match &o.allowable_stress {
+        None => (None, Vec::new()),
+        Some(AllowableEntry::Pa(v)) => (Some(*v), Vec::new()),
+        Some(AllowableEntry::Named(m)) if m == "material" => {
+            let names = o.material.as_ref().map(|m| m.to_vec()).unwrap_or_default();
+            if o.young_modulus.is_some() || names.is_empty() {
+                return Err(bad(
+                    "object.allowable_stress",
+                    "\"material\" takes each named material's allowable stress: give the variants by material, not young_modulus".into(),
+                ));
+            }
+            let pairs = names
+                .iter()
+                .filter_map(|n| {
+                    Some((
+                        material_young_modulus(n)?,
+                        crate::object::fe_rod::material_allowable_stress(n)?,
+                    ))
+                })
+                .collect();
+            (None, pairs)
+        }
+        Some(AllowableEntry::Named(m)) => {
+            return Err(bad(
+                "object.allowable_stress",
+                format!("'{m}' is not a stress in Pa or \"material\""),
+            ));
+        }
+    };
+    let spec = RodSpec {
+        length,
+        shape,
+        poisson_ratio: o.poisson_ratio.unwrap_or(POISSON_DEFAULT),
+        elements: o.elements.unwrap_or(ELEMENTS_DEFAULT),
+        allowable_stress,
+        material_stress,
+    };
+    for (k, v) in variants.iter().enumerate() {
+        let e = v.young_modulus.unwrap_or(f64::NAN);
+        if let Err(err) = spec.object(x0_oc.to_vec(), e) {
+            let n_given = o.young_modulus.as_ref().map_or(0, |e| e.to_vec().len());
+            let field = match &err {
+                ObjectError::FeRod(FeRodError::Modulus { .. } | FeRodError::Singular)
+                    if k >= n_given =>
+                {
+                    format!("object.material[{}]", k - n_given)
+                }
+                ObjectError::FeRod(FeRodError::Modulus { .. } | FeRodError::Singular) => {
+                    format!("object.young_modulus[{k}]")
+                }
+                ObjectError::FeRod(r) => fe_rod_field(r),
+                _ => "object".into(),
+            };
+            return Err(bad(&field, err.to_string()));
+        }
+    }
+    Ok(Some(spec))
 }

@@ -10,7 +10,7 @@ use crate::analysis::{
     Binding, ConstraintKind, Grasp, Preloaded, Squeeze, TaskDirection, Workspace, alpha_max,
     alpha_max_linear, label, preload,
 };
-use crate::error::{Error, ObjectError, Result, Source};
+use crate::error::{Error, FeRodError, ObjectError, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
 use crate::shape::SurfacePoint;
 
@@ -261,6 +261,22 @@ impl Reason {
                 | ObjectError::RigidCoupling { .. }
                 | ObjectError::StiffnessEntry { .. }
                 | ObjectError::StiffnessNotPositiveDefinite { .. } => Reason::Other,
+                // The FE rod: contacts that the rod cannot carry are the layout's fault.
+                ObjectError::FeRod(r) => match r {
+                    FeRodError::ContactCount { .. }
+                    | FeRodError::OffRod { .. }
+                    | FeRodError::OffSurface { .. }
+                    | FeRodError::NotInwardNormal { .. }
+                    | FeRodError::OneSided => Reason::Layout,
+                    FeRodError::Size { .. }
+                    | FeRodError::TubeInner { .. }
+                    | FeRodError::Modulus { .. }
+                    | FeRodError::PoissonRatio { .. }
+                    | FeRodError::Elements { .. }
+                    | FeRodError::AllowableStress { .. }
+                    | FeRodError::Singular
+                    | FeRodError::Overflow => Reason::Other,
+                },
             },
             Error::PatternNotInternal { .. }
             | Error::PatternPulls { .. }

@@ -916,6 +916,8 @@ fn object_view(
             ObjectKind::Rigid => "rigid",
             ObjectKind::Matrix => "matrix",
             ObjectKind::Beam(_) => "beam",
+            // The FE rod (docs/model.md section 11.2) is not drawn yet: contacts only.
+            ObjectKind::Fe(_) => "fe_rod",
         },
         x_wo: Pose::of(x_wo),
         x_wo_limit: x_wo_limit.map(Pose::of),
