@@ -1181,3 +1181,54 @@ fn stl_mesh_visuals_are_drawn_and_missing_ones_are_named() {
         TETRA_STL.as_bytes()
     );
 }
+
+/// An object with a shape is drawn as that shape: the box scenario's triangles have
+/// every vertex on the box of the scenario's `size` (a closed form, not the shape
+/// module's), spanning it; the bottle's are the mesh file's own triangles.
+#[test]
+fn objects_with_a_shape_are_drawn_as_their_shape() {
+    let sc = load_scenario(&root().join("examples/box_plan.toml")).unwrap();
+    let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+    let m = scene.object.mesh.as_ref().expect("the box is drawn");
+    assert!(scene.object.cylinder.is_none());
+    // examples/box_plan.toml: size = [0.12, 0.0368, 0.03] m.
+    let h = [0.06, 0.0184, 0.015];
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for v in &m.vertices {
+        let on_a_face = (0..3).any(|a| (v[a].abs() - h[a]).abs() <= 1e-12);
+        let inside = (0..3).all(|a| v[a].abs() <= h[a] + 1e-12);
+        assert!(on_a_face && inside, "vertex {v:?} is not on the box");
+        for a in 0..3 {
+            lo[a] = lo[a].min(v[a]);
+            hi[a] = hi[a].max(v[a]);
+        }
+    }
+    for a in 0..3 {
+        assert!((lo[a] + h[a]).abs() <= 1e-12 && (hi[a] - h[a]).abs() <= 1e-12);
+    }
+    assert!(m.triangles.len() >= 12);
+    assert!(
+        m.triangles
+            .iter()
+            .all(|t| t.iter().all(|&i| (i as usize) < m.vertices.len()))
+    );
+    assert!(
+        scene.object.note.contains("box 0.12 x 0.0368 x 0.03 m"),
+        "{}",
+        scene.object.note
+    );
+
+    let sc = load_scenario(&root().join("examples/bottle_plan.toml")).unwrap();
+    let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
+    let m = scene.object.mesh.as_ref().expect("the bottle is drawn");
+    let graspwell::io::scenario::Scenario {
+        shape: Some(graspwell::shape::Shape::Mesh(mesh)),
+        ..
+    } = &sc
+    else {
+        panic!("the bottle scenario has a mesh shape");
+    };
+    assert_eq!(m.triangles.len(), mesh.triangles().len());
+    assert_eq!(m.vertices.len(), mesh.vertices().len());
+}

@@ -161,7 +161,8 @@ pub struct ObjectView {
     pub x_wo_limit: Option<Pose>,
     /// A beam: a solid cylinder along O's x, centred on O (m).
     pub cylinder: Option<BeamShape>,
-    /// A triangulated shape in O, where one is known (none of today's object kinds).
+    /// A triangulated shape in O: the object's shape (box, cylinder, sphere, capsule,
+    /// mesh) where the scenario gives one.
     pub mesh: Option<TriMesh>,
     /// A flexible beam's deflected axis at the limit state, in W (m), with the
     /// deflection multiplied by `exaggeration`; empty when there is nothing to show.
@@ -901,8 +902,41 @@ fn chain_has(robot: &urdf_rs::Robot, base: &str, tip: &str, link: &str) -> bool 
     false
 }
 
-/// The object: a beam's cylinder and its deflected axis at the limit, or a note that
-/// only the contacts are known.
+/// Segments around a curved primitive drawn as the object (the box's faces are split as
+/// finely): smooth enough on a page, a few thousand triangles.
+const OBJECT_RESOLUTION: usize = 48;
+
+/// A shape in words for the legend (m).
+fn shape_words(shape: &crate::shape::Shape) -> String {
+    use crate::shape::Shape;
+    match shape {
+        Shape::Box { half_extents: h } => {
+            format!("box {} x {} x {} m", 2.0 * h[0], 2.0 * h[1], 2.0 * h[2])
+        }
+        Shape::Cylinder {
+            radius,
+            half_height,
+        } => format!(
+            "cylinder, radius {radius} m, height {} m",
+            2.0 * half_height
+        ),
+        Shape::Sphere { radius } => format!("sphere, radius {radius} m"),
+        Shape::Capsule {
+            radius,
+            half_height,
+        } => format!(
+            "capsule, radius {radius} m, segment {} m",
+            2.0 * half_height
+        ),
+        Shape::Beam { radius, length } => {
+            format!("beam, length {length} m, diameter {} m", 2.0 * radius)
+        }
+        Shape::Mesh(m) => format!("mesh of {} triangles", m.triangles().len()),
+    }
+}
+
+/// The object: a beam's cylinder and its deflected axis at the limit, another shape's
+/// triangulation, or a note that only the contacts are known.
 fn object_view(
     sc: &Scenario,
     grasp: &Grasp,
@@ -928,18 +962,45 @@ fn object_view(
         max_deflection: 0.0,
         note: "the object is given by its contact points only: its shape is not drawn".into(),
     };
-    let (ObjectSpec::Beam { length, .. }, ObjectKind::Beam(beam)) =
-        (&sc.object, &grasp.object.kind)
-    else {
+    let ObjectSpec::Beam { length, .. } = &sc.object else {
+        // Any other object with a shape: its triangulation in O (a primitive's inscribed
+        // mesh, or the mesh itself), undeformed (rigid and matrix objects have no
+        // deflection field to draw).
+        if let Some(shape) = &sc.shape {
+            match crate::shape::to_mesh(shape, OBJECT_RESOLUTION, crate::shape::NormalMode::Face) {
+                Ok(m) => {
+                    v.mesh = Some(TriMesh {
+                        vertices: m.vertices().iter().map(|p| [p.x, p.y, p.z]).collect(),
+                        triangles: m.triangles().to_vec(),
+                    });
+                    v.note = format!("{}, as given (not deformed)", shape_words(shape));
+                }
+                Err(e) => v.note = format!("the object's shape is not drawn: {e}"),
+            }
+        }
         return v;
     };
-    let p = grasp.object.x0_oc[0].translation.vector;
-    let radius = p.y.hypot(p.z);
+    let radius = match &sc.shape {
+        Some(crate::shape::Shape::Beam { radius, .. }) => *radius,
+        _ => {
+            let p = grasp.object.x0_oc[0].translation.vector;
+            p.y.hypot(p.z)
+        }
+    };
     v.cylinder = Some(BeamShape {
         length: *length,
         radius,
     });
     v.note = format!("beam, length {} m, diameter {} m", length, 2.0 * radius);
+    let ObjectKind::Beam(beam) = &grasp.object.kind else {
+        // The FE rod's deflection line is not drawn yet.
+        v.note = format!(
+            "FE rod, length {} m, diameter {} m; drawn undeformed (its deflection at the limit is not drawn yet)",
+            length,
+            2.0 * radius
+        );
+        return v;
+    };
     let (Some((d, r)), Some(xl)) = (limit, x_wo_limit) else {
         return v;
     };

@@ -211,6 +211,21 @@ fn items(scene: &Scene) -> Vec<Item> {
             opacity: 0.85,
         });
     }
+    if let Some(m) = &scene.object.mesh {
+        // As the link meshes: the convex hull of (at most about 2000 of) its vertices.
+        let step = (m.vertices.len() / 2000).max(1);
+        out.push(Item::Hull {
+            pts: m
+                .vertices
+                .iter()
+                .step_by(step)
+                .map(|p| at(&scene.object.x_wo, Vector3::from(*p)))
+                .collect(),
+            fill: "#c8a165".into(),
+            stroke: "#6b4f2a".into(),
+            opacity: 0.85,
+        });
+    }
     if scene.object.deformed_axis.len() > 1 {
         out.push(Item::Line {
             pts: scene
