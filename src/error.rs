@@ -96,20 +96,29 @@ pub enum Error {
         misses: Vec<Miss>,
     },
 
-    /// A finger's pad Jacobian has lost rank at its contact: it cannot hold the contact
-    /// stiffly in every direction its joints should cover.
+    /// A finger can neither move nor comply along a direction at its contact: its
+    /// joints do not move the pad's contact point along it (its pad Jacobian has rank
+    /// 1 or 2 there: a planar or two-joint finger, or a singular posture) and its pad
+    /// and structure are rigid along it, so the series compliance C (docs/model.md
+    /// section 1) is singular and the contact force along it is undetermined.
     #[error(
-        "singular configuration: finger '{finger}' (contact {contact}) has a pad Jacobian of rank < {expected_rank} at its contact (smallest singular value {sigma_min:.3e} m/rad)"
+        "finger '{finger}' (contact {contact}) can neither move nor comply along ({:.3}, {:.3}, {:.3}) in W ({} of the contact): its joints do not move the pad along it and its pad and structure are rigid along it (compliance {compliance:.3e} m/N against {largest:.3e} m/N along its most compliant direction); fix: give the finger a nonzero pad_compliance.{} or a structural_compliance (m/N) in the hand file, or a contact the finger's joints can move along",
+        direction_w[0], direction_w[1], direction_w[2], rigid_axis_name(direction_c), rigid_axis_field(direction_c)
     )]
-    SingularFinger {
+    RigidFinger {
         /// Contact index (in the grasp's contact order).
         contact: usize,
         /// The finger touching it.
         finger: String,
-        /// The rank its joints should give: min(3, number of joint variables).
-        expected_rank: usize,
-        /// The `expected_rank`-th singular value (m/rad or m/m).
-        sigma_min: f64,
+        /// The rigid direction, a unit vector in W.
+        direction_w: [f64; 3],
+        /// The same direction in the contact frame C (z: inward normal).
+        direction_c: [f64; 3],
+        /// The compliance along it (m/N): the smallest eigenvalue of the contact's
+        /// 3 x 3 block of C.
+        compliance: f64,
+        /// The largest eigenvalue of that block (m/N).
+        largest: f64,
     },
 
     /// An explicit squeeze pattern has a net wrench: it is not an internal force.
@@ -471,3 +480,25 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// "normal", "tangential" or "oblique": how a rigid direction (unit, contact frame) lies.
+fn rigid_axis_name(d: &[f64; 3]) -> &'static str {
+    if d[2].abs() > 0.99 {
+        "the normal"
+    } else if d[2].abs() < 0.01 {
+        "a tangent"
+    } else {
+        "oblique"
+    }
+}
+
+/// The pad compliance field that would make a rigid direction (contact frame) compliant.
+fn rigid_axis_field(d: &[f64; 3]) -> &'static str {
+    if d[2].abs() > 0.99 {
+        "normal"
+    } else if d[2].abs() < 0.01 {
+        "tangential"
+    } else {
+        "normal and .tangential"
+    }
+}

@@ -250,7 +250,8 @@ pub fn hand_jacobian(
 /// Contact compliance C = C_obj + C_tip + J C_q J^T (docs/model.md section 1) into `gd.c`.
 ///
 /// `kp` holds the servo gain of every joint variable (C_q = diag(1/kp)); C_tip is
-/// diag(c_t, c_t, c_n) per contact from each finger's pad; `c_obj` (3n x 3n, m/N) is the
+/// diag(c_t, c_t, c_n) + c_s I per contact from each finger's pad and structural
+/// compliance c_s; `c_obj` (3n x 3n, m/N) is the
 /// object's local compliance, `None` for a rigid object.
 /// Prerequisite: [`hand_jacobian`] filled `gd.j`.
 pub fn contact_compliance(
@@ -266,9 +267,10 @@ pub fn contact_compliance(
     }
     for (i, &k) in fingers.iter().enumerate() {
         let pad = &model.fingers[k].pad;
-        gd.c[(3 * i, 3 * i)] += pad.c_tangential;
-        gd.c[(3 * i + 1, 3 * i + 1)] += pad.c_tangential;
-        gd.c[(3 * i + 2, 3 * i + 2)] += pad.c_normal;
+        let c_s = model.fingers[k].structural_compliance;
+        gd.c[(3 * i, 3 * i)] += pad.c_tangential + c_s;
+        gd.c[(3 * i + 1, 3 * i + 1)] += pad.c_tangential + c_s;
+        gd.c[(3 * i + 2, 3 * i + 2)] += pad.c_normal + c_s;
     }
     // J is block-sparse: contact i's rows are nonzero only in the variables of finger
     // i's chain, so only pairs of contacts that share a variable couple.

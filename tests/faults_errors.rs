@@ -589,11 +589,13 @@ fn reason_unreachable() {
 #[test]
 fn reason_singular() {
     reasons(
-        vec![Error::SingularFinger {
+        vec![Error::RigidFinger {
             contact: 0,
             finger: "f1".into(),
-            expected_rank: 3,
-            sigma_min: 1e-12,
+            direction_w: [0.0, 0.0, 1.0],
+            direction_c: [0.0, 0.0, 1.0],
+            compliance: 0.0,
+            largest: 1e-3,
         }],
         Reason::Singular,
     );
@@ -945,37 +947,109 @@ fn two_finger_with(name: &str, a: ([f64; 3], [f64; 3]), b: ([f64; 3], [f64; 3]))
     s
 }
 
-#[test]
-fn a_singular_finger_is_typed_and_blames_its_contact() {
-    // Finger b (a slide along y, then b_j1 with b_j2 mimicking it) at b_slide = 0.02 m,
-    // b_j1 = -0.11048900738261684 rad, found by bisection on the z component of the
-    // b_j1 column of its pad Jacobian (`graspwell kinematics --json`): there the
-    // rotation moves the pad along y only, as the slide does, and the 3 x 2 Jacobian
-    // has rank 1. The contact is the pad centre moved out by the 10 mm pad radius.
-    // Finger a's contact is its pad at a_j1 = 0.1, a_j2 = 0.5, a_j3 = 0.8 rad.
-    let s = two_finger(
-        "singular",
+/// Finger b (a slide along y, then b_j1 with b_j2 mimicking it) at b_slide = 0.02 m,
+/// b_j1 = -0.11048900738261684 rad, found by bisection on the z component of the b_j1
+/// column of its pad Jacobian (`graspwell kinematics --json`): there the rotation moves
+/// the pad along y only, as the slide does, and the 3 x 2 Jacobian has rank 1. The
+/// contact is the pad centre moved out by the 10 mm pad radius. Finger a's contact is
+/// its pad at a_j1 = 0.1, a_j2 = 0.5, a_j3 = 0.8 rad.
+fn singular_b(name: &str) -> Scratch {
+    two_finger(
+        name,
         [
             0.0280975655774265,
             -0.02135529782754235,
             0.08803158619336805 + 0.008,
         ],
         [0.0, -0.021837738992702613 - 0.01, 0.09998035236417163],
+    )
+}
+
+#[test]
+fn a_singular_finger_with_a_compliant_pad_preloads() {
+    // Rank 1 is fine: b's pad complies (3e-5 / 1.5e-5 m/N) along what its joints
+    // cannot move, so the series compliance C is positive definite (issue 10).
+    // The contacts face each other along the line between the pads, so that the
+    // default squeeze pushes at both.
+    let pa = [
+        0.0280975655774265,
+        -0.02135529782754235,
+        0.08803158619336805,
+    ];
+    let pb = [0.0, -0.021837738992702613, 0.09998035236417163];
+    let d: Vec<f64> = (0..3).map(|k| pb[k] - pa[k]).collect();
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let n = [d[0] / l, d[1] / l, d[2] / l];
+    let ca = [0, 1, 2].map(|k| pa[k] + 0.008 * n[k]);
+    let cb = [0, 1, 2].map(|k| pb[k] - 0.01 * n[k]);
+    let s = two_finger_with("singular_ok", (ca, n), (cb, n.map(|v| -v)));
+    // At this posture b's joints move its pad along y only: the part of the pad's
+    // compression normal to y cannot be followed, and is reported (issue 10). The
+    // default tracking tolerance (1 % of the pad deformation) refuses that; a larger
+    // one, given in the scenario, accepts it.
+    s.edit(
+        "examples/two.toml",
+        "[squeeze]",
+        "[analysis]\ntrack_tolerance = 1e-4\n\n[squeeze]",
     );
+    let sc = s.load("examples/two.toml").unwrap();
+    let pre = preload_of(&sc).unwrap();
+    assert!(pre.f_c.iter().all(|f| f.is_finite()));
+    assert_eq!(pre.track_tolerance, 1e-4);
+    // Finger a (three joints) follows to the placement tolerance.
+    assert!(pre.untracked[0] <= pre.ik_tolerance, "{:?}", pre.untracked);
+    // Finger b misses by at most the component normal to y of its final compression
+    // C_tip f_b = diag(c_t, c_t, c_n) f_b (contact frame; O = W here): following
+    // along y alone leaves that much, and the least squares does no worse (as the
+    // finger moves off the singular posture its second joint adds a little reach);
+    // and by most of it, since the posture stays near the singular one.
+    let f = &pre.f_c[3..6];
+    let comp = pre.frames[1].rotation
+        * nalgebra::Vector3::new(1.5e-5 * f[0], 1.5e-5 * f[1], 3.0e-5 * f[2]);
+    let normal_to_y = comp.x.hypot(comp.z);
+    assert!(normal_to_y > 1e-6, "{comp}");
+    let u = pre.untracked[1];
+    assert!(
+        u <= normal_to_y * (1.0 + 1e-9) && u >= 0.5 * normal_to_y,
+        "{u} vs {normal_to_y}"
+    );
+}
+
+#[test]
+fn a_rigid_direction_is_typed_and_names_the_finger_and_the_direction() {
+    // The same posture with b's pad rigid: b can neither move nor comply along the two
+    // directions normal to its slide (y), so C is singular there.
+    let s = singular_b("singular");
+    let hand = s.path("robots").join("two_finger.toml");
+    let text = std::fs::read_to_string(&hand).unwrap();
+    let rigid = text.replace(
+        "pad_compliance = { normal = 3.0e-5, tangential = 1.5e-5 }",
+        "pad_compliance = { normal = 0.0, tangential = 0.0 }",
+    );
+    assert_ne!(
+        text, rigid,
+        "the fixture's pad of b changed: update this test"
+    );
+    std::fs::write(&hand, rigid).unwrap();
     let sc = s.load("examples/two.toml").unwrap();
     let e = preload_of(&sc).unwrap_err();
     match &e {
-        Error::SingularFinger {
+        Error::RigidFinger {
             contact,
             finger,
-            expected_rank,
-            sigma_min,
+            direction_w,
+            compliance,
+            largest,
+            ..
         } => {
-            assert_eq!((*contact, finger.as_str(), *expected_rank), (1, "b", 2));
-            // Below the refusal threshold: 1e-6 of the slide's 1 m/m.
-            assert!(*sigma_min < 1e-6, "{sigma_min}");
+            assert_eq!((*contact, finger.as_str()), (1, "b"));
+            // The direction named is one that neither joint moves: normal to y.
+            assert!(direction_w[1].abs() < 1e-6, "{direction_w:?}");
+            let norm = direction_w.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() < 1e-12);
+            assert!(*compliance <= 1e-12 * largest, "{compliance} {largest}");
         }
-        other => panic!("expected SingularFinger, got {other:?}"),
+        other => panic!("expected RigidFinger, got {other:?}"),
     }
     assert_eq!(Reason::of(&e), Reason::Singular);
     refused(
@@ -983,7 +1057,11 @@ fn a_singular_finger_is_typed_and_blames_its_contact() {
         &["evaluate", "examples/two.toml"],
         "examples/two.toml",
         "contact[1]",
-        &["singular configuration", "finger 'b'"],
+        &[
+            "finger 'b'",
+            "can neither move nor comply",
+            "structural_compliance",
+        ],
     );
 }
 
@@ -1052,26 +1130,22 @@ fn a_contact_compliance_that_is_not_positive_definite_is_typed_and_blames_its_co
     );
     let sc = s.load("examples/two.toml").unwrap();
     let g = sc.grasp(None).unwrap();
-    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
-    let mut ws = workspace(&sc).unwrap();
-    let e = graspwell::analysis::alpha_max(
-        &g,
-        &pre,
-        &sc.directions[0].direction,
-        &sc.settings,
-        &mut ws,
-    )
-    .unwrap_err();
+    // Found at placement, before any path (issue 10): the finger and the direction.
+    let e = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap_err();
     assert!(
-        matches!(e, Error::ComplianceNotPositiveDefinite { contact: 1, .. }),
+        matches!(e, Error::RigidFinger { contact: 1, ref finger, .. } if finger == "b"),
         "{e:?}"
     );
-    assert_eq!(Reason::of(&e), Reason::Unstable);
+    assert_eq!(Reason::of(&e), Reason::Singular);
     refused(
         &s,
         &["evaluate", "examples/two.toml"],
         "examples/two.toml",
         "contact[1]",
-        &["not positive definite", "contact 1"],
+        &[
+            "can neither move nor comply",
+            "finger 'b'",
+            "pad_compliance",
+        ],
     );
 }

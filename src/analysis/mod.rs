@@ -113,8 +113,88 @@ pub struct Settings {
     pub step_tolerance: f64,
     /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
-    /// Inverse kinematics used for placement and preload.
+    /// Inverse kinematics used for placement and preload: its iteration counts and
+    /// restarts. Its `tolerance` is not used by the analysis, which takes
+    /// [`Settings::ik_tolerance`] (placement) and [`Settings::track_tolerance`]
+    /// (preload) instead, both tied to the grasp's scale by default.
     pub ik: IkSettings,
+    /// Placement tolerance (m): each pad centre within this distance of its target.
+    /// `None`: [`IK_TOLERANCE_REL`] times the grasp's scale L ([`grasp_scale`]), 1e-10
+    /// m for a grasp 0.1 m from the palm's origin. A value below the round-off at the
+    /// grasp's scale ([`min_ik_tolerance`]) is refused.
+    pub ik_tolerance: Option<f64>,
+    /// Preload tracking tolerance (m): as the squeeze compresses the pads, each pad's
+    /// material point must follow its target (the deformed contact plus the pad's
+    /// compression) to within this distance. A finger with fewer than three degrees
+    /// of freedom follows in the least-squares sense; what it cannot follow (at most
+    /// this) is taken up by the pad and reported ([`Preloaded::untracked`]). `None`:
+    /// [`TRACK_TOLERANCE_REL`] times the pad deformation at the squeeze,
+    /// lambda max_i (c_n,i + c_s,i), and at least the placement tolerance.
+    pub track_tolerance: Option<f64>,
+}
+
+/// Default placement tolerance relative to the grasp's scale L (m/m).
+pub const IK_TOLERANCE_REL: f64 = 1e-9;
+
+/// Default preload tracking tolerance relative to the pad deformation at the squeeze.
+pub const TRACK_TOLERANCE_REL: f64 = 1e-2;
+
+/// Scale of a grasp (m): the largest distance of a contact from W's origin, at least
+/// 1 mm. Positions of that size carry a round-off of about 1e-16 L, which bounds the
+/// tolerances that inverse kinematics can meet.
+pub fn grasp_scale(x_wo: &Isometry3<f64>, x_oc: &[Isometry3<f64>]) -> f64 {
+    x_oc.iter()
+        .map(|x| (x_wo * x).translation.vector.norm())
+        .fold(1e-3, f64::max)
+}
+
+/// The smallest placement or tracking tolerance (m) that inverse kinematics can meet at
+/// the grasp scale `scale` (m): 1000 ulps of the coordinates, since forward kinematics
+/// through a chain of a few links accumulates several ulps per link.
+pub fn min_ik_tolerance(scale: f64) -> f64 {
+    1e3 * f64::EPSILON * scale
+}
+
+impl Settings {
+    /// The placement tolerance for a grasp at scale `scale` (m, [`grasp_scale`]): the
+    /// given [`Settings::ik_tolerance`], or the default. Errors when the given value is
+    /// not finite and positive or is below [`min_ik_tolerance`], with the smallest that
+    /// works.
+    pub fn placement_tolerance(&self, scale: f64) -> crate::Result<f64> {
+        match self.ik_tolerance {
+            None => Ok(IK_TOLERANCE_REL * scale),
+            Some(t) => tolerance_problem(t, scale).map_or(Ok(t), |m| {
+                Err(validate::api_error("settings.ik_tolerance", m))
+            }),
+        }
+    }
+
+    /// Inverse kinematics settings of placement for a grasp at scale `scale` (m).
+    pub fn placement_ik(&self, scale: f64) -> crate::Result<IkSettings> {
+        Ok(IkSettings {
+            tolerance: self.placement_tolerance(scale)?,
+            ..self.ik
+        })
+    }
+}
+
+/// What is wrong with a placement or tracking tolerance `t` (m) at grasp scale `scale`
+/// (m), if anything.
+pub fn tolerance_problem(t: f64, scale: f64) -> Option<String> {
+    let floor = min_ik_tolerance(scale);
+    if !(t.is_finite() && t > 0.0) {
+        Some(format!("{t} must be a finite length > 0 (m)"))
+    } else if t < floor {
+        Some(format!(
+            "{t:e} m is below the round-off of positions at this grasp's scale ({scale:.3} m from the palm's origin): the smallest value that works is {floor:.3e} m"
+        ))
+    } else if t > scale {
+        Some(format!(
+            "{t:e} m is larger than the grasp itself ({scale:.3} m from the palm's origin)"
+        ))
+    } else {
+        None
+    }
 }
 
 impl Default for Settings {
@@ -126,6 +206,8 @@ impl Default for Settings {
             step_tolerance: 3.0e-5,
             preload_steps: 10,
             ik: IkSettings::default(),
+            ik_tolerance: None,
+            track_tolerance: None,
         }
     }
 }

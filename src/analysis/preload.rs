@@ -42,6 +42,17 @@ pub struct Preloaded {
     pub g_rank: usize,
     /// Largest |G f| of the preload forces (N; N m): internal forces carry no net wrench.
     pub net_wrench: f64,
+    /// Per contact, the largest distance (m) over the preload increments between the
+    /// pad's material point and its target (the deformed contact moved by the pad's
+    /// compression C_tip f): the part of the compression that the finger's joints
+    /// could not follow. A finger with fewer than three degrees of freedom follows in
+    /// the least-squares sense, and this part is taken up by the pad (its deformation
+    /// differs from C_tip f by at most this much). Round-off for other fingers.
+    pub untracked: Vec<f64>,
+    /// The placement tolerance used (m, [`Settings::ik_tolerance`]).
+    pub ik_tolerance: f64,
+    /// The tracking tolerance used (m, [`Settings::track_tolerance`]).
+    pub track_tolerance: f64,
 }
 
 /// Relative size below which a singular value counts as zero.
@@ -53,8 +64,8 @@ const RANK_TOL: f64 = 1e-9;
 /// follow them (compressed by C_tip f), G is recomputed and the initial pattern is
 /// re-projected onto the new null(G).
 ///
-/// Errors: bad input (see [`super::validate`]), unreachable contacts, a singular
-/// finger configuration, a pattern with no push or outside a friction cone, a squeeze
+/// Errors: bad input (see [`super::validate`]), unreachable contacts, a finger that can
+/// neither move nor comply along some direction at its contact ([`Error::RigidFinger`]), a pattern with no push or outside a friction cone, a squeeze
 /// that deforms the object beyond finite numbers, an object that deforms so much that
 /// its contact frames do not settle.
 pub fn preload(
@@ -72,6 +83,31 @@ pub fn preload(
     let mut data = HandData::new(hand);
     let mut q = q_start.to_vec();
     let x0 = &grasp.object.x0_oc;
+    let scale = super::grasp_scale(&grasp.x_wo, x0);
+    let place_ik = settings.placement_ik(scale)?;
+    // Tracking: the pad deformation at the squeeze sets the scale of what matters.
+    let deformation = squeeze.lambda
+        * grasp
+            .fingers
+            .iter()
+            .map(|&k| hand.fingers[k].pad.c_normal + hand.fingers[k].structural_compliance)
+            .fold(0.0, f64::max);
+    let track_tol = match settings.track_tolerance {
+        Some(t) => {
+            if let Some(m) = super::tolerance_problem(t, scale) {
+                return Err(super::validate::api_error("settings.track_tolerance", m));
+            }
+            t
+        }
+        None => super::TRACK_TOLERANCE_REL * deformation,
+    }
+    .max(place_ik.tolerance);
+    // Following is continuous: no restarts elsewhere in the joint ranges, which could
+    // jump to another branch of the inverse kinematics.
+    let follow_ik = crate::hand::IkSettings {
+        restarts: 0,
+        ..place_ik
+    };
     place_fingers(
         hand,
         &mut data,
@@ -79,16 +115,16 @@ pub fn preload(
         &grasp.fingers,
         x0,
         &mut q,
-        &settings.ik,
+        &place_ik,
     )?;
     forward_kinematics(hand, &mut data, &q);
-    check_singular(grasp, &data)?;
     let p_tc: Vec<Vector3<f64>> = (0..n)
         .map(|i| {
             let z_wc = (grasp.x_wo * x0[i]).rotation * Vector3::z();
             pad_contact_point(hand, &data, grasp.fingers[i], &z_wc)
         })
         .collect();
+    check_compliance(grasp, &data, &p_tc)?;
     let q_placed = q.clone();
 
     // The pattern at the undeformed geometry.
@@ -142,6 +178,7 @@ pub fn preload(
     let zero = Vector3::zeros();
     let mut targets: Vec<IkTarget> = Vec::with_capacity(n);
     let mut frames_prev = x0.clone();
+    let mut untracked = vec![0.0_f64; n];
     // Size of the contact layout (m), for the frames' change in position.
     let length = x0
         .iter()
@@ -199,34 +236,40 @@ pub fn preload(
         // The pads follow: material point P_i = C_i + R_WC C_tip f_i (pad compressed).
         targets.clear();
         for i in 0..n {
-            let pad = &hand.fingers[grasp.fingers[i]].pad;
+            let finger = &hand.fingers[grasp.fingers[i]];
+            let (pad, c_s) = (&finger.pad, finger.structural_compliance);
             let x_wc = grasp.x_wo * frames[i];
             let fi = f_c.fixed_rows::<3>(3 * i);
             let comp = Vector3::new(
-                pad.c_tangential * fi[0],
-                pad.c_tangential * fi[1],
-                pad.c_normal * fi[2],
+                (pad.c_tangential + c_s) * fi[0],
+                (pad.c_tangential + c_s) * fi[1],
+                (pad.c_normal + c_s) * fi[2],
             );
             targets.push(IkTarget {
                 finger: grasp.fingers[i],
                 p_w: Point3::from(x_wc.translation.vector + x_wc.rotation * comp),
             });
         }
-        inverse_kinematics_points(hand, &mut data, &targets, &p_tc, &mut q, &settings.ik).map_err(
-            |e| match e {
-                Error::Unreachable { .. } => Error::CannotFollow {
-                    lambda,
-                    misses: crate::grasp::misses(
-                        hand,
-                        &data,
-                        &targets,
-                        &p_tc,
-                        settings.ik.tolerance,
-                    ),
-                },
-                other => other,
-            },
-        )?;
+        match inverse_kinematics_points(hand, &mut data, &targets, &p_tc, &mut q, &follow_ik) {
+            Ok(_) | Err(Error::Unreachable { .. }) => {}
+            Err(other) => return Err(other),
+        }
+        // Least squares: the best configuration found is kept (inverse kinematics
+        // leaves it in `q` and `data`); what remains must be within the tracking
+        // tolerance, and is reported.
+        let mut worst: f64 = 0.0;
+        for (i, (t, p)) in targets.iter().zip(&p_tc).enumerate() {
+            let r = (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm();
+            // NaN-safe: a residual that is not a number fails.
+            worst = if r.is_nan() { f64::NAN } else { worst.max(r) };
+            untracked[i] = untracked[i].max(r);
+        }
+        if !(worst <= track_tol) {
+            return Err(Error::CannotFollow {
+                lambda,
+                misses: crate::grasp::misses(hand, &data, &targets, &p_tc, track_tol),
+            });
+        }
     }
     grasp_matrix(&frames, &mut g);
     let net = &g * &f_c;
@@ -256,6 +299,9 @@ pub fn preload(
         frames,
         g_rank,
         net_wrench: net.norm(),
+        untracked,
+        ik_tolerance: place_ik.tolerance,
+        track_tolerance: track_tol,
     })
 }
 
@@ -320,33 +366,76 @@ fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
     Ok(v.iter().map(|x| x / max_z).collect())
 }
 
-/// A finger whose pad Jacobian has lost rank (relative to what its joints can give)
-/// cannot hold a contact stiffly in every direction its joints should cover.
-fn check_singular(grasp: &Grasp, data: &HandData) -> Result<()> {
+/// Relative size of a contact's smallest compliance, against its largest, below which
+/// the contact counts as rigid along that direction: round-off of J C_q J^T (1e-16
+/// relative) is far below it, and a real pad or structure (1e-7 m/N and up, against
+/// servo compliances of at most 1 m/N) far above.
+const RIGID_REL: f64 = 1e-12;
+
+/// Every contact's 3 x 3 block of the series compliance C (docs/model.md section 1),
+/// C_ii = C_tip,i + J_i C_q J_i^T (the object's compliance only adds to it), must be
+/// positive definite: a finger with a pad Jacobian of rank 1 or 2 (a planar or
+/// two-joint finger, or a singular posture) is fine as long as its pad or structure
+/// complies along what its joints cannot move. Refuses, naming the finger and the
+/// direction, where it does not. `data` holds the placement configuration.
+fn check_compliance(grasp: &Grasp, data: &HandData, p_tc: &[Vector3<f64>]) -> Result<()> {
     let hand = grasp.hand;
     let mut jac = nalgebra::Matrix3xX::zeros(hand.nq());
     for (i, &k) in grasp.fingers.iter().enumerate() {
         let f = &hand.fingers[k];
-        let p = Vector3::from(f.pad.p_tpad);
-        point_jacobian(hand, data, k, &p, &mut jac);
-        let mut cols: Vec<usize> = f.joints.iter().map(|j| j.var).collect();
-        cols.sort_unstable();
-        cols.dedup();
-        let expected = cols.len().min(3);
-        if expected == 0 {
-            continue;
+        point_jacobian(hand, data, k, &p_tc[i], &mut jac);
+        let r_wc = (grasp.x_wo * grasp.object.x0_oc[i])
+            .rotation
+            .to_rotation_matrix()
+            .into_inner();
+        // Servo part in W, then into C_i.
+        let mut c_w = nalgebra::Matrix3::zeros();
+        for v in 0..hand.nq() {
+            let col = jac.column(v);
+            if col.iter().all(|x| *x == 0.0) {
+                continue;
+            }
+            c_w += col * col.transpose() / grasp.kp[v];
         }
-        let sub = DMatrix::from_fn(3, cols.len(), |r, c| jac[(r, cols[c])]);
-        let sv = sub.singular_values();
-        let smax = sv.max();
-        let mut sorted: Vec<f64> = sv.iter().copied().collect();
-        sorted.sort_by(|a, b| b.total_cmp(a));
-        if smax <= 0.0 || sorted[expected - 1] < 1e-6 * smax {
-            return Err(Error::SingularFinger {
+        let c_s = f.structural_compliance;
+        let mut c = r_wc.transpose() * c_w * r_wc;
+        c[(0, 0)] += f.pad.c_tangential + c_s;
+        c[(1, 1)] += f.pad.c_tangential + c_s;
+        c[(2, 2)] += f.pad.c_normal + c_s;
+        let eig = nalgebra::SymmetricEigen::new(c);
+        let (mut lo, mut hi) = (0, 0);
+        for a in 1..3 {
+            if eig.eigenvalues[a] < eig.eigenvalues[lo] {
+                lo = a;
+            }
+            if eig.eigenvalues[a] > eig.eigenvalues[hi] {
+                hi = a;
+            }
+        }
+        let (l_min, l_max) = (eig.eigenvalues[lo], eig.eigenvalues[hi]);
+        // NaN-safe: a block that is not a number is refused too.
+        if !(l_max > 0.0 && l_min > RIGID_REL * l_max) {
+            // All rigid (no compliance at all): the normal is the direction to name.
+            let mut d_c: Vector3<f64> = if l_max > 0.0 {
+                eig.eigenvectors.column(lo).into_owned()
+            } else {
+                Vector3::z()
+            };
+            // A sign convention, so that the message does not depend on the solver's.
+            let big = (0..3)
+                .max_by(|&a, &b| d_c[a].abs().total_cmp(&d_c[b].abs()))
+                .unwrap_or(2);
+            if d_c[big] < 0.0 {
+                d_c = -d_c;
+            }
+            let d_w = r_wc * d_c;
+            return Err(Error::RigidFinger {
                 contact: i,
                 finger: f.name.clone(),
-                expected_rank: expected,
-                sigma_min: sorted[expected - 1],
+                direction_w: [d_w.x, d_w.y, d_w.z],
+                direction_c: [d_c.x, d_c.y, d_c.z],
+                compliance: l_min.max(0.0),
+                largest: l_max.max(0.0),
             });
         }
     }

@@ -113,6 +113,11 @@ fn bad(field: &str, message: String) -> Error {
     Error::input(Source::Api, field, message)
 }
 
+/// An input error of a value handed to the library in code (field as named there).
+pub(crate) fn api_error(field: &str, message: String) -> Error {
+    bad(field, message)
+}
+
 fn positive(field: &str, v: f64, unit: &str) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -203,6 +208,11 @@ pub fn check_grasp(g: &Grasp) -> Result<()> {
         non_negative("hand.pad.radius", pad.radius, " m")?;
         non_negative("hand.pad.c_normal", pad.c_normal, " m/N")?;
         non_negative("hand.pad.c_tangential", pad.c_tangential, " m/N")?;
+        non_negative(
+            "hand.finger.structural_compliance",
+            hand.fingers[k].structural_compliance,
+            " m/N",
+        )?;
         if pad.p_tpad.iter().any(|v| !v.is_finite()) {
             return Err(bad("hand.pad.p_tpad", "must be finite (m)".into()));
         }

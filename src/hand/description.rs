@@ -15,6 +15,7 @@
 //! pad_compliance = { normal = 2.0e-5, tangential = 1.0e-5 }   # m/N
 //! kp = [3.0, 3.0, 3.0]                 # N m/rad (N/m for prismatic), one per joint of the finger
 //! mu = 0.8
+//! structural_compliance = 1.0e-6      # m/N, optional (default 0: rigid links)
 //! ```
 //!
 //! `kp` has one gain per movable, non-mimic joint of the finger's chain, base to tip. A
@@ -60,6 +61,8 @@ struct FingerEntry {
     pad_compliance: PadCompliance,
     kp: Vec<f64>,
     mu: f64,
+    #[serde(default)]
+    structural_compliance: f64,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -246,6 +249,12 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
                 MAX_PAD_COMPLIANCE,
             ),
             ("mu", f.mu, "(dimensionless)", MAX_MU),
+            (
+                "structural_compliance",
+                f.structural_compliance,
+                "m/N",
+                MAX_PAD_COMPLIANCE,
+            ),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(bad(
@@ -301,6 +310,9 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
         ),
         e => e,
     })?;
+    for (f, entry) in model.fingers.iter_mut().zip(&file.fingers) {
+        f.structural_compliance = entry.structural_compliance;
+    }
     // Gains: one per owned variable, in chain order.
     let mut owner: Vec<Option<usize>> = vec![None; model.nq()];
     for (i, (f, entry)) in model.fingers.iter().zip(&file.fingers).enumerate() {

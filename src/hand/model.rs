@@ -110,6 +110,11 @@ pub struct Finger {
     pub own_vars: Vec<usize>,
     /// The pad at its tip.
     pub pad: Pad,
+    /// Structural compliance of the finger (links, transmission), m/N: an isotropic
+    /// compliance c_s in series between the joints and the pad, so that C_tip of its
+    /// contact is diag(c_t, c_t, c_n) + c_s I (docs/model.md section 1). 0 (rigid links)
+    /// unless the hand file gives `structural_compliance`.
+    pub structural_compliance: f64,
 }
 
 /// A hand: fingers and joint variables. Frame W is the URDF root link.

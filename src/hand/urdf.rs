@@ -501,6 +501,7 @@ pub fn build_hand(
             x_last_t: x_acc,
             own_vars,
             pad: spec.pad.clone(),
+            structural_compliance: 0.0,
         });
     }
     let max_chain_len = out_fingers

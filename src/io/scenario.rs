@@ -120,6 +120,8 @@ struct AnalysisEntry {
     alpha_cap: Option<f64>,
     alpha_tolerance: Option<f64>,
     step_tolerance: Option<f64>,
+    ik_tolerance: Option<f64>,
+    track_tolerance: Option<f64>,
     q_start: Option<Vec<f64>>,
 }
 
@@ -634,6 +636,27 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             *slot = v;
         }
     }
+    // Physical tolerances (m): the floor is the round-off at this grasp's scale.
+    let scale = crate::analysis::grasp_scale(&x_wo, &x0_oc);
+    for (name, v, slot) in [
+        (
+            "analysis.ik_tolerance",
+            a.ik_tolerance,
+            &mut settings.ik_tolerance,
+        ),
+        (
+            "analysis.track_tolerance",
+            a.track_tolerance,
+            &mut settings.track_tolerance,
+        ),
+    ] {
+        if let Some(v) = v {
+            if let Some(m) = crate::analysis::tolerance_problem(v, scale) {
+                return Err(bad(name, m));
+            }
+            *slot = Some(v);
+        }
+    }
     let q_start = match &a.q_start {
         None => model.mid_configuration(),
         Some(q) => {
@@ -735,7 +758,7 @@ impl Scenario {
             Error::CannotFollow { misses, .. } => {
                 format!("{} (or squeeze.lambda)", contacts(misses))
             }
-            Error::SingularFinger { contact, .. } => format!("contact[{contact}]"),
+            Error::RigidFinger { contact, .. } => format!("contact[{contact}]"),
             Error::PatternNotInternal { .. } => "squeeze.pattern".to_string(),
             Error::PatternPulls { contact, .. } | Error::PatternOutsideCone { contact, .. } => {
                 pattern_or(format!("contact[{contact}]"))

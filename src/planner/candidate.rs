@@ -209,7 +209,7 @@ impl Reason {
             Error::Unreachable { .. }
             | Error::ContactsUnreachable { .. }
             | Error::CannotFollow { .. } => Reason::Unreachable,
-            Error::SingularFinger { .. } => Reason::Singular,
+            Error::RigidFinger { .. } => Reason::Singular,
             Error::PreloadEnergy { .. } => Reason::Energy,
             Error::Object(o) => match o {
                 ObjectError::Layout(_) => Reason::Layout,

@@ -573,18 +573,16 @@ fn fixed_placement_failure(sc: &Scenario, design: &Design) -> Option<NoFeasible>
     };
     let hand = grasp.hand;
     let x0 = &grasp.object.x0_oc;
+    // The placement tolerance of the preload (a bad one fails every candidate alike,
+    // so their own evaluation reports it).
+    let ik = sc
+        .settings
+        .placement_ik(crate::analysis::grasp_scale(&grasp.x_wo, x0))
+        .ok()?;
     let place = |fingers: &[usize], x_oc: &[nalgebra::Isometry3<f64>]| {
         let mut data = crate::hand::HandData::new(hand);
         let mut q = sc.q_start.clone();
-        crate::grasp::place_fingers(
-            hand,
-            &mut data,
-            &grasp.x_wo,
-            fingers,
-            x_oc,
-            &mut q,
-            &sc.settings.ik,
-        )
+        crate::grasp::place_fingers(hand, &mut data, &grasp.x_wo, fingers, x_oc, &mut q, &ik)
     };
     let e = place(&grasp.fingers, x0).err()?;
     // Placement names every contact it misses (ContactsUnreachable) or the one finger

@@ -165,7 +165,7 @@ pub fn is_named_refusal(e: &Error) -> bool {
         Error::Unreachable { .. }
             | Error::ContactsUnreachable { .. }
             | Error::CannotFollow { .. }
-            | Error::SingularFinger { .. }
+            | Error::RigidFinger { .. }
             | Error::FramesUnsettled { .. }
             | Error::PatternPulls { .. }
             | Error::PatternOutsideCone { .. }
