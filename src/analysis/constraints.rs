@@ -91,6 +91,12 @@ pub fn label(b: &Binding, hand: &HandModel, fingers: &[usize]) -> String {
 /// object's E_max (J).
 pub fn result_label(r: &AlphaMax, e_max: f64, hand: &HandModel, fingers: &[usize]) -> String {
     let base = label(&r.binding, hand, fingers);
+    if let (ConstraintKind::Uncontrollable, Some(u)) = (r.binding.kind, &r.unresisted) {
+        return format!(
+            "{base}: no contact force can resist {}; remedy: soft-finger contacts (a pad patch that also transmits a moment about its normal) or another contact layout (a contact off the line through the others, so that G has rank 6)",
+            describe_wrench(u)
+        );
+    }
     if r.binding.kind == ConstraintKind::Energy && r.alpha_max == 0.0 && r.limit.energy > e_max {
         format!(
             "{base}: the preload stores {:.3e} J, above E_max = {e_max:.3e} J",
@@ -98,6 +104,33 @@ pub fn result_label(r: &AlphaMax, e_max: f64, hand: &HandModel, fingers: &[usize
         )
     } else {
         base
+    }
+}
+
+/// A unit wrench (force; moment about O's origin) in W for people: a moment about an
+/// axis, a force along one, or both.
+pub fn describe_wrench(u: &[f64; 6]) -> String {
+    let f = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+    let m = (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]).sqrt();
+    let axis = |a: &[f64]| {
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        format!("({:.3}, {:.3}, {:.3})", a[0] / n, a[1] / n, a[2] / n)
+    };
+    if f <= 1e-6 * m {
+        format!(
+            "the moment about the axis {} (W) through O's origin (with two point contacts: the line through them)",
+            axis(&u[3..6])
+        )
+    } else if m <= 1e-6 * f {
+        format!("the force along {} (W)", axis(&u[0..3]))
+    } else {
+        format!(
+            "the wrench with force {:.3} along {} and moment {:.3} about {} (W, about O's origin)",
+            f,
+            axis(&u[0..3]),
+            m,
+            axis(&u[3..6])
+        )
     }
 }
 

@@ -11,6 +11,7 @@ use super::evaluate::{
 };
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::{Error, Result};
+use nalgebra::Vector3;
 
 /// The state at the limit, for reports.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -53,6 +54,11 @@ pub struct AlphaMax {
     pub steps: usize,
     /// State evaluations in all (accepted and rejected steps, crossing search).
     pub evaluations: usize,
+    /// For an uncontrollable direction (binding `Uncontrollable`), the unit wrench in
+    /// W (force; moment about O's origin) that no contact force can resist: the
+    /// direction's component outside range(G), normalised. With two point contacts it
+    /// is the moment about the line through them. `None` otherwise.
+    pub unresisted: Option<[f64; 6]>,
 }
 
 /// How the path is stepped by [`integrate_to`].
@@ -104,7 +110,14 @@ pub(crate) fn uncontrollable(
 ) -> Option<AlphaMax> {
     let outside = (ws.a_o - ws.p_range * ws.a_o).norm();
     let min0 = cons.evaluate(grasp, ws, &pre.state.q, f_scale);
-    let binding = if outside > 1e-9 * ws.a_o.norm() {
+    let unresisted = (outside > 1e-9 * ws.a_o.norm()).then(|| {
+        let u = (ws.a_o - ws.p_range * ws.a_o) / outside;
+        let r_wo = pre.state.x_wo.rotation;
+        let f = r_wo * Vector3::new(u[0], u[1], u[2]);
+        let m = r_wo * Vector3::new(u[3], u[4], u[5]);
+        [f.x, f.y, f.z, m.x, m.y, m.z]
+    });
+    let binding = if unresisted.is_some() {
         Binding::of(ConstraintKind::Uncontrollable)
     } else if min0 < 0.0 {
         cons.binding().expect("a violated constraint")
@@ -132,6 +145,7 @@ pub(crate) fn uncontrollable(
         },
         steps: 0,
         evaluations: 1,
+        unresisted,
     })
 }
 
@@ -382,6 +396,7 @@ pub fn alpha_max(
                         limit,
                         steps,
                         evaluations,
+                        unresisted: None,
                     });
                 }
                 h = h_eff * step_factor(err, tol);
@@ -483,6 +498,7 @@ pub fn alpha_max(
                 limit,
                 steps,
                 evaluations,
+                unresisted: None,
             });
         }
     }

@@ -172,6 +172,7 @@ pub fn alpha_max_linear(
         },
         steps: 0,
         evaluations: 2,
+        unresisted: None,
     })
 }
 
