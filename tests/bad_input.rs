@@ -201,7 +201,9 @@ const CASES: &[Case] = &[
                  Replace(T1, "diameter = 0.01 ", "diameter = 0.002 "),
                  Replace(T1, "finger = \"f2\"\nx = -0.1", "finger = \"f2\"\nx = -0.08"),
                  Replace(T1, "finger = \"f3\"\nx = 0.1", "finger = \"f3\"\nx = 0.08")],
-        args: EVAL, code: 2, file: T1, field: "contact[", also: &["singular"] },
+        // Stretched fingers: their pads comply, so the rank is no error (issue 10),
+        // but the fingers cannot follow the pads' compression.
+        args: EVAL, code: 2, file: T1, field: "contact[", also: &["cannot follow", "residual"] },
     Case { name: "scn_contact_mu_negative", edits: &[Replace(T1, "side = \"+y\"", "side = \"+y\"\nmu = -0.1")],
         args: EVAL, code: 2, file: T1, field: "contact[0].mu", also: &[">= 0"] },
     Case { name: "scn_contact_kp_zero",

@@ -123,8 +123,13 @@ fn evaluate_with(
                 .map(|i| pre.f_c[3 * i + 2])
                 .fold(f64::INFINITY, f64::min);
             let tol = settings.alpha_tolerance + 1e-12 + 1e-14 * f_max / f_min;
+            // And at alpha_max = 0 (a joint at its limit from the start, now that a
+            // nearly straight finger whose pad complies is accepted, issue 10) the
+            // relative bound is 0: the bracket's feasible end then lies within
+            // round-off of the load against the forces, 1e-15 f_max (N per unit of
+            // the unit directions here).
             assert!(
-                (a_l - a_f).abs() <= tol * a_l,
+                (a_l - a_f).abs() <= tol * a_l + 1e-15 * f_max,
                 "{case}: linear mode {a_l} vs frozen continuation {a_f} ({:?} / {:?})",
                 three[0].binding,
                 three[1].binding

@@ -403,6 +403,9 @@ fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
     (lo2, hi2)
 }
 
+/// Fraction of the tolerance to which [`lm_solve`] iterates once it has met it.
+const POLISH: f64 = 1e-3;
+
 /// Stack residuals (and, with `with_jac`, transposed Jacobians) at `ws.q_try`;
 /// returns the largest pad-centre residual (m).
 fn residual(
@@ -447,7 +450,12 @@ fn lm_solve(
     let mut cost = ws.err.rows(0, m).norm_squared();
     let mut lambda = -1.0;
     for _ in 0..s.max_iterations {
-        if res <= s.tolerance {
+        // Polish below the tolerance (quadratic convergence: an iteration or two), so
+        // that a result does not depend on where within the tolerance the iteration
+        // happened to stop (a physical tolerance of 1e-10 m would otherwise move
+        // alpha_max by 1e-9 relative between two equivalent scenes). Where round-off
+        // allows no further descent, the loop ends below.
+        if res <= POLISH * s.tolerance {
             break;
         }
         // Freeze variables at a limit that the descent direction J^T e pushes outward.
