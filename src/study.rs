@@ -16,6 +16,11 @@ pub struct Table {
     pub cells: Vec<Vec<AlphaMax>>,
     /// The preload of each column: forces in contact frames (N), per contact.
     pub preload_forces: Vec<Vec<[f64; 3]>>,
+    /// The preload of each column: per contact, the part of the pad's compression
+    /// its finger could not follow (m, [`Preloaded::untracked`]).
+    pub preload_untracked: Vec<Vec<f64>>,
+    /// The placement and tracking tolerances of the first column's preload (m).
+    pub tolerances: [f64; 2],
 }
 
 /// Preload the grasp of one variant and evaluate every direction of the scenario, on
@@ -56,10 +61,16 @@ fn column(
 pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut cols = Vec::new();
     let mut preload_forces = Vec::new();
+    let mut preload_untracked = Vec::new();
+    let mut tolerances = [0.0; 2];
     let mut ws = None;
-    for v in &sc.variants {
+    for (k, v) in sc.variants.iter().enumerate() {
         let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
         preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
+        preload_untracked.push(pre.untracked.clone());
+        if k == 0 {
+            tolerances = [pre.ik_tolerance, pre.track_tolerance];
+        }
         cols.push(c);
     }
     let cells = (0..sc.directions.len())
@@ -70,6 +81,8 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
         variants: sc.variants.iter().map(|v| v.label.clone()).collect(),
         cells,
         preload_forces,
+        preload_untracked,
+        tolerances,
     })
 }
 

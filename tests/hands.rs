@@ -532,3 +532,84 @@ fn a_planar_finger_with_a_rigid_pad_is_refused_naming_the_direction() {
     let g = sc.grasp(None).unwrap();
     preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
 }
+
+/// `graspwell evaluate` on the generated scenario of `case`, written to a scratch
+/// folder (its hand by absolute path): text and JSON.
+fn cli_evaluate(case: &HandCase) -> (String, serde_json::Value) {
+    let dir = std::env::temp_dir().join(format!(
+        "graspwell-hands-{}-{}",
+        case.file.trim_end_matches(".toml"),
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let hand = fixtures().join(case.file);
+    let text = scenario_text(case, case.lambda).replace(
+        &format!("hand = \"{}\"", case.file),
+        &format!("hand = {:?}", hand.display().to_string()),
+    );
+    let path = dir.join("grasp.toml");
+    std::fs::write(&path, text).unwrap();
+    let run = |json: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_graspwell"));
+        c.arg("evaluate").arg(&path);
+        if json {
+            c.arg("--json");
+        }
+        let o = c.output().unwrap();
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            case.file,
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let (text, json) = (run(false), run(true));
+    std::fs::remove_dir_all(&dir).ok();
+    (text, serde_json::from_str(&json).unwrap())
+}
+
+#[test]
+fn evaluate_reports_untracked_preload_and_unresisted_wrenches() {
+    let Some(_) =
+        common::shared_robots_dir("evaluate_reports_untracked_preload_and_unresisted_wrenches")
+    else {
+        return;
+    };
+    // Barrett f3 has two joints: the text says what it left to its pad, the JSON
+    // gives every contact's untracked part and the tolerances.
+    let case = CASES
+        .iter()
+        .find(|c| c.file == "barrett_hand.toml")
+        .unwrap();
+    let (text, json) = cli_evaluate(case);
+    assert!(
+        text.contains("finger 'f3' (contact 2) follows the object in the least-squares sense"),
+        "{text}"
+    );
+    let u = json["preload_untracked"][0].as_array().unwrap();
+    assert_eq!(u.len(), 3);
+    let track = json["track_tolerance"].as_f64().unwrap();
+    let f3 = u[2].as_f64().unwrap();
+    assert!(
+        f3 > json["ik_tolerance"].as_f64().unwrap() && f3 <= track,
+        "{json}"
+    );
+    // The Franka hand: the moment about the line through its contacts is explained.
+    let case = CASES.iter().find(|c| c.file == "franka_hand.toml").unwrap();
+    let (text, json) = cli_evaluate(case);
+    let row = text.lines().find(|l| l.starts_with("+my")).unwrap();
+    assert!(
+        row.contains(
+            "0.000 (uncontrollable direction: no contact force can resist the moment about the axis"
+        ),
+        "{row}"
+    );
+    assert!(row.contains("soft-finger"), "{row}");
+    let cell = &json["cells"][8][0];
+    assert_eq!(cell["binding"]["kind"], "uncontrollable");
+    let m = cell["unresisted"].as_array().unwrap();
+    assert_eq!(m.len(), 6);
+    // Controllable rows have none.
+    assert!(json["cells"][0][0]["unresisted"].is_null());
+}

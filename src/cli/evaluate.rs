@@ -39,6 +39,18 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
         "squeeze lambda = {} N, hand {}",
         sc.squeeze.lambda, sc.hand.model.name
     );
+    // Fingers that followed the preload in the least-squares sense only (fewer than
+    // three degrees of freedom at their contact): what they left to the pad.
+    for (i, &k) in sc.fingers.iter().enumerate() {
+        let u = t.preload_untracked.iter().map(|c| c[i]).fold(0.0, f64::max);
+        if u > t.tolerances[0] {
+            let _ = writeln!(
+                out,
+                "preload: finger '{}' (contact {i}) follows the object in the least-squares sense; {u:.3e} m of its pad's compression is left untracked and taken up by the pad (tracking tolerance {:.3e} m)",
+                sc.hand.model.fingers[k].name, t.tolerances[1]
+            );
+        }
+    }
     let texts: Vec<Vec<String>> = t
         .cells
         .iter()
@@ -87,6 +99,12 @@ struct TableJson<'a> {
     /// cells[row][col] with the binding constraint's label added.
     cells: Vec<Vec<CellJson<'a>>>,
     preload_forces: &'a [Vec<[f64; 3]>],
+    /// Per column and contact, the pad compression its finger could not follow (m).
+    preload_untracked: &'a [Vec<f64>],
+    /// Placement (IK) tolerance used (m).
+    ik_tolerance: f64,
+    /// Preload tracking tolerance used (m).
+    track_tolerance: f64,
 }
 
 #[derive(serde::Serialize)]
@@ -118,6 +136,9 @@ impl<'a> TableJson<'a> {
                 })
                 .collect(),
             preload_forces: &t.preload_forces,
+            preload_untracked: &t.preload_untracked,
+            ik_tolerance: t.tolerances[0],
+            track_tolerance: t.tolerances[1],
         }
     }
 }
