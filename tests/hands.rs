@@ -16,8 +16,8 @@ mod common;
 use std::path::PathBuf;
 
 use graspwell::analysis::{
-    AlphaMax, ConstraintKind, Direction, Settings, Stepping, TaskDirection, alpha_max,
-    alpha_max_linear, integrate_to, preload, result_label,
+    AlphaMax, ConstraintKind, Direction, Settings, Stepping, TaskDirection, UNCONTROLLABLE_REMEDY,
+    alpha_max, alpha_max_linear, integrate_to, preload, result_label,
 };
 use graspwell::hand::{HandData, angular_jacobian, forward_kinematics, load_hand, point_jacobian};
 use graspwell::io::{Scenario, parse_scenario};
@@ -403,8 +403,12 @@ fn a_parallel_gripper_explains_its_uncontrollable_moment() {
                 "{u:?} against the line {axis}"
             );
             let text = result_label(&r, sc.e_max, &sc.hand.model, &sc.fingers);
-            for w in ["moment about the axis", "soft-finger", "contact layout"] {
-                assert!(text.contains(w), "{text}");
+            assert!(
+                text.contains("no contact force resists the moment about"),
+                "{text}"
+            );
+            for w in ["soft-finger", "contact layout"] {
+                assert!(UNCONTROLLABLE_REMEDY.contains(w));
             }
         }
     }
@@ -565,7 +569,9 @@ fn cli_evaluate(case: &HandCase) -> (String, serde_json::Value) {
         String::from_utf8(o.stdout).unwrap()
     };
     let (text, json) = (run(false), run(true));
-    std::fs::remove_dir_all(&dir).ok();
+    if std::env::var_os("GRASPWELL_KEEP").is_none() {
+        std::fs::remove_dir_all(&dir).ok();
+    }
     (text, serde_json::from_str(&json).unwrap())
 }
 
@@ -601,13 +607,20 @@ fn evaluate_reports_untracked_preload_and_unresisted_wrenches() {
     let row = text.lines().find(|l| l.starts_with("+my")).unwrap();
     assert!(
         row.contains(
-            "0.000 (uncontrollable direction: no contact force can resist the moment about the axis"
+            "0.000 (uncontrollable direction: no contact force resists the moment about (0.000, 1.000, 0.000) (W)"
         ),
         "{row}"
     );
-    assert!(row.contains("soft-finger"), "{row}");
+    // The remedy once, under the table, and in the cell's JSON label.
+    assert_eq!(text.matches(UNCONTROLLABLE_REMEDY).count(), 1, "{text}");
     let cell = &json["cells"][8][0];
     assert_eq!(cell["binding"]["kind"], "uncontrollable");
+    assert!(
+        cell["binding_label"]
+            .as_str()
+            .unwrap()
+            .ends_with(UNCONTROLLABLE_REMEDY)
+    );
     let m = cell["unresisted"].as_array().unwrap();
     assert_eq!(m.len(), 6);
     // Controllable rows have none.

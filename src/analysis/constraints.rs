@@ -92,10 +92,7 @@ pub fn label(b: &Binding, hand: &HandModel, fingers: &[usize]) -> String {
 pub fn result_label(r: &AlphaMax, e_max: f64, hand: &HandModel, fingers: &[usize]) -> String {
     let base = label(&r.binding, hand, fingers);
     if let (ConstraintKind::Uncontrollable, Some(u)) = (r.binding.kind, &r.unresisted) {
-        return format!(
-            "{base}: no contact force can resist {}; remedy: soft-finger contacts (a pad patch that also transmits a moment about its normal) or another contact layout (a contact off the line through the others, so that G has rank 6)",
-            describe_wrench(u)
-        );
+        return format!("{base}: no contact force resists {}", describe_wrench(u));
     }
     if r.binding.kind == ConstraintKind::Energy && r.alpha_max == 0.0 && r.limit.energy > e_max {
         format!(
@@ -107,6 +104,10 @@ pub fn result_label(r: &AlphaMax, e_max: f64, hand: &HandModel, fingers: &[usize
     }
 }
 
+/// What to do about an uncontrollable direction (printed once under a table, and
+/// appended to the JSON `binding_label` of such a cell).
+pub const UNCONTROLLABLE_REMEDY: &str = "remedy for an uncontrollable direction: soft-finger contacts (a pad patch that also transmits a moment about its normal) or another contact layout (a contact off the line through the others, so that G has rank 6)";
+
 /// A unit wrench (force; moment about O's origin) in W for people: a moment about an
 /// axis, a force along one, or both.
 pub fn describe_wrench(u: &[f64; 6]) -> String {
@@ -114,13 +115,12 @@ pub fn describe_wrench(u: &[f64; 6]) -> String {
     let m = (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]).sqrt();
     let axis = |a: &[f64]| {
         let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        format!("({:.3}, {:.3}, {:.3})", a[0] / n, a[1] / n, a[2] / n)
+        // Rounded first, so that a component of -1e-17 prints as 0.000, not -0.000.
+        let c = |v: f64| (v / n * 1e3).round() / 1e3 + 0.0;
+        format!("({:.3}, {:.3}, {:.3})", c(a[0]), c(a[1]), c(a[2]))
     };
     if f <= 1e-6 * m {
-        format!(
-            "the moment about the axis {} (W) through O's origin (with two point contacts: the line through them)",
-            axis(&u[3..6])
-        )
+        format!("the moment about {} (W) through O's origin", axis(&u[3..6]))
     } else if m <= 1e-6 * f {
         format!("the force along {} (W)", axis(&u[0..3]))
     } else {

@@ -16,7 +16,9 @@ mod optimal;
 mod preload;
 pub mod validate;
 
-pub use constraints::{Binding, ConstraintKind, describe_wrench, label, result_label};
+pub use constraints::{
+    Binding, ConstraintKind, UNCONTROLLABLE_REMEDY, describe_wrench, label, result_label,
+};
 pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};
 pub use evaluate::{State, Workspace};
 pub use linear::alpha_max_linear;

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, result_label};
+use crate::analysis::{AlphaMax, UNCONTROLLABLE_REMEDY, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
 use crate::study::{SweepParam, Table};
@@ -85,6 +85,9 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
         }
         out.push('\n');
     }
+    if t.cells.iter().flatten().any(|c| c.unresisted.is_some()) {
+        let _ = writeln!(out, "{UNCONTROLLABLE_REMEDY}");
+    }
     Ok(out)
 }
 
@@ -129,7 +132,13 @@ impl<'a> TableJson<'a> {
                 .map(|row| {
                     row.iter()
                         .map(|c| CellJson {
-                            binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                            binding_label: match c.unresisted {
+                                Some(_) => format!(
+                                    "{}; {UNCONTROLLABLE_REMEDY}",
+                                    result_label(c, sc.e_max, &sc.hand.model, &sc.fingers)
+                                ),
+                                None => result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                            },
                             result: c,
                         })
                         .collect()
