@@ -261,10 +261,14 @@ pub fn preload(
         for (i, (t, p)) in targets.iter().zip(&p_tc).enumerate() {
             let r = (data.x_wt[t.finger] * Point3::from(*p) - t.p_w).norm();
             // NaN-safe: a residual that is not a number fails.
-            worst = if r.is_nan() { f64::NAN } else { worst.max(r) };
+            worst = if r.is_nan() || worst.is_nan() {
+                f64::NAN
+            } else {
+                worst.max(r)
+            };
             untracked[i] = untracked[i].max(r);
         }
-        if !(worst <= track_tol) {
+        if worst.is_nan() || worst > track_tol {
             return Err(Error::CannotFollow {
                 lambda,
                 misses: crate::grasp::misses(hand, &data, &targets, &p_tc, track_tol),
