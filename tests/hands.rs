@@ -19,7 +19,9 @@ use graspwell::analysis::{
     AlphaMax, ConstraintKind, Direction, Settings, Stepping, TaskDirection, UNCONTROLLABLE_REMEDY,
     alpha_max, alpha_max_linear, integrate_to, preload, result_label,
 };
-use graspwell::hand::{HandData, angular_jacobian, forward_kinematics, load_hand, point_jacobian};
+use graspwell::hand::{
+    HandData, angular_jacobian, forward_kinematics, load_hand, parse_hand, point_jacobian,
+};
 use graspwell::io::{Scenario, parse_scenario};
 use graspwell::planner::{Planner, workspace};
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
@@ -625,4 +627,30 @@ fn evaluate_reports_untracked_preload_and_unresisted_wrenches() {
     assert_eq!(m.len(), 6);
     // Controllable rows have none.
     assert!(json["cells"][0][0]["unresisted"].is_null());
+}
+
+#[test]
+fn a_bad_structural_compliance_is_refused_naming_the_file_and_the_field() {
+    let path = common::crate_root().join("robots/paper_hand.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let with = |v: &str| {
+        text.replacen(
+            "\nmu = ",
+            &format!("\nstructural_compliance = {v}\nmu = "),
+            1,
+        )
+    };
+    for (v, what) in [
+        ("-1e-6", ">= 0 m/N"),
+        ("nan", "finite"),
+        ("2.0", "above the largest"),
+    ] {
+        let e = parse_hand(&with(v), &path).unwrap_err().to_string();
+        for w in ["paper_hand.toml", "finger[0].structural_compliance", what] {
+            assert!(e.contains(w), "{v}: {e}");
+        }
+    }
+    let h = parse_hand(&with("1e-6"), &path).unwrap();
+    assert_eq!(h.model.fingers[0].structural_compliance, 1e-6);
+    assert_eq!(h.model.fingers[1].structural_compliance, 0.0);
 }
