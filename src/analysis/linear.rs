@@ -193,6 +193,7 @@ pub fn alpha_max_linear(
         },
         steps: 0,
         evaluations: 2,
+        unresisted: None,
     })
 }
 

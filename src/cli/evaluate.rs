@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, label, result_label};
+use crate::analysis::{AlphaMax, UNCONTROLLABLE_REMEDY, label, result_label};
 use crate::error::{Error, Result};
 use crate::io::Scenario;
 use crate::study::{SweepParam, Table};
@@ -39,6 +39,18 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
         "squeeze lambda = {} N, hand {}",
         sc.squeeze.lambda, sc.hand.model.name
     );
+    // Fingers that followed the preload in the least-squares sense only (fewer than
+    // three degrees of freedom at their contact): what they left to the pad.
+    for (i, &k) in sc.fingers.iter().enumerate() {
+        let u = t.preload_untracked.iter().map(|c| c[i]).fold(0.0, f64::max);
+        if u > t.tolerances[0] {
+            let _ = writeln!(
+                out,
+                "preload: finger '{}' (contact {i}) follows the object in the least-squares sense; {u:.3e} m of its pad's compression is left untracked and taken up by the pad (tracking tolerance {:.3e} m)",
+                sc.hand.model.fingers[k].name, t.tolerances[1]
+            );
+        }
+    }
     let texts: Vec<Vec<String>> = t
         .cells
         .iter()
@@ -73,6 +85,9 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
         }
         out.push('\n');
     }
+    if t.cells.iter().flatten().any(|c| c.unresisted.is_some()) {
+        let _ = writeln!(out, "{UNCONTROLLABLE_REMEDY}");
+    }
     Ok(out)
 }
 
@@ -87,6 +102,12 @@ struct TableJson<'a> {
     /// cells[row][col] with the binding constraint's label added.
     cells: Vec<Vec<CellJson<'a>>>,
     preload_forces: &'a [Vec<[f64; 3]>],
+    /// Per column and contact, the pad compression its finger could not follow (m).
+    preload_untracked: &'a [Vec<f64>],
+    /// Placement (IK) tolerance used (m).
+    ik_tolerance: f64,
+    /// Preload tracking tolerance used (m).
+    track_tolerance: f64,
 }
 
 #[derive(serde::Serialize)]
@@ -111,13 +132,22 @@ impl<'a> TableJson<'a> {
                 .map(|row| {
                     row.iter()
                         .map(|c| CellJson {
-                            binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                            binding_label: match c.unresisted {
+                                Some(_) => format!(
+                                    "{}; {UNCONTROLLABLE_REMEDY}",
+                                    result_label(c, sc.e_max, &sc.hand.model, &sc.fingers)
+                                ),
+                                None => result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                            },
                             result: c,
                         })
                         .collect()
                 })
                 .collect(),
             preload_forces: &t.preload_forces,
+            preload_untracked: &t.preload_untracked,
+            ik_tolerance: t.tolerances[0],
+            track_tolerance: t.tolerances[1],
         }
     }
 }

@@ -245,7 +245,7 @@ impl Reason {
             Error::Unreachable { .. }
             | Error::ContactsUnreachable { .. }
             | Error::CannotFollow { .. } => Reason::Unreachable,
-            Error::SingularFinger { .. } => Reason::Singular,
+            Error::RigidFinger { .. } => Reason::Singular,
             Error::Collision { .. } => Reason::Collision,
             Error::PreloadEnergy { .. } => Reason::Energy,
             Error::Object(o) => match o {
