@@ -14,13 +14,13 @@
 //! - [`Shape::Sphere`]: centred on O's origin.
 //! - [`Shape::Capsule`]: axis z of O; a segment from -h to +h on z swept by a ball.
 //! - [`Shape::Beam`]: a long cylinder with its axis along x of O and O at the middle of
-//!   the axis (MODEL.md's beam frames), end discs included.
+//!   the axis (docs/model.md's beam frames), end discs included.
 //! - [`Shape::Mesh`]: a closed, consistently outward-oriented triangle mesh.
 //!
 //! One [`SurfacePoint`] type names a point on any of them by its surface coordinates.
 //! Tangent convention of contact frames (z is always the INWARD normal): on a box the
 //! face's u direction; on the side of a cylinder, capsule or beam the axis direction (+z,
-//! or +x for the beam, as MODEL.md's beam frames, so that the beam's frames are those of
+//! or +x for the beam, as docs/model.md's beam frames, so that the beam's frames are those of
 //! `planner::beam_contact_frame` bit for bit); on flat caps the outward radial direction;
 //! on a sphere or a capsule's domes the "north" tangent (direction of increasing
 //! elevation, which is +z on the equator and so continues the side's convention); on a
@@ -78,7 +78,7 @@ pub enum Shape {
         half_height: f64,
     },
     /// A beam: a cylinder of `radius` (m) whose axis is the x axis of O, from
-    /// x = -length/2 to +length/2 (m), O at the middle of the axis (MODEL.md).
+    /// x = -length/2 to +length/2 (m), O at the middle of the axis (docs/model.md).
     Beam {
         /// Radius (m, > 0).
         radius: f64,
