@@ -1232,3 +1232,51 @@ fn objects_with_a_shape_are_drawn_as_their_shape() {
     assert_eq!(m.triangles.len(), mesh.triangles().len());
     assert_eq!(m.vertices.len(), mesh.vertices().len());
 }
+
+/// The FE rod's axis at the limit: held at O's section (no offset there), offsets from
+/// the straight axis scale by the stated factor, and the largest equals the reported
+/// deflection.
+#[test]
+fn the_fe_rod_axis_is_held_at_o_and_scales_by_the_stated_factor() {
+    let sc = load_scenario(&root().join("examples/paper_table1_fe.toml")).unwrap();
+    let opts = |f| ShowOptions {
+        direction: Some(2),
+        exaggeration: f,
+    };
+    let one = build_scene(&sc, None, &opts(Some(1.0))).unwrap().object;
+    let ten = build_scene(&sc, None, &opts(Some(10.0))).unwrap().object;
+    assert!(
+        one.cylinder.is_some() && one.note.contains("FE rod"),
+        "{}",
+        one.note
+    );
+    assert_eq!(one.deformed_axis.len(), ten.deformed_axis.len());
+    let o = v3(one.x_wo_limit.unwrap().translation);
+    let ex = rot(&one.x_wo_limit.unwrap().rotation)
+        .column(0)
+        .into_owned();
+    let mut worst: f64 = 0.0;
+    let mut at_o = f64::INFINITY;
+    for (a, b) in one.deformed_axis.iter().zip(&ten.deformed_axis) {
+        let (ra, rb) = (v3(*a) - o, v3(*b) - o);
+        let (xa, xb) = (ra.dot(&ex), rb.dot(&ex));
+        // Offsets from the undeformed axis point at the same parameter x (the sampled
+        // x is the undeformed one; the axial displacement is part of the offset).
+        let (oa, ob) = (ra - ex * xa, rb - ex * xb);
+        assert!(
+            (ob - oa * 10.0).norm() <= 1e-12 + 1e-9 * ob.norm(),
+            "{oa} {ob}"
+        );
+        worst = worst.max(oa.norm());
+        if xa.abs() < 1e-9 {
+            at_o = oa.norm();
+        }
+    }
+    assert!(at_o <= 1e-15, "offset at the hold {at_o}");
+    assert!(worst > 1e-6 && worst < 1e-3, "{worst}");
+    assert!(
+        (worst - one.max_deflection).abs() <= 1e-12,
+        "{worst} vs {}",
+        one.max_deflection
+    );
+}

@@ -992,14 +992,18 @@ fn object_view(
         radius,
     });
     v.note = format!("beam, length {} m, diameter {} m", length, 2.0 * radius);
-    let ObjectKind::Beam(beam) = &grasp.object.kind else {
-        // The FE rod's deflection line is not drawn yet.
-        v.note = format!(
-            "FE rod, length {} m, diameter {} m; drawn undeformed (its deflection at the limit is not drawn yet)",
-            length,
-            2.0 * radius
-        );
-        return v;
+    let beam = match &grasp.object.kind {
+        ObjectKind::Beam(beam) => beam,
+        ObjectKind::Fe(fe) => {
+            v.note = format!(
+                "FE rod, length {} m, diameter {} m; deflection relative to its section at O",
+                length,
+                2.0 * radius
+            );
+            fe_axis(&mut v, fe, grasp, limit, x_wo_limit, exaggeration, *length);
+            return v;
+        }
+        _ => return v,
     };
     let (Some((d, r)), Some(xl)) = (limit, x_wo_limit) else {
         return v;
@@ -1053,6 +1057,64 @@ fn object_view(
         })
         .collect();
     v
+}
+
+/// The FE rod's axis at the limit state (docs/model.md section 11.2): the rod's own
+/// nodal displacements under the limit's contact forces (finger on object, turned into
+/// O by the undeformed contact frames, as C_obj is built), held at O's section, so the
+/// deflection is relative to that section; in W through the limit pose, the deflection
+/// multiplied by the stated factor.
+fn fe_axis(
+    v: &mut ObjectView,
+    fe: &crate::object::fe_rod::FeContacts,
+    grasp: &Grasp,
+    limit: Option<(&ShowDirection, &AlphaMax)>,
+    x_wo_limit: Option<&Isometry3<f64>>,
+    exaggeration: Option<f64>,
+    length: f64,
+) {
+    let (Some((_, r)), Some(xl)) = (limit, x_wo_limit) else {
+        return;
+    };
+    let loads: Vec<crate::object::fe_rod::PointLoad> = grasp
+        .object
+        .x0_oc
+        .iter()
+        .zip(&r.limit.f_c)
+        .map(|(x, f)| crate::object::fe_rod::PointLoad {
+            point: x.translation.vector,
+            force: x.rotation * Vector3::from(*f),
+        })
+        .collect();
+    let u = fe.rod.nodal_displacements(&loads);
+    const SAMPLES: usize = 61;
+    let axis: Vec<(f64, Vector3<f64>)> = (0..SAMPLES)
+        .map(|k| {
+            let x = -0.5 * length + length * k as f64 / (SAMPLES - 1) as f64;
+            (x, fe.rod.axis_motion(&u, x).fixed_rows::<3>(0).into_owned())
+        })
+        .collect();
+    // Deflection: the transverse part (the axial one is drawn too, but is not bending).
+    let vmax = axis.iter().fold(0.0f64, |m, (_, d)| m.max(d.y.hypot(d.z)));
+    if !vmax.is_finite() {
+        return;
+    }
+    let factor = exaggeration.unwrap_or_else(|| {
+        if vmax > 0.0 {
+            nice_floor(0.02 / vmax).max(1.0)
+        } else {
+            1.0
+        }
+    });
+    v.exaggeration = factor;
+    v.max_deflection = vmax;
+    v.deformed_axis = axis
+        .iter()
+        .map(|(x, d)| {
+            let p = xl * nalgebra::Point3::from(Vector3::x() * *x + d * factor);
+            [p.x, p.y, p.z]
+        })
+        .collect();
 }
 
 #[cfg(test)]
