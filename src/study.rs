@@ -1,7 +1,10 @@
 //! Studies over a scenario: the table of alpha_max per direction and object variant
 //! (the paper's Table 1) and sweeps of alpha_max against a parameter (Figure 4).
 
-use crate::analysis::{AlphaMax, Preloaded, Workspace, alpha_max, alpha_max_linear, preload};
+use crate::analysis::{
+    AlphaMax, Preloaded, UNCONTROLLABLE_REMEDY, Workspace, alpha_max, alpha_max_linear, preload,
+    result_label,
+};
 use crate::error::Result;
 use crate::io::Scenario;
 
@@ -171,4 +174,71 @@ pub fn sweep_with(
         f(v, &results);
     }
     Ok(())
+}
+
+/// The report of a table as `graspwell evaluate --json` prints it (and the Python
+/// package returns it): the scenario, units, mode, the cells with their binding
+/// constraint's label (and, for an uncontrollable direction, the remedy), the preload's
+/// forces and untracked compression, and the tolerances used. Serialise it with serde.
+#[derive(serde::Serialize)]
+pub struct TableReport<'a> {
+    scenario: String,
+    units: &'static str,
+    mode: &'static str,
+    lambda: f64,
+    directions: &'a [String],
+    variants: &'a [String],
+    /// cells[row][col] with the binding constraint's label added.
+    cells: Vec<Vec<CellReport<'a>>>,
+    preload_forces: &'a [Vec<[f64; 3]>],
+    /// Per column and contact, the pad compression its finger could not follow (m).
+    preload_untracked: &'a [Vec<f64>],
+    /// Placement (IK) tolerance used (m).
+    ik_tolerance: f64,
+    /// Preload tracking tolerance used (m).
+    track_tolerance: f64,
+}
+
+/// One cell of a [`TableReport`]: alpha_max and its limit state, with a label.
+#[derive(serde::Serialize)]
+pub struct CellReport<'a> {
+    binding_label: String,
+    #[serde(flatten)]
+    result: &'a AlphaMax,
+}
+
+impl<'a> TableReport<'a> {
+    /// The report of table `t` of scenario `sc`.
+    pub fn new(sc: &Scenario, t: &'a Table) -> Self {
+        TableReport {
+            scenario: sc.path.display().to_string(),
+            units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
+            mode: if sc.linear { "linear" } else { "continuation" },
+            lambda: sc.squeeze.lambda,
+            directions: &t.directions,
+            variants: &t.variants,
+            cells: t
+                .cells
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|c| CellReport {
+                            binding_label: match c.unresisted {
+                                Some(_) => format!(
+                                    "{}; {UNCONTROLLABLE_REMEDY}",
+                                    result_label(c, sc.e_max, &sc.hand.model, &sc.fingers)
+                                ),
+                                None => result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
+                            },
+                            result: c,
+                        })
+                        .collect()
+                })
+                .collect(),
+            preload_forces: &t.preload_forces,
+            preload_untracked: &t.preload_untracked,
+            ik_tolerance: t.tolerances[0],
+            track_tolerance: t.tolerances[1],
+        }
+    }
 }

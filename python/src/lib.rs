@@ -591,7 +591,7 @@ impl Scenario {
                 ));
             }
             let t = graspwell::study::evaluate_table(&sc)?;
-            to_json(&table_json(&sc, &t))
+            to_json(&graspwell::study::TableReport::new(&sc, &t))
         })
         .map_err(|e| to_py(py, e))
     }
@@ -602,68 +602,6 @@ mod nalgebra_iso {
     pub type Iso = nalgebra::Isometry3<f64>;
 }
 
-/// The JSON of `graspwell evaluate --json` (src/cli/evaluate.rs, which the bindings do
-/// not link): the same fields in the same order.
-#[derive(serde::Serialize)]
-struct TableJson<'a> {
-    scenario: String,
-    units: &'static str,
-    mode: &'static str,
-    lambda: f64,
-    directions: &'a [String],
-    variants: &'a [String],
-    cells: Vec<Vec<CellJson<'a>>>,
-    preload_forces: &'a [Vec<[f64; 3]>],
-}
-
-#[derive(serde::Serialize)]
-struct CellJson<'a> {
-    binding_label: String,
-    #[serde(flatten)]
-    result: &'a AlphaMax,
-}
-
-fn table_json<'a>(sc: &LibScenario, t: &'a graspwell::study::Table) -> TableJson<'a> {
-    TableJson {
-        scenario: sc.path.display().to_string(),
-        units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
-        mode: if sc.linear { "linear" } else { "continuation" },
-        lambda: sc.squeeze.lambda,
-        directions: &t.directions,
-        variants: &t.variants,
-        cells: t
-            .cells
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .map(|c| CellJson {
-                        binding_label: result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
-                        result: c,
-                    })
-                    .collect()
-            })
-            .collect(),
-        preload_forces: &t.preload_forces,
-    }
-}
-
-/// The task's directions against the scenario's ceiling alpha_cap (as the command line
-/// checks them): errors name the task file and the direction.
-fn check_task(sc: &LibScenario, task: &graspwell::io::Task) -> Result<(), Error> {
-    for (j, d) in task.directions.iter().enumerate() {
-        if let Some(m) =
-            graspwell::analysis::validate::direction_problem(&d.direction, sc.settings.alpha_cap)
-        {
-            return Err(Error::input(
-                Source::File(task.path.clone()),
-                format!("direction[{j}] ('{}')", d.name),
-                format!("{m} (analysis.alpha_cap of {})", sc.path.display()),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The optimal internal forces of the scenario's own grasp against a task file
 /// (docs/model.md section 6), as the JSON text of `graspwell optimize-squeeze --json`.
 #[pyfunction]
@@ -671,7 +609,7 @@ fn optimize_squeeze_json(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> 
     py.detach(|| {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
-        check_task(sc, &task)?;
+        graspwell::io::check_task(sc, &task)?;
         let grasp = sc.grasp(None)?;
         let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings)
             .map_err(|e| sc.locate_error(e))?;
@@ -727,7 +665,7 @@ fn plan_json(
     let result = py.detach(|| -> Result<(String, String), Error> {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
-        check_task(sc, &task)?;
+        graspwell::io::check_task(sc, &task)?;
         let mut planner = Planner::from_scenario(sc, &task.directions)?;
         if let Some(b) = budget {
             planner = planner.budget(b);

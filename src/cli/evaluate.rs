@@ -18,7 +18,7 @@ fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
     // The table prints the same numbers as the JSON: check them once, on the JSON.
-    let report = TableJson::new(sc, t);
+    let report = crate::study::TableReport::new(sc, t);
     super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
         return super::to_json(&report);
@@ -89,67 +89,6 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
         let _ = writeln!(out, "{UNCONTROLLABLE_REMEDY}");
     }
     Ok(out)
-}
-
-#[derive(serde::Serialize)]
-struct TableJson<'a> {
-    scenario: String,
-    units: &'static str,
-    mode: &'static str,
-    lambda: f64,
-    directions: &'a [String],
-    variants: &'a [String],
-    /// cells[row][col] with the binding constraint's label added.
-    cells: Vec<Vec<CellJson<'a>>>,
-    preload_forces: &'a [Vec<[f64; 3]>],
-    /// Per column and contact, the pad compression its finger could not follow (m).
-    preload_untracked: &'a [Vec<f64>],
-    /// Placement (IK) tolerance used (m).
-    ik_tolerance: f64,
-    /// Preload tracking tolerance used (m).
-    track_tolerance: f64,
-}
-
-#[derive(serde::Serialize)]
-struct CellJson<'a> {
-    binding_label: String,
-    #[serde(flatten)]
-    result: &'a AlphaMax,
-}
-
-impl<'a> TableJson<'a> {
-    fn new(sc: &Scenario, t: &'a Table) -> Self {
-        TableJson {
-            scenario: sc.path.display().to_string(),
-            units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
-            mode: if sc.linear { "linear" } else { "continuation" },
-            lambda: sc.squeeze.lambda,
-            directions: &t.directions,
-            variants: &t.variants,
-            cells: t
-                .cells
-                .iter()
-                .map(|row| {
-                    row.iter()
-                        .map(|c| CellJson {
-                            binding_label: match c.unresisted {
-                                Some(_) => format!(
-                                    "{}; {UNCONTROLLABLE_REMEDY}",
-                                    result_label(c, sc.e_max, &sc.hand.model, &sc.fingers)
-                                ),
-                                None => result_label(c, sc.e_max, &sc.hand.model, &sc.fingers),
-                            },
-                            result: c,
-                        })
-                        .collect()
-                })
-                .collect(),
-            preload_forces: &t.preload_forces,
-            preload_untracked: &t.preload_untracked,
-            ik_tolerance: t.tolerances[0],
-            track_tolerance: t.tolerances[1],
-        }
-    }
 }
 
 /// The header of the sweep CSV: the parameter with its unit, then per direction its

@@ -206,7 +206,7 @@ pub(super) fn configured<'s>(
     seed: Option<u64>,
     top: Option<usize>,
 ) -> Result<Planner<'s>> {
-    check_task(sc, task)?;
+    crate::io::check_task(sc, task)?;
     let mut planner = Planner::from_scenario(sc, &task.directions)?;
     if let Some(b) = budget {
         planner = planner.budget(b);
@@ -221,23 +221,6 @@ pub(super) fn configured<'s>(
         planner = planner.top(k);
     }
     Ok(planner)
-}
-
-/// The task's directions against the scenario's ceiling alpha_cap (the task file alone
-/// cannot know it): errors name the task file and the direction.
-fn check_task(sc: &crate::io::Scenario, task: &crate::io::Task) -> Result<()> {
-    for (j, d) in task.directions.iter().enumerate() {
-        if let Some(m) =
-            crate::analysis::validate::direction_problem(&d.direction, sc.settings.alpha_cap)
-        {
-            return Err(Error::input(
-                Source::File(task.path.clone()),
-                format!("direction[{j}] ('{}')", d.name),
-                format!("{m} (analysis.alpha_cap of {})", sc.path.display()),
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// The summary table of a plan, for people.
@@ -355,7 +338,7 @@ fn cell4(v: f64) -> String {
 pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<String> {
     let sc = crate::io::load_scenario(scenario)?;
     let task = crate::io::load_task(task)?;
-    check_task(&sc, &task)?;
+    crate::io::check_task(&sc, &task)?;
     let grasp = sc.grasp(None)?;
     let pre =
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;

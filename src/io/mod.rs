@@ -6,6 +6,6 @@ pub mod task;
 
 pub use scenario::{NamedDirection, ObjectSpec, Scenario, Variant, load_scenario, parse_scenario};
 pub use task::{
-    Task, Waypoint, load_task, move_directions, parse_task, straight_accelerations, straight_move,
-    waypoint_accelerations, waypoint_move,
+    Task, Waypoint, check_task, load_task, move_directions, parse_task, straight_accelerations,
+    straight_move, waypoint_accelerations, waypoint_move,
 };

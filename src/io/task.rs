@@ -605,3 +605,20 @@ fn nonempty(d: Vec<TaskDirection>) -> Result<Vec<TaskDirection>> {
         Ok(d)
     }
 }
+
+/// The task's directions against the scenario's ceiling alpha_cap (the task file alone
+/// cannot know it): errors name the task file and the direction.
+pub fn check_task(sc: &crate::io::Scenario, task: &Task) -> Result<()> {
+    for (j, d) in task.directions.iter().enumerate() {
+        if let Some(m) =
+            crate::analysis::validate::direction_problem(&d.direction, sc.settings.alpha_cap)
+        {
+            return Err(Error::input(
+                Source::File(task.path.clone()),
+                format!("direction[{j}] ('{}')", d.name),
+                format!("{m} (analysis.alpha_cap of {})", sc.path.display()),
+            ));
+        }
+    }
+    Ok(())
+}
