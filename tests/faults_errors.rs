@@ -905,7 +905,10 @@ fn a_finger_that_cannot_follow_the_preload_is_typed_and_blames_its_contacts() {
         .iter()
         .map(|m| format!("contact[{}]", m.contact))
         .collect();
-    let field = format!("{} (or squeeze.lambda)", field.join(", "));
+    let field = format!(
+        "{} (or squeeze.lambda, or analysis.track_tolerance)",
+        field.join(", ")
+    );
     refused(
         &s,
         &["evaluate", T1],

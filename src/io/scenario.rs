@@ -1336,7 +1336,10 @@ impl Scenario {
                 format!("{} (or object.position)", contacts(misses))
             }
             Error::CannotFollow { misses, .. } => {
-                format!("{} (or squeeze.lambda)", contacts(misses))
+                format!(
+                    "{} (or squeeze.lambda, or analysis.track_tolerance)",
+                    contacts(misses)
+                )
             }
             Error::RigidFinger { contact, .. } => format!("contact[{contact}]"),
             Error::PatternNotInternal { .. } => "squeeze.pattern".to_string(),
