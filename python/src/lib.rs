@@ -24,7 +24,7 @@ use graspwell::analysis::{
     preload, result_label,
 };
 use graspwell::error::{Error, Source};
-use graspwell::hand::{FingerSpec, HandModel, Pad, build_hand, load_hand as lib_load_hand};
+use graspwell::hand::{HandModel, load_hand as lib_load_hand};
 use graspwell::io::{Scenario as LibScenario, load_scenario, load_task, parse_scenario};
 use graspwell::planner::{MAX_THREADS, Planner};
 use pyo3::exceptions::PyKeyboardInterrupt;
@@ -251,28 +251,7 @@ fn load_hand_inner(path: &Path, tips: Option<Vec<(String, [f64; 3])>>) -> Result
                     ));
                 }
             }
-            let specs: Vec<FingerSpec> = tips
-                .iter()
-                .map(|(link, p)| FingerSpec {
-                    name: link.clone(),
-                    base_link: root.clone(),
-                    tip_link: link.clone(),
-                    pad: Pad {
-                        p_tpad: *p,
-                        ..Pad::default()
-                    },
-                })
-                .collect();
-            let name = if robot.name.is_empty() {
-                path.file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default()
-            } else {
-                robot.name.clone()
-            };
-            let model = build_hand(&name, &robot, &Source::from(path), &specs, &|i| {
-                format!("tips[{i}] ({})", specs[i].tip_link)
-            })?;
+            let model = graspwell::hand::hand_from_tips(&robot, &root, path, &tips, "tips")?;
             Ok(Hand {
                 model: Arc::new(model),
                 path: path.to_path_buf(),

@@ -5,8 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result, Source};
 use crate::hand::{
-    FingerSpec, HandModel, MAX_LENGTH, Pad, UrdfTree, build_hand, check_configuration, load_hand,
-    read_urdf, urdf_tree,
+    HandModel, MAX_LENGTH, UrdfTree, check_configuration, load_hand, read_urdf, urdf_tree,
 };
 
 /// A hand loaded for a command.
@@ -99,28 +98,8 @@ fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
             ));
         }
     }
-    let specs: Vec<FingerSpec> = tips
-        .iter()
-        .map(|t| FingerSpec {
-            name: t.link.clone(),
-            base_link: root.clone(),
-            tip_link: t.link.clone(),
-            pad: Pad {
-                p_tpad: t.p_tp,
-                ..Pad::default()
-            },
-        })
-        .collect();
-    let name = if robot.name.is_empty() {
-        file.file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    } else {
-        robot.name.clone()
-    };
-    let model = build_hand(&name, &robot, &Source::from(file), &specs, &|i| {
-        format!("--tips[{i}] ({})", specs[i].tip_link)
-    })?;
+    let tips: Vec<(String, [f64; 3])> = tips.into_iter().map(|t| (t.link, t.p_tp)).collect();
+    let model = crate::hand::hand_from_tips(&robot, &root, file, &tips, "--tips")?;
     Ok(Hand {
         model,
         file: file.to_path_buf(),

@@ -17,4 +17,7 @@ pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
 pub use model::{
     MAX_FINGERS, MAX_JOINT_VALUE, MAX_LENGTH, MAX_MIMIC_DEPTH, MIMIC_MULTIPLIER_RANGE,
 };
-pub use urdf::{FingerSpec, MAX_XML_DEPTH, UrdfTree, build_hand, parse_urdf, read_urdf, urdf_tree};
+pub use urdf::{
+    FingerSpec, MAX_XML_DEPTH, UrdfTree, build_hand, hand_from_tips, parse_urdf, read_urdf,
+    urdf_tree,
+};

@@ -262,6 +262,43 @@ pub fn urdf_tree<'a>(robot: &'a urdf_rs::Robot, source: &Source) -> Result<UrdfT
     })
 }
 
+/// The hand of a bare URDF `file` with one finger per tip: `tips` are (link, pad
+/// centre p_TP in that link's frame, m), each finger named after its link and mounted on
+/// the URDF root `root` (frame W), with a default pad. The hand is named after the
+/// robot, or the file's stem when the URDF names none. Errors name finger `i` as
+/// `{field}[i] (link)` (`--tips` on the command line, `tips` in an API). The links are
+/// expected to be in the URDF (callers check, to say what the candidates are).
+pub fn hand_from_tips(
+    robot: &urdf_rs::Robot,
+    root: &str,
+    file: &Path,
+    tips: &[(String, [f64; 3])],
+    field: &str,
+) -> Result<HandModel> {
+    let specs: Vec<FingerSpec> = tips
+        .iter()
+        .map(|(link, p)| FingerSpec {
+            name: link.clone(),
+            base_link: root.to_string(),
+            tip_link: link.clone(),
+            pad: Pad {
+                p_tpad: *p,
+                ..Pad::default()
+            },
+        })
+        .collect();
+    let name = if robot.name.is_empty() {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        robot.name.clone()
+    };
+    build_hand(&name, robot, &Source::from(file), &specs, &|i| {
+        format!("{field}[{i}] ({})", specs[i].tip_link)
+    })
+}
+
 /// Build the hand model for `fingers` on `robot`. `source` names the URDF in errors;
 /// `finger_field` gives the field prefix used for finger `i` in errors (for example
 /// `finger[0]` in a hand file or `--tips` on the command line).
