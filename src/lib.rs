@@ -36,8 +36,10 @@
 //!   [`planner::PreparedGrasp`] to check a chosen grasp against new directions;
 //! - [`view`]: the scene of a grasp as plain data (links, object, contacts, cones,
 //!   forces, direction), drawn as an offline HTML page (three.js) and a three-view SVG;
-//! - `cli` (feature `cli`, on by default): the command line, rendering for people and
-//!   pipelines.
+//!
+//! The command line (`graspwell`, rendering for people and pipelines) is a crate of its
+//! own (`graspwell-cli`, in `cli/`) built on this one; the library depends on none of
+//! the command line's crates (argument parsing, progress bars, signals, plots).
 //!
 //! # Example: plan a grasp, then check it
 //!
@@ -99,8 +101,6 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
-#[cfg(feature = "cli")]
-pub mod cli;
 pub mod error;
 pub mod fsio;
 pub mod grasp;

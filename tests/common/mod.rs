@@ -59,7 +59,7 @@ impl Rng {
 
 /// The crate root (where Cargo.toml is).
 pub fn crate_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    repo_root()
 }
 
 /// Every hand description file `robots/*.toml`, sorted. Fails when there is none: the
@@ -452,4 +452,15 @@ pub fn split_pose(t: &Matrix4<f64>) -> (Matrix3<f64>, Vector3<f64>) {
         t.fixed_view::<3, 3>(0, 0).into_owned(),
         t.fixed_view::<3, 1>(0, 3).into_owned(),
     )
+}
+
+/// The repository root: the manifest directory of the test's package, whose tests are
+/// either the library's (the root) or the command line's (`cli/`, one level down).
+fn repo_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if manifest.ends_with("cli") {
+        manifest.parent().expect("cli/ has a parent").to_path_buf()
+    } else {
+        manifest
+    }
 }

@@ -77,7 +77,7 @@ pub const CASES: &[HandCase] = &[
 ];
 
 pub fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/hands")
+    repo_root().join("tests/fixtures/hands")
 }
 
 /// The grasp scenario of `case` as TOML text (see the module doc), with its posture's
@@ -154,4 +154,15 @@ pub fn scenario(case: &HandCase) -> Scenario {
     let text = scenario_text(case, case.lambda);
     parse_scenario(&text, &fixtures().join("generated.toml"))
         .unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.file))
+}
+
+/// The repository root: the manifest directory of the test's package, whose tests are
+/// either the library's (the root) or the command line's (`cli/`, one level down).
+fn repo_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if manifest.ends_with("cli") {
+        manifest.parent().expect("cli/ has a parent").to_path_buf()
+    } else {
+        manifest
+    }
 }

@@ -30,7 +30,7 @@ pub const RADIUS: f64 = 0.005;
 pub fn paper_hand() -> &'static HandModel {
     static HAND: OnceLock<HandModel> = OnceLock::new();
     HAND.get_or_init(|| {
-        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots/paper_hand.toml");
+        let path = repo_root().join("robots/paper_hand.toml");
         load_hand(&path)
             .expect("robots/paper_hand.toml loads")
             .model
@@ -217,4 +217,15 @@ pub fn equilibrium_residual(g: &Grasp, dir: &Direction, s: &State) -> (Vector6<f
         scale += f.norm() + m.norm();
     }
     (Vector6::new(rf.x, rf.y, rf.z, rm.x, rm.y, rm.z), scale)
+}
+
+/// The repository root: the manifest directory of the test's package, whose tests are
+/// either the library's (the root) or the command line's (`cli/`, one level down).
+fn repo_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if manifest.ends_with("cli") {
+        manifest.parent().expect("cli/ has a parent").to_path_buf()
+    } else {
+        manifest
+    }
 }

@@ -1,10 +1,10 @@
-//! Command-line interface: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`,
+//! The `graspwell` command line: `graspwell hand`, `kinematics`, `evaluate`, `sweep`, `plan`,
 //! `batch` and `optimize-squeeze`.
 //!
 //! The library computes; this module parses arguments (clap), calls it, and renders
 //! the results for people (tables) or pipelines (`--json`, full f64 precision). Errors
 //! are rendered as `error: <message>` on stderr with the exit code of
-//! [`crate::Error::exit_code`]: 2 for bad input (clap's usage errors included), 4 for an
+//! [`graspwell::Error::exit_code`]: 2 for bad input (clap's usage errors included), 4 for an
 //! environment that refused a write (stdout closed or full, a full disk), 1 for an
 //! internal failure. Nothing here panics on user input: every value is checked before
 //! it reaches the kinematics, which assert their preconditions; every output path is
@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::error::{Error, Result};
+use graspwell::error::{Error, Result};
 
 /// Stability of compliant multi-fingered grasps of flexible objects: hand models and
 /// their kinematics, and alpha_max, the largest disturbance a grasp withstands. Units
@@ -226,9 +226,9 @@ struct HandArg {
     tips: Option<String>,
 }
 
-/// Run the command line on the process arguments; returns the process exit code.
-pub fn main() -> i32 {
-    run(std::env::args_os())
+/// Run the command line on the process arguments and exit with its code.
+fn main() {
+    std::process::exit(run(std::env::args_os()));
 }
 
 /// Run the command line on `args` (the first is the program name), printing results
@@ -288,10 +288,10 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             json,
             linear,
         } => {
-            let mut sc = crate::io::load_scenario(scenario)?;
+            let mut sc = graspwell::io::load_scenario(scenario)?;
             sc.linear |= *linear;
             require_directions(&sc)?;
-            let table = crate::study::evaluate_table(&sc)?;
+            let table = graspwell::study::evaluate_table(&sc)?;
             evaluate::render_table(&sc, &table, *json)
         }
         Command::Sweep {
@@ -305,9 +305,9 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             linear,
         } => {
             let bad = |field: &str, msg: String| {
-                Error::input(crate::error::Source::CommandLine, field, msg)
+                Error::input(graspwell::error::Source::CommandLine, field, msg)
             };
-            let p = crate::study::SweepParam::parse(param).ok_or_else(|| {
+            let p = graspwell::study::SweepParam::parse(param).ok_or_else(|| {
                 bad(
                     "--param",
                     format!(
@@ -341,7 +341,7 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             if *from <= 0.0 {
                 return Err(bad("--from", format!("{from}: {} must be > 0", p.name())));
             }
-            let mut sc = crate::io::load_scenario(scenario)?;
+            let mut sc = graspwell::io::load_scenario(scenario)?;
             sc.linear |= *linear;
             require_directions(&sc)?;
             let n_dir = sc.directions.len();
@@ -355,8 +355,8 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
                     ),
                 ));
             }
-            if p == crate::study::SweepParam::YoungModulus
-                && !matches!(sc.object, crate::io::ObjectSpec::Beam { .. })
+            if p == graspwell::study::SweepParam::YoungModulus
+                && !matches!(sc.object, graspwell::io::ObjectSpec::Beam { .. })
             {
                 return Err(bad(
                     "--param",
@@ -388,9 +388,9 @@ fn execute(cmd: &Command) -> Result<(String, i32)> {
             let mut not_finite = None;
             let input = inputs(&[&sc.path]);
             let mut k = 0;
-            crate::study::sweep_with(&sc, p, &values, |v, results| {
+            graspwell::study::sweep_with(&sc, p, &values, |v, results| {
                 if not_finite.is_none() {
-                    let point = crate::study::SweepPoint {
+                    let point = graspwell::study::SweepPoint {
                         value: v,
                         results: results.to_vec(),
                     };
@@ -509,10 +509,10 @@ pub const MAX_SWEEP_STEPS: usize = 100_000;
 pub const MAX_SWEEP_EVALUATIONS: usize = 1_000_000;
 
 /// A scenario run by `evaluate` or `sweep` needs at least one direction.
-fn require_directions(sc: &crate::io::Scenario) -> Result<()> {
+fn require_directions(sc: &graspwell::io::Scenario) -> Result<()> {
     if sc.directions.is_empty() {
         return Err(Error::input(
-            crate::error::Source::File(sc.path.clone()),
+            graspwell::error::Source::File(sc.path.clone()),
             "direction",
             "no [[direction]] entries: give at least one force or wrench direction",
         ));

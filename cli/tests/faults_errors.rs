@@ -18,7 +18,7 @@ use graspwell::planner::{
 use graspwell::study::evaluate_table;
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 const HAND: &str = "robots/paper_hand.toml";

@@ -4,6 +4,7 @@
 //! contacts are out of reach stops after its first candidate, names the finger and
 //! exits 3, as does any plan that ends without a feasible grasp.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};

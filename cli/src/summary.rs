@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use super::input::{Hand, unit};
 use super::{finite, num, to_json};
-use crate::error::Result;
-use crate::hand::{HandModel, JointKind};
+use graspwell::error::Result;
+use graspwell::hand::{HandModel, JointKind};
 
 /// The JSON report of `graspwell hand --json` (schema in README.md). SI units; `null`
 /// stands for an unbounded limit, a missing effort limit or a missing gain.

@@ -395,7 +395,7 @@ const CASES: &[Case] = &[
 const GOOD: &[&[&str]] = &[HAND_CMD, EVAL, PLAN_CMD, SQUEEZE_MOVE, SWEEP];
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 /// A scratch copy of examples/*.toml and robots/* for one case, removed on drop.

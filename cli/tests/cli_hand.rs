@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-#[path = "support/exact_json.rs"]
+#[path = "../../tests/support/exact_json.rs"]
 mod exact_json;
 use exact_json::{exact_json, num};
 use graspwell::hand::{HandData, forward_kinematics, load_hand, point_jacobian};
@@ -17,7 +17,7 @@ use nalgebra::{Matrix3xX, Vector3};
 use serde_json::Value;
 
 fn fixtures() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cli")
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("tests/fixtures/cli")
 }
 
 fn good_hand() -> PathBuf {
@@ -25,7 +25,7 @@ fn good_hand() -> PathBuf {
 }
 
 fn shared_robots() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots");
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("../shared/robots");
     if dir.is_dir() {
         Some(dir)
     } else {
@@ -489,7 +489,7 @@ fn every_shared_urdf_runs_with_its_leaf_links_as_tips() {
 /// the JSON equals the library at an in-limit q away from the mid-range.
 #[test]
 fn readme_first_steps_and_every_bundled_hand() {
-    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let robots = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("robots");
     let paper = robots.join("paper_hand.toml");
     assert!(paper.is_file(), "the README runs {}", paper.display());
     let out = run_ok(&["hand", paper.to_str().unwrap()]);

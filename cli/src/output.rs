@@ -17,7 +17,7 @@ use std::fs;
 use std::io::{ErrorKind, Write as _};
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
+use graspwell::error::{Error, Result};
 
 /// An output file checked by [`prepare`], ready to be written (as often as needed).
 #[derive(Debug, Clone)]

@@ -4,10 +4,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::{AlphaMax, UNCONTROLLABLE_REMEDY, label, result_label};
-use crate::error::{Error, Result};
-use crate::io::Scenario;
-use crate::study::{SweepParam, Table};
+use graspwell::analysis::{AlphaMax, UNCONTROLLABLE_REMEDY, label, result_label};
+use graspwell::error::{Error, Result};
+use graspwell::io::Scenario;
+use graspwell::study::{SweepParam, Table};
 
 /// One cell: alpha_max (N for unit force directions) and what binds, for people.
 fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
@@ -18,7 +18,7 @@ fn cell_text(sc: &Scenario, r: &AlphaMax) -> String {
 /// The table as text (a row per direction, a column per object variant) or JSON.
 pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
     // The table prints the same numbers as the JSON: check them once, on the JSON.
-    let report = crate::study::TableReport::new(sc, t);
+    let report = graspwell::study::TableReport::new(sc, t);
     super::output::check_finite(&report, &sc.path.display().to_string())?;
     if json {
         return super::to_json(&report);
@@ -161,7 +161,7 @@ pub fn tick_label(v: f64) -> String {
 /// Where the binding constraint changes along a sweep, per direction, kept as the sweep
 /// streams its points (memory: one label per direction, plus one per change).
 ///
-/// Labels are [`crate::analysis::label`] of each point's binding constraint: the CSV's
+/// Labels are [`graspwell::analysis::label`] of each point's binding constraint: the CSV's
 /// labels without the stored-energy amounts [`result_label`] adds when the preload
 /// alone exceeds E_max (those amounts change from point to point while the constraint
 /// does not).
@@ -398,9 +398,9 @@ mod tests {
     /// leave it: neither the table nor the JSON may print it.
     #[test]
     fn a_nan_in_a_rendered_table_is_refused_naming_the_cell_and_the_scenario() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
-        let sc = crate::io::load_scenario(&path).unwrap();
-        let mut t = crate::study::evaluate_table(&sc).unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_table1.toml");
+        let sc = graspwell::io::load_scenario(&path).unwrap();
+        let mut t = graspwell::study::evaluate_table(&sc).unwrap();
         assert!(render_table(&sc, &t, false).is_ok());
         t.cells[2][1].alpha_max = f64::NAN;
         for json in [false, true] {

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::error::{Error, Result, Source};
+use graspwell::error::{Error, Result, Source};
 
 /// Most jobs one batch may hold: far beyond a single machine's day, and each job costs
 /// a line of the summary.
@@ -112,7 +112,7 @@ pub fn read_jobs(path: &Path) -> Result<Vec<Job>> {
 }
 
 fn jobs_of_lines(path: &Path) -> Result<Vec<Job>> {
-    let text = crate::fsio::read_text(path)?;
+    let text = graspwell::fsio::read_text(path)?;
     let base = path.parent().unwrap_or(Path::new(""));
     let mut jobs = Vec::new();
     for (k, line) in text.lines().enumerate() {
@@ -385,8 +385,8 @@ fn run_job(
     file: &Path,
     cancel: &Arc<AtomicBool>,
 ) -> Result<Option<Option<f64>>> {
-    let sc = crate::io::load_scenario(&job.scenario)?;
-    let task = crate::io::load_task(&job.task)?;
+    let sc = graspwell::io::load_scenario(&job.scenario)?;
+    let task = graspwell::io::load_task(&job.task)?;
     let sources = [
         sc.path.as_path(),
         &task.path,

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result, Source};
-use crate::hand::{
+use graspwell::error::{Error, Result, Source};
+use graspwell::hand::{
     HandModel, MAX_LENGTH, UrdfTree, check_configuration, load_hand, read_urdf, urdf_tree,
 };
 
@@ -99,7 +99,7 @@ fn load_bare(file: &Path, tips: &str) -> Result<Hand> {
         }
     }
     let tips: Vec<(String, [f64; 3])> = tips.into_iter().map(|t| (t.link, t.p_tp)).collect();
-    let model = crate::hand::hand_from_tips(&robot, &root, file, &tips, "--tips")?;
+    let model = graspwell::hand::hand_from_tips(&robot, &root, file, &tips, "--tips")?;
     Ok(Hand {
         model,
         file: file.to_path_buf(),
@@ -209,13 +209,13 @@ pub(crate) fn parse_tips(s: &str) -> Result<Vec<Tip>> {
                 p_tp[c] = v;
             }
         }
-        if out.len() == crate::hand::MAX_FINGERS {
+        if out.len() == graspwell::hand::MAX_FINGERS {
             return Err(bad(
                 i,
                 format!(
                     "more than {} tips: a hand may have at most {} fingers",
-                    crate::hand::MAX_FINGERS,
-                    crate::hand::MAX_FINGERS
+                    graspwell::hand::MAX_FINGERS,
+                    graspwell::hand::MAX_FINGERS
                 ),
             ));
         }
@@ -282,10 +282,10 @@ pub(crate) fn configuration(hand: &Hand, q: Option<&str>) -> Result<Configuratio
     })
 }
 
-pub(crate) fn unit(kind: crate::hand::JointKind) -> &'static str {
+pub(crate) fn unit(kind: graspwell::hand::JointKind) -> &'static str {
     match kind {
-        crate::hand::JointKind::Revolute => "rad",
-        crate::hand::JointKind::Prismatic => "m",
+        graspwell::hand::JointKind::Revolute => "rad",
+        graspwell::hand::JointKind::Prismatic => "m",
     }
 }
 

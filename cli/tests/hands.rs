@@ -11,6 +11,7 @@
 //!
 //! Skipped, with a message, when `../shared/robots` is absent.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use graspwell::analysis::{
@@ -22,7 +23,7 @@ use graspwell::io::{Scenario, parse_scenario};
 use graspwell::planner::{Planner, workspace};
 use nalgebra::Vector3;
 
-#[path = "support/hand_scenarios.rs"]
+#[path = "../../tests/support/hand_scenarios.rs"]
 mod hand_scenarios;
 
 use hand_scenarios::{CASES, DIRECTIONS, HandCase, fixtures, scenario, scenario_text};

@@ -3,6 +3,7 @@
 //! skips jobs whose result exists and does the missing ones; a failing job is reported
 //! and the others still run; a malformed jobs file names its line.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::{Path, PathBuf};

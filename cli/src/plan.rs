@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::analysis::{Workspace, optimal_squeeze, preload};
-use crate::error::{Error, Result, Source};
-use crate::planner::{Candidate, PlanResult, Planner};
+use graspwell::analysis::{Workspace, optimal_squeeze, preload};
+use graspwell::error::{Error, Result, Source};
+use graspwell::planner::{Candidate, PlanResult, Planner};
 
 /// Command-line options of `plan`.
 pub struct PlanArgs<'a> {
@@ -76,8 +76,8 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
         );
         b
     });
-    let sc = crate::io::load_scenario(a.scenario)?;
-    let task = crate::io::load_task(a.task)?;
+    let sc = graspwell::io::load_scenario(a.scenario)?;
+    let task = graspwell::io::load_task(a.task)?;
     // Before the search, so a bad path costs nothing.
     let sources = [
         sc.path.as_path(),
@@ -181,12 +181,12 @@ pub(super) fn check_options(
     if threads == Some(0) {
         return Err(cl("--threads", "must be at least 1".into()));
     }
-    if let Some(t) = threads.filter(|&t| t > crate::planner::MAX_THREADS) {
+    if let Some(t) = threads.filter(|&t| t > graspwell::planner::MAX_THREADS) {
         return Err(cl(
             "--threads",
             format!(
                 "{t} is more than {} (the result does not depend on the thread count)",
-                crate::planner::MAX_THREADS
+                graspwell::planner::MAX_THREADS
             ),
         ));
     }
@@ -199,14 +199,14 @@ pub(super) fn check_options(
 /// The planner of a scenario and task with the command line's overrides (budget,
 /// threads, seed, top); the task's directions are checked against the scenario first.
 pub(super) fn configured<'s>(
-    sc: &'s crate::io::Scenario,
-    task: &crate::io::Task,
+    sc: &'s graspwell::io::Scenario,
+    task: &graspwell::io::Task,
     budget: Option<usize>,
     threads: Option<usize>,
     seed: Option<u64>,
     top: Option<usize>,
 ) -> Result<Planner<'s>> {
-    crate::io::check_task(sc, task)?;
+    graspwell::io::check_task(sc, task)?;
     let mut planner = Planner::from_scenario(sc, &task.directions)?;
     if let Some(b) = budget {
         planner = planner.budget(b);
@@ -224,7 +224,7 @@ pub(super) fn configured<'s>(
 }
 
 /// The summary table of a plan, for people.
-fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
+fn summary(sc: &graspwell::io::Scenario, r: &PlanResult) -> String {
     let mut s = String::new();
     let c = &r.counts;
     let b = &c.by_reason;
@@ -336,9 +336,9 @@ fn cell4(v: f64) -> String {
 
 /// `optimize-squeeze`: the cone programme for the scenario's own grasp and a task.
 pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<String> {
-    let sc = crate::io::load_scenario(scenario)?;
-    let task = crate::io::load_task(task)?;
-    crate::io::check_task(&sc, &task)?;
+    let sc = graspwell::io::load_scenario(scenario)?;
+    let task = graspwell::io::load_task(task)?;
+    graspwell::io::check_task(&sc, &task)?;
     let grasp = sc.grasp(None)?;
     let pre =
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
@@ -380,7 +380,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
         "direction", "alpha_max", "required"
     );
     for ((d, a), b) in task.directions.iter().zip(&r.alpha_linear).zip(&r.binding) {
-        let what = crate::analysis::label(b, &sc.hand.model, &sc.fingers);
+        let what = graspwell::analysis::label(b, &sc.hand.model, &sc.fingers);
         let _ = writeln!(
             s,
             "{:w$} {:>12} {:>12}  {what}",

@@ -404,7 +404,7 @@ fn bad_regions_are_refused_with_the_file_and_field() {
 /// lie on the shape.
 #[test]
 fn the_bundled_shape_examples_plan_a_feasible_grasp() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let task = graspwell::io::load_task(&root.join("examples/shape_task.toml"))
         .unwrap_or_else(|e| panic!("{e}"));
     for name in ["box_plan.toml", "cylinder_plan.toml", "bottle_plan.toml"] {
@@ -446,7 +446,7 @@ fn the_bundled_shape_examples_plan_a_feasible_grasp() {
 /// is absent.
 #[test]
 fn the_shared_robot_examples_plan_a_feasible_grasp_where_present() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let shared = root.join("../shared/robots");
     if !shared.is_dir() {
         eprintln!(

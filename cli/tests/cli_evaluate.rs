@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-#[path = "support/exact_json.rs"]
+#[path = "../../tests/support/exact_json.rs"]
 mod exact_json;
 use exact_json::{exact_json, num};
 use graspwell::analysis::{AlphaMax, label};
@@ -22,7 +22,7 @@ use graspwell::study::{SweepParam, Table, evaluate_table, sweep};
 use serde_json::Value;
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 fn table1() -> PathBuf {

@@ -12,8 +12,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
-#[path = "support/exact_json.rs"]
+#[path = "../../tests/support/exact_json.rs"]
 mod exact_json;
 
 use exact_json::{exact_json, num};
@@ -23,7 +24,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
 fn table1() -> PathBuf {

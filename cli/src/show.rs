@@ -1,5 +1,5 @@
 //! `graspwell show`: the grasp as an interactive HTML page, and as an SVG (and PNG)
-//! picture with three orthographic views, from one [`crate::view::Scene`].
+//! picture with three orthographic views, from one [`graspwell::view::Scene`].
 //!
 //! Every file goes through [`super::output`]: the paths are checked before the scene is
 //! computed (never over an input, no directory, a directory that takes a new file), and
@@ -10,8 +10,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::output::{self, Output};
-use crate::error::{Error, Result, Source};
-use crate::view::{Geometry, ShowOptions, build_scene, html, plan_file, resolve_mesh, svg};
+use graspwell::error::{Error, Result, Source};
+use graspwell::view::{Geometry, ShowOptions, build_scene, html, plan_file, resolve_mesh, svg};
 
 /// Command-line options of `show`.
 pub struct ShowArgs<'a> {
@@ -45,7 +45,7 @@ pub fn show(a: &ShowArgs) -> Result<String> {
             ));
         }
     }
-    let sc = crate::io::load_scenario(a.scenario)?;
+    let sc = graspwell::io::load_scenario(a.scenario)?;
     // Before the scene is computed, so a bad path costs nothing.
     let mut sources: Vec<&Path> = vec![sc.path.as_path(), &sc.hand.path, &sc.hand.urdf_path];
     if let Some(p) = a.plan {
@@ -199,11 +199,11 @@ mod tests {
     /// those the page and the picture draw, nested in options and arrays.
     #[test]
     fn a_non_finite_number_in_the_scene_is_refused_naming_its_field() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1.toml");
-        let sc = crate::io::load_scenario(&path).unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_table1.toml");
+        let sc = graspwell::io::load_scenario(&path).unwrap();
         let scene = build_scene(&sc, None, &ShowOptions::default()).unwrap();
         assert!(output::check_finite(&scene, "t").is_ok());
-        let refused = |s: &crate::view::Scene| match output::check_finite(s, "t") {
+        let refused = |s: &graspwell::view::Scene| match output::check_finite(s, "t") {
             Err(Error::NonFinite { field, .. }) => field,
             other => panic!("{other:?}"),
         };

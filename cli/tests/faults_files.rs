@@ -722,7 +722,7 @@ fn a_subnormal_required_is_refused_naming_the_field() {
 /// A prismatic joint's gain is in N/m, in the table and in the JSON, per joint.
 #[test]
 fn hand_prints_the_unit_of_each_joints_gain() {
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cli");
+    let fixtures = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("tests/fixtures/cli");
     let out = accepted(&fixtures, &["hand", "two_finger.toml"]);
     let slide = out
         .lines()
@@ -756,7 +756,7 @@ fn hand_prints_the_unit_of_each_joints_gain() {
 /// `graspwell hand X.urdf` without --tips lists the leaf links with their chains.
 #[test]
 fn a_bare_urdf_without_tips_lists_the_candidate_tips() {
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cli");
+    let fixtures = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("tests/fixtures/cli");
     refused(
         &fixtures,
         &["hand", "two_finger.urdf"],

@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use super::input::{Configuration, Hand};
 use super::to_json;
-use crate::error::Result;
-use crate::hand::{HandData, forward_kinematics, point_jacobian};
+use graspwell::error::Result;
+use graspwell::hand::{HandData, forward_kinematics, point_jacobian};
 
 /// The JSON report of `graspwell kinematics --json` (schema in README.md). SI units,
 /// full f64 precision, frames in monogram notation (X_WT: pose of tip link T in W).
