@@ -29,7 +29,8 @@ import operator
 import os
 import tempfile
 import time
-from dataclasses import dataclass, field
+import dataclasses
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Union
 
@@ -48,13 +49,20 @@ from .errors import (
 __all__ = [
     "AlphaMaxResult",
     "AnalysisError",
+    "Candidate",
+    "Constraint",
+    "Contact",
+    "Counts",
+    "DirectionMargin",
     "FileError",
     "GraspwellError",
     "Hand",
+    "InfeasibleCounts",
     "InputError",
     "InternalError",
     "JobReport",
     "LimitState",
+    "MAX_THREADS",
     "OutputError",
     "PlanResult",
     "Preload",
@@ -91,7 +99,7 @@ def _path(value: Any, name: str) -> str:
 def _opt_int(value: Any, name: str, minimum: Optional[int] = None) -> Optional[int]:
     if value is None:
         return None
-    if isinstance(value, bool):
+    if isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} must be an integer, not bool")
     try:
         v = operator.index(value)
@@ -131,228 +139,23 @@ def _vector(value: Any, name: str, lengths: Sequence[int]) -> List[float]:
     return a.tolist()
 
 
-def _arr(x: Any, shape: Optional[tuple] = None) -> np.ndarray:
-    a = np.asarray(x, dtype=np.float64)
-    if shape is not None:
-        a = a.reshape(shape)
-    a.setflags(write=False)
-    return a
+# --- results: the typed classes of the extension module --------------------------------
 
-
-# --- results ---------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class LimitState:
-    """The deformed state at alpha_max (docs/model.md section 5)."""
-
-    #: Contact forces in contact frames (N), shape (n, 3): (f_x, f_y, f_z) per contact.
-    f_c: np.ndarray
-    #: Translation of O's origin from the preloaded pose, in the initial O frame (m).
-    displacement: np.ndarray
-    #: Rotation vector of R_O0O (rad).
-    rotation: np.ndarray
-    #: Joint values q (rad or m), in the hand's joint order.
-    q: np.ndarray
-    #: Joint torques J^T f (N m or N).
-    torques: np.ndarray
-    #: Elastic energy stored in the object (J).
-    energy: float
-    #: Work done by the disturbance along the path (J).
-    work: float
-    #: Largest equilibrium residual |G f + w_ext,O| along the path (N and N m).
-    max_residual: float
-    #: The same relative to the load |w_ext| at that point.
-    max_residual_rel: float
-
-    @staticmethod
-    def _from(d: Dict[str, Any]) -> "LimitState":
-        return LimitState(
-            f_c=_arr(d["f_c"], (-1, 3)),
-            displacement=_arr(d["displacement"]),
-            rotation=_arr(d["rotation"]),
-            q=_arr(d["q"]),
-            torques=_arr(d["torques"]),
-            energy=d["energy"],
-            work=d["work"],
-            max_residual=d["max_residual"],
-            max_residual_rel=d["max_residual_rel"],
-        )
-
-
-@dataclass(frozen=True)
-class AlphaMaxResult:
-    """One alpha_max evaluation (docs/model.md section 5)."""
-
-    #: The largest alpha with every constraint holding (N per unit force direction).
-    alpha_max: float
-    #: The binding constraint, for people: "friction at contact 2 (f3)".
-    binding_label: str
-    #: The binding constraint: {"kind": ..., "contact": int|None, "joint": int|None}.
-    binding: Dict[str, Any]
-    #: Every constraint at its bound at the limit (same form as ``binding``).
-    active: List[Dict[str, Any]]
-    #: The state at the limit.
-    limit: LimitState
-    #: Accepted continuation steps.
-    steps: int
-    #: State evaluations in all.
-    evaluations: int
-
-    @staticmethod
-    def _from(d: Dict[str, Any]) -> "AlphaMaxResult":
-        return AlphaMaxResult(
-            alpha_max=d["alpha_max"],
-            binding_label=d["binding_label"],
-            binding=d["binding"],
-            active=d["active"],
-            limit=LimitState._from(d["limit"]),
-            steps=d["steps"],
-            evaluations=d["evaluations"],
-        )
-
-
-@dataclass(frozen=True)
-class Preload:
-    """A placed and preloaded grasp (docs/model.md section 4)."""
-
-    #: Joint values at placement, before the squeeze (rad or m).
-    q_placed: np.ndarray
-    #: Joint values at the end of the preload (rad or m): q at contact.
-    q: np.ndarray
-    #: Servo set-points held during the disturbance ramp, q_ref = q + C_q J^T f.
-    q_ref: np.ndarray
-    #: Contact forces in contact frames (N), shape (n, 3).
-    f_c: np.ndarray
-    #: The unit squeeze pattern f_hat, shape (n, 3) (largest normal component 1).
-    f_hat: np.ndarray
-    #: Object position p_WO (m) and rotation R_WO after the preload.
-    p_wo: np.ndarray
-    r_wo: np.ndarray
-    #: Contact frames in O after the preload: origins p_OC (m), shape (n, 3), and
-    #: rotations R_OC, shape (n, 3, 3) (z the inward normal).
-    p_oc: np.ndarray
-    r_oc: np.ndarray
-    #: Rank of the grasp matrix G (6, or 5 for two point contacts).
-    g_rank: int
-    #: Largest |G f| of the preload forces (N; N m).
-    net_wrench: float
-
-
-@dataclass(frozen=True)
-class Table:
-    """The scenario's table: alpha_max per direction (rows) and object variant (columns)."""
-
-    #: Row labels.
-    directions: List[str]
-    #: Column labels.
-    variants: List[str]
-    #: ``cells[row][col]``.
-    cells: List[List[AlphaMaxResult]]
-    #: The preload forces of each column, shape (variants, n, 3), N in contact frames.
-    preload_forces: np.ndarray
-    #: "continuation" or "linear".
-    mode: str
-    #: The squeeze lambda (N).
-    squeeze_lambda: float
-    _json: str = field(repr=False, default="")
-
-    def alpha_max(self) -> np.ndarray:
-        """alpha_max of every cell, shape (directions, variants)."""
-        return _arr([[c.alpha_max for c in row] for row in self.cells])
-
-    def to_json(self) -> str:
-        """The text of ``graspwell evaluate --json`` for the same scenario and mode."""
-        return self._json
-
-
-@dataclass(frozen=True)
-class SqueezeResult:
-    """The optimal internal forces of fixed contacts (docs/model.md section 6)."""
-
-    #: "optimal", "infeasible", ...
-    status: str
-    #: Worst-case margin t.
-    margin: float
-    #: Squeeze lambda (N).
-    squeeze_lambda: float
-    #: Object energy at the optimum (J).
-    energy: float
-    #: Internal forces f_int in contact frames (N), shape (n, 3).
-    f_int: np.ndarray
-    #: The programme's alpha_j and the closed-form alpha_max with this squeeze, per
-    #: task direction.
-    alpha: np.ndarray
-    alpha_linear: np.ndarray
-    #: Everything, as the command line's JSON has it.
-    data: Dict[str, Any] = field(repr=False)
-    _json: str = field(repr=False, default="")
-
-    def to_json(self) -> str:
-        """The text of ``graspwell optimize-squeeze --json``."""
-        return self._json
-
-
-@dataclass(frozen=True)
-class PlanResult:
-    """The planner's result (what ``graspwell plan --json`` prints)."""
-
-    #: The seed used.
-    seed: int
-    #: Candidates budgeted.
-    budget: int
-    #: Whether the search stopped before spending its budget.
-    interrupted: bool
-    #: The best candidate (a dict as in the JSON: score, lambda, energy, contacts,
-    #: gains, directions, preload_forces), or None without a feasible grasp.
-    best: Optional[Dict[str, Any]]
-    #: The ranked list of the best candidates.
-    top: List[Dict[str, Any]]
-    #: Candidate counts (evaluated, feasible, pruned, infeasible, by_reason, ...).
-    counts: Dict[str, Any]
-    #: Everything, as parsed from the JSON.
-    data: Dict[str, Any] = field(repr=False)
-    _json: str = field(repr=False, default="")
-    _out_json: str = field(repr=False, default="")
-
-    @property
-    def score(self) -> Optional[float]:
-        """The best grasp's worst-case margin min_j alpha_max_j / s_j, or None."""
-        return None if self.best is None else self.best["score"]
-
-    @property
-    def squeeze_lambda(self) -> Optional[float]:
-        """The best grasp's squeeze lambda (N), or None."""
-        return None if self.best is None else self.best["lambda"]
-
-    def alpha_max(self) -> np.ndarray:
-        """The best grasp's alpha_max per task direction (empty without one)."""
-        if self.best is None:
-            return _arr([])
-        return _arr([d["alpha_max"] for d in self.best["directions"]])
-
-    def to_json(self) -> str:
-        """The text ``graspwell plan --json`` prints for the same inputs and options."""
-        return self._json
-
-    def out_file_json(self) -> str:
-        """The text of the file ``graspwell plan --out`` (and ``batch``) writes."""
-        return self._out_json
-
-    @staticmethod
-    def _from(text: str, out_text: str) -> "PlanResult":
-        d = json.loads(text)
-        return PlanResult(
-            seed=d["seed"],
-            budget=d["budget"],
-            interrupted=d["interrupted"],
-            best=d.get("best"),
-            top=d.get("top", []),
-            counts=d["counts"],
-            data=d,
-            _json=text,
-            _out_json=out_text,
-        )
+#: Results are frozen classes of the extension module: attributes (NumPy float64 arrays,
+#: read-only, for vectors and matrices), a ``__repr__``, and ``to_dict()`` giving plain
+#: Python data with the field names of the command line's ``--json``.
+AlphaMaxResult = _graspwell.AlphaMaxResult
+Candidate = _graspwell.Candidate
+Constraint = _graspwell.Constraint
+Contact = _graspwell.Contact
+Counts = _graspwell.Counts
+DirectionMargin = _graspwell.DirectionMargin
+InfeasibleCounts = _graspwell.InfeasibleCounts
+LimitState = _graspwell.LimitState
+PlanResult = _graspwell.PlanResult
+Preload = _graspwell.Preload
+SqueezeResult = _graspwell.SqueezeResult
+Table = _graspwell.Table
 
 
 # --- hand and scenario -----------------------------------------------------------------
@@ -392,12 +195,15 @@ def _plain(x: Any, where: str) -> Any:
         return out
     if isinstance(x, np.ndarray):
         if x.dtype.kind not in "biuf":
-            raise TypeError(f"{where}: arrays must hold numbers, not dtype {x.dtype}")
-        return x.tolist()
+            raise TypeError(f"{where}: arrays must hold real numbers, not dtype {x.dtype}")
+        # Element by element, so that a NaN or an infinity is named where it is.
+        return _plain(x.tolist(), where)
     if isinstance(x, (list, tuple)):
         return [_plain(v, f"{where}[{i}]") for i, v in enumerate(x)]
     if isinstance(x, np.generic):
-        return x.item()
+        if x.dtype.kind not in "biuf":
+            raise TypeError(f"{where}: must be a real number, not {x.dtype}")
+        return _plain(x.item(), where)
     if isinstance(x, float) and not np.isfinite(x):
         raise ValueError(f"{where}: must be finite, not {x}")
     if x is None:
@@ -479,21 +285,7 @@ class Scenario:
 
     def preload(self, variant: int = 0) -> Preload:
         """Place and preload the grasp of object variant ``variant`` (section 4)."""
-        d = self._s.preload(_opt_int(variant, "variant", 0))
-        n = len(d["p_oc"])
-        return Preload(
-            q_placed=_arr(d["q_placed"]),
-            q=_arr(d["q"]),
-            q_ref=_arr(d["q_ref"]),
-            f_c=_arr(d["f_c"], (n, 3)),
-            f_hat=_arr(d["f_hat"], (n, 3)),
-            p_wo=_arr(d["p_wo"]),
-            r_wo=_arr(d["r_wo"], (3, 3)),
-            p_oc=_arr(d["p_oc"], (n, 3)),
-            r_oc=_arr(d["r_oc"], (n, 3, 3)),
-            g_rank=d["g_rank"],
-            net_wrench=d["net_wrench"],
-        )
+        return self._s.preload(_opt_int(variant, "variant", 0))
 
     def alpha_max(
         self,
@@ -508,17 +300,14 @@ class Scenario:
         (None)."""
         lin = _opt_bool(linear, "linear")
         v = _opt_int(variant, "variant", 0)
-        if isinstance(direction, (int, np.integer)) and not isinstance(direction, bool):
-            d = self._s.alpha_max(index=_opt_int(direction, "direction", 0), linear=lin, variant=v)
-        else:
-            d = self._s.alpha_max(vector=_vector(direction, "direction", (3, 6)), linear=lin, variant=v)
-        return AlphaMaxResult._from(d)
+        if isinstance(direction, (int, np.integer)) and not isinstance(direction, (bool, np.bool_)):
+            return self._s.alpha_max(index=_opt_int(direction, "direction", 0), linear=lin, variant=v)
+        return self._s.alpha_max(vector=_vector(direction, "direction", (3, 6)), linear=lin, variant=v)
 
     def alpha_max_all(self, linear: Optional[bool] = None, variant: int = 0) -> List[AlphaMaxResult]:
         """alpha_max along every direction of the scenario in one call (the Rust loop)."""
         lin = _opt_bool(linear, "linear")
-        rs = self._s.alpha_max_all(linear=lin, variant=_opt_int(variant, "variant", 0))
-        return [AlphaMaxResult._from(d) for d in rs]
+        return self._s.alpha_max_all(linear=lin, variant=_opt_int(variant, "variant", 0))
 
     def evaluate(self, linear: bool = False) -> Table:
         """The scenario's table: every direction against every object variant (the
@@ -526,17 +315,7 @@ class Scenario:
         linear mode; ``to_json()`` is ``graspwell evaluate --json [--linear]``."""
         if not isinstance(linear, (bool, np.bool_)):
             raise TypeError(f"linear must be a bool, not {type(linear).__name__}")
-        text = self._s.evaluate_json(bool(linear))
-        d = json.loads(text)
-        return Table(
-            directions=d["directions"],
-            variants=d["variants"],
-            cells=[[AlphaMaxResult._from(c) for c in row] for row in d["cells"]],
-            preload_forces=_arr(d["preload_forces"]),
-            mode=d["mode"],
-            squeeze_lambda=d["lambda"],
-            _json=text,
-        )
+        return self._s.evaluate(bool(linear))
 
     def __repr__(self) -> str:
         return f"Scenario({str(self.path)!r})"
@@ -552,19 +331,7 @@ def optimize_squeeze(scenario: Union[Scenario, PathLike], task: PathLike) -> Squ
     """The optimal internal forces of the scenario's own contacts against a task file
     (section 6, linear mode at the preloaded geometry)."""
     sc = _scenario(scenario)
-    text = _graspwell.optimize_squeeze_json(sc._s, _path(task, "task"))
-    d = json.loads(text)
-    return SqueezeResult(
-        status=d["status"],
-        margin=d["margin"],
-        squeeze_lambda=d["lambda"],
-        energy=d["energy"],
-        f_int=_arr(d["f_int"], (-1, 3)),
-        alpha=_arr(d["alpha"]),
-        alpha_linear=_arr(d["alpha_linear"]),
-        data=d,
-        _json=text,
-    )
+    return _graspwell.optimize_squeeze(sc._s, _path(task, "task"))
 
 
 def plan(
@@ -589,7 +356,7 @@ def plan(
     t = _path(task, "task")
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be callable, not {type(progress).__name__}")
-    text, out_text = _graspwell.plan_json(
+    return _graspwell.plan(
         sc._s,
         t,
         budget=_opt_int(budget, "budget", 1),
@@ -598,7 +365,6 @@ def plan(
         top=_opt_int(top, "top", 1),
         progress=progress,
     )
-    return PlanResult._from(text, out_text)
 
 
 # --- batch -----------------------------------------------------------------------------
@@ -620,6 +386,12 @@ class JobReport:
     seconds: Optional[float] = None
     #: Why it failed (the library's message).
     error: Optional[str] = None
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The report as plain data (the file as a str), for ``json.dumps``."""
+        d = dataclasses.asdict(self)
+        d["file"] = None if self.file is None else str(self.file)
+        return d
 
 
 _NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-")
@@ -754,6 +526,10 @@ def run_job(
     """Plan one job of :func:`read_jobs` and write ``OUT/NAME.json`` atomically (the file
     ``graspwell plan --out`` writes); a job whose result exists is skipped. The job's
     own budget, seed and top win over the arguments, as in ``graspwell batch``."""
+    if not isinstance(job, dict):
+        raise TypeError(f"job must be a dict (one of read_jobs' or a job line's), not {type(job).__name__}")
+    if "origin" not in job:
+        job = _job(job, "job", Path.cwd())
     out_dir = Path(_path(out, "out"))
     file = out_dir / f"{job['name']}.json"
     if file.exists():

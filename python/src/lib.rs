@@ -4,15 +4,22 @@
 //! scenario's table, the optimal squeeze (section 6) and the planner.
 //!
 //! Objects crossing the boundary own what they use (an `Arc` of the loaded scenario or
-//! hand model): nothing here borrows across calls. Results are returned as Python dicts
-//! and lists built from the library's own serde serialisation (the same field names and
-//! f64 values as the command line's `--json`); python/graspwell turns them into typed
-//! objects with NumPy arrays and checks Python argument types, shapes and dtypes.
-//! Library errors become the exceptions of `graspwell.errors`, carrying the message,
-//! file and field. Long calls release the GIL; the planner's progress callback and
-//! Python's signal handlers run on the calling thread between batches, and Ctrl-C (or an
-//! exception raised by the callback) stops the search through its cancel flag. Units are
-//! SI throughout (m, N, N m, rad, J).
+//! hand model): nothing here borrows across calls. Results are the typed, frozen classes
+//! of `results` (NumPy arrays for vectors and matrices, `to_dict()` with the field names
+//! of the command line's `--json`); python/graspwell checks Python argument types,
+//! shapes and dtypes before calling in. Library errors become the exceptions of
+//! `graspwell.errors`, carrying the message, file and field.
+//!
+//! Every call that computes releases the GIL (`Python::detach`). The long ones re-attach
+//! briefly to run Python's signal handlers (`Python::check_signals`, so Ctrl-C raises
+//! `KeyboardInterrupt`): `alpha_max_all` between directions, `plan` after each batch of
+//! candidates (with its progress callback; an exception from either stops the search
+//! through the planner's cancel flag). The table (`Scenario.evaluate`) and the optimal
+//! squeeze are one library call each, a few dozen alpha_max or one conic programme: a
+//! signal that arrives meanwhile is handled as soon as they return. Units are SI
+//! throughout (m, N, N m, rad, J).
+
+mod results;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -30,10 +37,11 @@ use graspwell::planner::{MAX_THREADS, Planner};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use results::{AlphaMaxResult, PlanResult, Preload, SqueezeResult, Table, array};
 
 /// A library error as the matching exception of `graspwell.errors`, with the
 /// library's message and, where it has them, the file and the field.
-fn to_py(py: Python<'_>, e: Error) -> PyErr {
+pub(crate) fn to_py(py: Python<'_>, e: Error) -> PyErr {
     let message = e.to_string();
     let (class, file, field): (&str, Option<String>, Option<String>) = match &e {
         Error::Io { file, .. } => ("FileError", Some(file.display().to_string()), None),
@@ -68,19 +76,53 @@ fn to_py(py: Python<'_>, e: Error) -> PyErr {
     }
 }
 
+/// Why a long call stopped: a library error, or a Python exception raised while it ran
+/// (Ctrl-C's `KeyboardInterrupt`, another signal handler's, the progress callback's).
+enum Stop {
+    Lib(Error),
+    Py(PyErr),
+}
+
+impl From<Error> for Stop {
+    fn from(e: Error) -> Self {
+        Stop::Lib(e)
+    }
+}
+
+impl Stop {
+    fn into_py(self, py: Python<'_>) -> PyErr {
+        match self {
+            Stop::Lib(e) => to_py(py, e),
+            Stop::Py(e) => e,
+        }
+    }
+}
+
+/// From inside `Python::detach`: take the GIL back for a moment and run Python's signal
+/// handlers (a no-op off the main thread).
+fn check_signals() -> Result<(), Stop> {
+    Python::attach(|py| py.check_signals()).map_err(Stop::Py)
+}
+
 /// A bad argument of a Python call, as `graspwell.errors.InputError` (a ValueError).
 fn arg_error(field: &str, message: impl Into<String>) -> Error {
     Error::input(Source::Api, field, message.into())
 }
 
 /// A serde value as Python objects (dict, list, float, int, str, bool, None).
-fn to_object<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn to_object<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    v: &T,
+) -> PyResult<Bound<'py, PyAny>> {
     let value = serde_json::to_value(v)
         .map_err(|e| to_py(py, Error::Internal(format!("cannot serialize: {e}"))))?;
     value_to_py(py, &value)
 }
 
-fn value_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn value_to_py<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
     use serde_json::Value;
     Ok(match v {
         Value::Null => py.None().into_bound(py),
@@ -156,29 +198,46 @@ impl Hand {
     fn joints(&self) -> Vec<String> {
         self.model.joints.iter().map(|j| j.name.clone()).collect()
     }
-    /// Lower joint limits (rad or m), in the order of q.
+    /// Lower joint limits (rad or m), in the order of q, shape (n_q,).
     #[getter]
-    fn lower(&self) -> Vec<f64> {
-        self.model.joints.iter().map(|j| j.lower).collect()
+    fn lower<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self.model.joints.iter().map(|j| j.lower).collect();
+        array(py, &v, &[v.len()])
     }
-    /// Upper joint limits (rad or m), in the order of q.
+    /// Upper joint limits (rad or m), in the order of q, shape (n_q,).
     #[getter]
-    fn upper(&self) -> Vec<f64> {
-        self.model.joints.iter().map(|j| j.upper).collect()
+    fn upper<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self.model.joints.iter().map(|j| j.upper).collect();
+        array(py, &v, &[v.len()])
     }
-    /// Effort limits (N m or N), in the order of q.
+    /// Effort limits (N m or N), in the order of q, shape (n_q,).
     #[getter]
-    fn effort(&self) -> Vec<f64> {
-        self.model.joints.iter().map(|j| j.effort).collect()
+    fn effort<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self.model.joints.iter().map(|j| j.effort).collect();
+        array(py, &v, &[v.len()])
     }
-    /// Default servo gains k_p (N m/rad, N/m for prismatic); NaN for a bare URDF.
+    /// Default servo gains k_p (N m/rad, N/m for prismatic), shape (n_q,); NaN for a
+    /// bare URDF.
     #[getter]
-    fn kp(&self) -> Vec<f64> {
-        self.model.kp.clone()
+    fn kp<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, &self.model.kp, &[self.model.kp.len()])
     }
-    /// The mid-range configuration (rad or m).
-    fn mid_configuration(&self) -> Vec<f64> {
-        self.model.mid_configuration()
+    /// The mid-range configuration (rad or m), shape (n_q,).
+    fn mid_configuration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.model.mid_configuration();
+        array(py, &v, &[v.len()])
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Hand(name={:?}, fingers={:?}, joints={})",
+            self.model.name,
+            self.model
+                .fingers
+                .iter()
+                .map(|f| &f.name)
+                .collect::<Vec<_>>(),
+            self.model.joints.len()
+        )
     }
 }
 
@@ -361,13 +420,16 @@ impl Scenario {
         dirs: &[Direction],
         linear: bool,
         v: usize,
-    ) -> Result<Vec<(AlphaMax, String)>, Error> {
+    ) -> Result<Vec<(AlphaMax, String)>, Stop> {
         let sc = &self.sc;
         let pre = self.preloaded(v)?;
         let grasp = sc.grasp(sc.variants[v].young_modulus)?;
         let mut ws = Workspace::new(&grasp);
         let mut out = Vec::with_capacity(dirs.len());
-        for d in dirs {
+        for (k, d) in dirs.iter().enumerate() {
+            if k > 0 {
+                check_signals()?;
+            }
             let r = if linear {
                 alpha_max_linear(&grasp, &pre, d, &sc.settings, &mut ws)
             } else {
@@ -379,13 +441,6 @@ impl Scenario {
         }
         Ok(out)
     }
-}
-
-/// One alpha_max result as a dict: the library's fields plus `binding_label`.
-fn alpha_dict<'py>(py: Python<'py>, r: &AlphaMax, label: &str) -> PyResult<Bound<'py, PyAny>> {
-    let d = to_object(py, r)?;
-    d.set_item("binding_label", label)?;
-    Ok(d)
 }
 
 #[pymethods]
@@ -467,72 +522,41 @@ impl Scenario {
     }
 
     /// Place and preload the grasp of object variant `variant` (docs/model.md section
-    /// 4): a dict of q_placed, q, q_ref (rad or m), f_c (3n, contact frames, N), f_hat,
-    /// the object pose x_wo (p m, r rotation matrix), the contact frames in O, g_rank
-    /// and net_wrench.
+    /// 4): the posture q, set-points q_ref, contact forces and frames after the squeeze.
     #[pyo3(signature = (variant=None))]
-    fn preload<'py>(
-        &self,
-        py: Python<'py>,
-        variant: Option<usize>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let pre = py
-            .detach(|| self.variant_index(variant).and_then(|v| self.preloaded(v)))
-            .map_err(|e| to_py(py, e))?;
-        let d = PyDict::new(py);
-        d.set_item("q_placed", pre.q_placed.clone())?;
-        d.set_item("q", pre.state.q.clone())?;
-        d.set_item("q_ref", pre.q_ref.clone())?;
-        d.set_item("f_c", pre.f_c.clone())?;
-        d.set_item("f_hat", pre.f_hat.clone())?;
-        let iso = |x: &nalgebra_iso::Iso| -> (Vec<f64>, Vec<Vec<f64>>) {
-            let p = x.translation.vector;
-            let r = x.rotation.to_rotation_matrix();
-            let m = r.matrix();
-            (
-                vec![p[0], p[1], p[2]],
-                (0..3)
-                    .map(|i| (0..3).map(|j| m[(i, j)]).collect())
-                    .collect(),
-            )
-        };
-        let (p_wo, r_wo) = iso(&pre.state.x_wo);
-        d.set_item("p_wo", p_wo)?;
-        d.set_item("r_wo", r_wo)?;
-        let (p_oc, r_oc): (Vec<_>, Vec<_>) = pre.frames.iter().map(iso).unzip();
-        d.set_item("p_oc", p_oc)?;
-        d.set_item("r_oc", r_oc)?;
-        d.set_item("g_rank", pre.g_rank)?;
-        d.set_item("net_wrench", pre.net_wrench)?;
-        Ok(d)
+    fn preload(&self, py: Python<'_>, variant: Option<usize>) -> PyResult<Preload> {
+        py.detach(|| self.variant_index(variant).and_then(|v| self.preloaded(v)))
+            .map(Preload::new)
+            .map_err(|e| to_py(py, e))
     }
 
     /// alpha_max along one direction (an index into the scenario's directions, or a
     /// force 3-vector / wrench 6-vector in W) for object variant `variant`, by
     /// continuation or (linear=True) in closed form (docs/model.md section 5).
     #[pyo3(signature = (index=None, vector=None, linear=None, variant=None))]
-    fn alpha_max<'py>(
+    fn alpha_max(
         &self,
-        py: Python<'py>,
+        py: Python<'_>,
         index: Option<usize>,
         vector: Option<Vec<f64>>,
         linear: Option<bool>,
         variant: Option<usize>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    ) -> PyResult<AlphaMaxResult> {
         let linear = linear.unwrap_or(self.sc.linear);
-        let r = py
+        let mut r = py
             .detach(|| {
                 let d = self.direction(index, vector)?;
                 let v = self.variant_index(variant)?;
                 self.alpha_max_inner(&[d], linear, v)
             })
-            .map_err(|e| to_py(py, e))?;
-        let (a, label) = &r[0];
-        alpha_dict(py, a, label)
+            .map_err(|e| e.into_py(py))?;
+        let (a, label) = r.swap_remove(0);
+        AlphaMaxResult::new(py, a, label, linear)
     }
 
     /// alpha_max along every direction of the scenario for one variant, in one call
-    /// (the Rust loop): a list of dicts as `alpha_max` returns.
+    /// (the Rust loop, checking for Ctrl-C between directions): a list of results as
+    /// `alpha_max` returns.
     #[pyo3(signature = (linear=None, variant=None))]
     fn alpha_max_all<'py>(
         &self,
@@ -547,44 +571,57 @@ impl Scenario {
                 let dirs: Vec<Direction> = self.sc.directions.iter().map(|d| d.direction).collect();
                 self.alpha_max_inner(&dirs, linear, v)
             })
-            .map_err(|e| to_py(py, e))?;
-        let list = PyList::empty(py);
-        for (a, label) in &r {
-            list.append(alpha_dict(py, a, label)?)?;
-        }
-        Ok(list)
+            .map_err(|e| e.into_py(py))?;
+        let out = r
+            .into_iter()
+            .map(|(a, label)| AlphaMaxResult::new(py, a, label, linear))
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, out)
     }
 
     /// The scenario's table (every direction against every object variant, the
-    /// paper's Table 1) as the JSON text of `graspwell evaluate --json [--linear]`.
+    /// paper's Table 1); its `to_json()` is the text of `graspwell evaluate --json
+    /// [--linear]`.
     #[pyo3(signature = (linear=false))]
-    fn evaluate_json(&self, py: Python<'_>, linear: bool) -> PyResult<String> {
-        py.detach(|| {
-            let mut sc = (*self.sc).clone();
-            sc.linear |= linear;
-            if sc.directions.is_empty() {
-                return Err(Error::input(
-                    Source::File(sc.path.clone()),
-                    "direction",
-                    "no [[direction]] entries: give at least one force or wrench direction",
-                ));
-            }
-            let t = graspwell::study::evaluate_table(&sc)?;
-            to_json(&graspwell::study::TableReport::new(&sc, &t))
-        })
-        .map_err(|e| to_py(py, e))
+    fn evaluate(&self, py: Python<'_>, linear: bool) -> PyResult<Table> {
+        let (t, labels, linear, json) = py
+            .detach(|| {
+                let mut sc = (*self.sc).clone();
+                sc.linear |= linear;
+                if sc.directions.is_empty() {
+                    return Err(Error::input(
+                        Source::File(sc.path.clone()),
+                        "direction",
+                        "no [[direction]] entries: give at least one force or wrench direction",
+                    ));
+                }
+                let t = graspwell::study::evaluate_table(&sc)?;
+                let json = to_json(&graspwell::study::TableReport::new(&sc, &t))?;
+                let labels = t
+                    .cells
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|c| result_label(c, sc.e_max, &sc.hand.model, &sc.fingers))
+                            .collect()
+                    })
+                    .collect();
+                Ok((t, labels, sc.linear, json))
+            })
+            .map_err(|e| to_py(py, e))?;
+        Table::new(py, t, labels, linear, self.sc.squeeze.lambda, json)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Scenario({:?})", self.sc.path.display().to_string())
     }
 }
 
-/// The library's pose type.
-mod nalgebra_iso {
-    pub type Iso = nalgebra::Isometry3<f64>;
-}
-
 /// The optimal internal forces of the scenario's own grasp against a task file
-/// (docs/model.md section 6), as the JSON text of `graspwell optimize-squeeze --json`.
+/// (docs/model.md section 6); its `to_json()` is the text of `graspwell
+/// optimize-squeeze --json`.
 #[pyfunction]
-fn optimize_squeeze_json(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> PyResult<String> {
+fn optimize_squeeze(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> PyResult<SqueezeResult> {
     py.detach(|| {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
@@ -594,20 +631,24 @@ fn optimize_squeeze_json(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> 
             .map_err(|e| sc.locate_error(e))?;
         let mut ws = Workspace::new(&grasp);
         let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
-        to_json(&r)
+        let json = to_json(&r)?;
+        let names = task.directions.iter().map(|d| d.name.clone()).collect();
+        Ok(SqueezeResult::new(r, names, json))
     })
     .map_err(|e| to_py(py, e))
 }
 
-/// Run the planner on a scenario (with its `[search]` table) against a task file: the
-/// JSON text of `graspwell plan --json` with the same options, and that of the file
-/// `plan --out` (and `batch`) writes. `progress(done, total,
-/// best_score_or_None)` is called on this thread after each batch; Ctrl-C, or an
-/// exception raised by `progress`, stops the search and is raised.
+/// Run the planner on a scenario (with its `[search]` table) against a task file, with
+/// the options of `graspwell plan`; the result's `to_json()` is the text of `plan
+/// --json` and `out_file_json()` that of the file `plan --out` (and `batch`) writes.
+/// The search runs without the GIL; after each batch of candidates it takes the GIL
+/// back to run Python's signal handlers and then `progress(done, total,
+/// best_score_or_None)`. Ctrl-C (`KeyboardInterrupt`), or an exception raised by
+/// `progress`, stops the search and is raised.
 #[pyfunction]
 #[pyo3(signature = (scenario, task, budget=None, seed=None, threads=None, top=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
-fn plan_json(
+fn plan(
     py: Python<'_>,
     scenario: &Scenario,
     task: PathBuf,
@@ -616,7 +657,7 @@ fn plan_json(
     threads: Option<usize>,
     top: Option<usize>,
     progress: Option<Py<PyAny>>,
-) -> PyResult<(String, String)> {
+) -> PyResult<PlanResult> {
     let check = || -> Result<(), Error> {
         if budget == Some(0) {
             return Err(arg_error("budget", "must be at least 1 candidate"));
@@ -641,7 +682,7 @@ fn plan_json(
     let cancel = Arc::new(AtomicBool::new(false));
     // The first Python exception of the callback or of a signal handler (Ctrl-C).
     let raised: Mutex<Option<PyErr>> = Mutex::new(None);
-    let result = py.detach(|| -> Result<(String, String), Error> {
+    let result = py.detach(|| -> Result<_, Error> {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
         graspwell::io::check_task(sc, &task)?;
@@ -693,18 +734,19 @@ fn plan_json(
             total: r.budget,
             result: &r,
         };
-        Ok((to_json(&r)?, to_json(&file)?))
+        let texts = (to_json(&r)?, to_json(&file)?);
+        Ok((r, texts))
     });
     if let Some(e) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
     }
-    let text = result.map_err(|e| to_py(py, e))?;
+    let (r, (json, out_json)) = result.map_err(|e| to_py(py, e))?;
     // A signal that arrived after the last batch.
     py.check_signals()?;
     if cancel.load(Ordering::SeqCst) {
         return Err(PyKeyboardInterrupt::new_err("the plan was interrupted"));
     }
-    Ok(text)
+    PlanResult::new(py, r, json, out_json)
 }
 
 /// The file `graspwell plan --out` writes at the end of a run (src/cli/plan.rs, which
@@ -726,8 +768,9 @@ fn _graspwell(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Hand>()?;
     m.add_class::<Scenario>()?;
     m.add_function(wrap_pyfunction!(load_hand, m)?)?;
-    m.add_function(wrap_pyfunction!(optimize_squeeze_json, m)?)?;
-    m.add_function(wrap_pyfunction!(plan_json, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize_squeeze, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    results::register(m)?;
     m.add("MAX_THREADS", MAX_THREADS)?;
     Ok(())
 }

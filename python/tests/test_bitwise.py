@@ -58,7 +58,7 @@ def test_alpha_max_per_call_equals_cli_table(cli, linear):
             cell = ref["cells"][i][v]
             r = sc.alpha_max(i, linear=linear, variant=v)
             assert r.alpha_max == cell["alpha_max"]
-            assert r.binding == cell["binding"]
+            assert r.binding.to_dict() == cell["binding"]
             assert np.array_equal(r.limit.torques, np.array(cell["limit"]["torques"]))
             rv = sc.alpha_max(np.array(dirs[i]["force"]), linear=linear, variant=v)
             assert rv.alpha_max == cell["alpha_max"]
@@ -126,7 +126,8 @@ def test_hand_equals_cli(cli):
     ref = json.loads(run_cli(cli, "hand", "robots/paper_hand.toml", "--json"))
     h = gw.load_hand("robots/paper_hand.toml")
     assert h.joints == ref["joint_order"]
-    assert h.lower == [j["lower"] for j in ref["joints"]]
-    assert h.kp == [j["kp"] for j in ref["joints"]]
+    assert np.array_equal(h.lower, [j["lower"] for j in ref["joints"]])
+    assert np.array_equal(h.upper, [j["upper"] for j in ref["joints"]])
+    assert np.array_equal(h.kp, [j["kp"] for j in ref["joints"]])
     bare = gw.load_hand("robots/paper_hand.urdf", tips=["f1_distal", ("f2_distal", [0.0, 0.0, 0.03])])
     assert bare.fingers == ["f1_distal", "f2_distal"]

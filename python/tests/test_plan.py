@@ -25,7 +25,7 @@ def test_progress_is_called():
     done = [c[0] for c in calls]
     assert done == sorted(done)
     assert all(t == 40 for _, t, _ in calls)
-    assert done[-1] == r.counts["evaluated"]
+    assert done[-1] == r.counts.evaluated
     # The best score reported last is the result's.
     assert calls[-1][2] == r.score
 
