@@ -681,7 +681,8 @@ fn plan(
     check().map_err(|e| to_py(py, e))?;
     let cancel = Arc::new(AtomicBool::new(false));
     // The first Python exception of the callback or of a signal handler (Ctrl-C).
-    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    // With the candidates done and budgeted when it was raised.
+    let raised: Mutex<Option<(PyErr, usize, usize)>> = Mutex::new(None);
     let result = py.detach(|| -> Result<_, Error> {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
@@ -718,7 +719,7 @@ fn plan(
                     if let Err(e) = outcome {
                         flag.store(true, Ordering::SeqCst);
                         let mut slot = raised_ref.lock().unwrap_or_else(|p| p.into_inner());
-                        slot.get_or_insert(e);
+                        slot.get_or_insert((e, done, total));
                     }
                 });
             });
@@ -737,7 +738,19 @@ fn plan(
         let texts = (to_json(&r)?, to_json(&file)?);
         Ok((r, texts))
     });
-    if let Some(e) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
+    if let Some((e, done, total)) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        // Say how far the search got: the exception's `graspwell_progress` (done,
+        // total) and, from Python 3.11 on, a note printed with its traceback.
+        let v = e.value(py);
+        let _ = v.setattr("graspwell_progress", (done, total));
+        if v.hasattr("add_note").unwrap_or(false) {
+            let _ = v.call_method1(
+                "add_note",
+                (format!(
+                    "graspwell.plan stopped after {done} of {total} candidates"
+                ),),
+            );
+        }
         return Err(e);
     }
     let (r, (json, out_json)) = result.map_err(|e| to_py(py, e))?;
