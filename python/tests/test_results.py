@@ -236,3 +236,21 @@ def test_job_report_to_dict(tmp_path, root):
     reps = gw.batch([{"name": "j", "scenario": str(root / PLAN), "task": str(root / TASK), "budget": 4}], tmp_path)
     d = reps[0].to_dict()
     assert json.loads(json.dumps(d)) == d and d["status"] == "done" and d["file"] == str(tmp_path / "j.json")
+
+
+def test_readme_example_runs(root, tmp_path, capsys):
+    """The README's Python example (its first python block after "## Python") runs as
+    written from the repository root, and does what its comments say."""
+    text = (root / "README.md").read_text()
+    section = text[text.index("\n## Python\n") :]
+    code = section[section.index("```python\n") + len("```python\n") :]
+    code = code[: code.index("```")]
+    out = tmp_path / "best.json"
+    assert 'open("best.json", "w")' in code
+    ns = {}
+    exec(compile(code.replace('"best.json"', repr(str(out))), "README.md", "exec"), ns)
+    plan, r = ns["plan"], ns["r"]
+    assert out.read_text() == plan.to_json()
+    assert plan.best.score == plan.best.margins.min() > 0
+    assert ns["pre"].f_c.shape == (3, 3) and r.mode == "linear"
+    assert "19.39" in capsys.readouterr().out  # alpha_max along (-s, 0, -s), as commented
