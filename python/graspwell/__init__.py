@@ -15,11 +15,16 @@ Entry points::
     r = sc.alpha_max([0.0, 0.0, -1.0])      # ... or along a force direction in W
     table = sc.evaluate()                   # the paper's Table 1
     plan = graspwell.plan("examples/paper_plan.toml", "examples/paper_task.toml", budget=500, seed=1)
+    plan.best.contacts, plan.best.margins, plan.counts.by_reason   # the best design
+
+Results are typed, frozen classes (:class:`Preload`, :class:`AlphaMaxResult`,
+:class:`PlanResult`, ...): vectors and matrices are read-only float64 NumPy arrays,
+``to_dict()`` gives plain data with the command line's JSON field names.
 
 Library errors raise :mod:`graspwell.errors` exceptions (``InputError`` is a
 ``ValueError``) with the file and field at fault; wrong Python types, shapes or dtypes
 raise ``TypeError``/``ValueError`` naming the argument. Long calls release the GIL;
-``plan`` and ``batch`` stop on Ctrl-C.
+``plan``, ``batch`` and ``alpha_max_all`` stop on Ctrl-C.
 """
 
 from __future__ import annotations

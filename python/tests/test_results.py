@@ -254,3 +254,34 @@ def test_readme_example_runs(root, tmp_path, capsys):
     assert plan.best.score == plan.best.margins.min() > 0
     assert ns["pre"].f_c.shape == (3, 3) and r.mode == "linear"
     assert "19.39" in capsys.readouterr().out  # alpha_max along (-s, 0, -s), as commented
+
+
+def test_stubs_match_the_classes(root):
+    """The type stubs (what editors complete) list exactly the public attributes and
+    methods of each class and the package's public names."""
+    import ast
+
+    tree = ast.parse((root / "python/graspwell/__init__.pyi").read_text())
+    stubbed = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            stubbed[node.name] = {
+                n.target.id if isinstance(n, ast.AnnAssign) else n.name
+                for n in node.body
+                if isinstance(n, (ast.FunctionDef, ast.AnnAssign))
+            }
+    top = set(stubbed)
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            top.add(node.name)
+        elif isinstance(node, ast.AnnAssign):
+            top.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom):
+            top |= {a.asname or a.name for a in node.names}
+    assert set(gw.__all__) <= top, set(gw.__all__) - top
+    for name, members in stubbed.items():
+        cls = getattr(gw, name)
+        public = {m for m in dir(cls) if not m.startswith("_")}
+        if name == "JobReport":
+            public |= {f for f in cls.__dataclass_fields__}
+        assert members == public, (name, members ^ public)
