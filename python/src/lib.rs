@@ -227,15 +227,11 @@ impl Hand {
         let v = self.model.mid_configuration();
         array(py, &v, &[v.len()])
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "Hand(name={:?}, fingers={:?}, joints={})",
-            self.model.name,
-            self.model
-                .fingers
-                .iter()
-                .map(|f| &f.name)
-                .collect::<Vec<_>>(),
+            "Hand(name={}, fingers={}, joints={})",
+            results::r(py, &self.model.name),
+            results::r(py, self.fingers()),
             self.model.joints.len()
         )
     }
@@ -612,8 +608,11 @@ impl Scenario {
         Table::new(py, t, labels, linear, self.sc.squeeze.lambda, json)
     }
 
-    fn __repr__(&self) -> String {
-        format!("Scenario({:?})", self.sc.path.display().to_string())
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!(
+            "Scenario({})",
+            results::r(py, self.sc.path.display().to_string())
+        )
     }
 }
 

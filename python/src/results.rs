@@ -77,8 +77,12 @@ fn serde_name<T: serde::Serialize>(v: &T) -> String {
     }
 }
 
-fn opt_repr<T: std::fmt::Debug>(v: Option<T>) -> String {
-    v.map_or_else(|| "None".to_string(), |v| format!("{v:?}"))
+/// Python's `repr` of a value (strings quoted, floats and None as Python prints them).
+pub(crate) fn r<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> String {
+    use pyo3::IntoPyObjectExt;
+    v.into_bound_py_any(py)
+        .and_then(|o| o.repr().map(|s| s.to_string()))
+        .unwrap_or_else(|_| "?".to_string())
 }
 
 /// One constraint of docs/model.md section 5: its kind and the contact or joint it
@@ -134,12 +138,12 @@ impl Constraint {
         d.set_item("joint", self.joint)?;
         Ok(d)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "Constraint(kind={:?}, contact={}, joint={})",
-            self.kind,
-            opt_repr(self.contact),
-            opt_repr(self.joint)
+            "Constraint(kind={}, contact={}, joint={})",
+            r(py, &self.kind),
+            r(py, self.contact),
+            r(py, self.joint)
         )
     }
 }
@@ -207,13 +211,13 @@ impl LimitState {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &self.s)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "LimitState(contacts={}, joints={}, energy={:?}, work={:?})",
+            "LimitState(contacts={}, joints={}, energy={}, work={})",
             self.s.f_c.len(),
             self.s.q.len(),
-            self.s.energy,
-            self.s.work
+            r(py, self.s.energy),
+            r(py, self.s.work)
         )
     }
 }
@@ -305,10 +309,14 @@ impl AlphaMaxResult {
         d.set_item("mode", self.mode)?;
         Ok(d)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "AlphaMaxResult(alpha_max={:?}, binding={:?}, mode={:?}, steps={}, evaluations={})",
-            self.r.alpha_max, self.label, self.mode, self.r.steps, self.r.evaluations
+            "AlphaMaxResult(alpha_max={}, binding={}, mode={}, steps={}, evaluations={})",
+            r(py, self.r.alpha_max),
+            r(py, &self.label),
+            r(py, self.mode),
+            self.r.steps,
+            self.r.evaluations
         )
     }
 }
@@ -465,13 +473,13 @@ impl Preload {
             },
         )
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "Preload(contacts={}, joints={}, g_rank={}, net_wrench={:?})",
+            "Preload(contacts={}, joints={}, g_rank={}, net_wrench={})",
             self.n(),
             self.p.state.q.len(),
             self.p.g_rank,
-            self.p.net_wrench
+            r(py, self.p.net_wrench)
         )
     }
 }
@@ -592,10 +600,12 @@ impl Table {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &self.json)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "Table(directions={:?}, variants={:?}, mode={:?})",
-            self.directions, self.variants, self.mode
+            "Table(directions={}, variants={}, mode={})",
+            r(py, &self.directions),
+            r(py, &self.variants),
+            r(py, self.mode)
         )
     }
 }
@@ -709,12 +719,12 @@ impl SqueezeResult {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &self.r)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "SqueezeResult(status={:?}, margin={:?}, squeeze_lambda={:?})",
-            self.status(),
-            self.r.margin,
-            self.r.lambda
+            "SqueezeResult(status={}, margin={}, squeeze_lambda={})",
+            r(py, self.status()),
+            r(py, self.r.margin),
+            r(py, self.r.lambda)
         )
     }
 }
@@ -761,10 +771,14 @@ impl DirectionMargin {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &self.d)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "DirectionMargin(name={:?}, alpha_max={:?}, required={:?}, margin={:?}, limit={:?})",
-            self.d.name, self.d.alpha_max, self.d.required, self.d.margin, self.d.limit
+            "DirectionMargin(name={}, alpha_max={}, required={}, margin={}, limit={})",
+            r(py, &self.d.name),
+            r(py, self.d.alpha_max),
+            r(py, self.d.required),
+            r(py, self.d.margin),
+            r(py, &self.d.limit)
         )
     }
 }
@@ -816,13 +830,13 @@ impl Contact {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &self.c)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
-            "Contact(finger={:?}, x={}, side={}, p_oc={:?})",
-            self.c.finger,
-            opt_repr(self.c.x),
-            opt_repr(self.side()),
-            self.c.p_oc
+            "Contact(finger={}, x={}, side={}, p_oc={})",
+            r(py, &self.c.finger),
+            r(py, self.c.x),
+            r(py, self.side()),
+            r(py, self.c.p_oc.to_vec())
         )
     }
 }
@@ -920,11 +934,14 @@ impl Candidate {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &self.c)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         let fingers: Vec<&str> = self.c.contacts.iter().map(|c| c.finger.as_str()).collect();
         format!(
-            "Candidate(score={:?}, squeeze_lambda={:?}, contacts={fingers:?}, index={})",
-            self.c.score, self.c.lambda, self.c.index
+            "Candidate(score={}, squeeze_lambda={}, contacts={}, index={})",
+            r(py, self.c.score),
+            r(py, self.c.lambda),
+            r(py, fingers),
+            self.c.index
         )
     }
 }
@@ -1204,16 +1221,16 @@ impl PlanResult {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_object(py, &*self.r)
     }
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
             "PlanResult(score={}, squeeze_lambda={}, evaluated={}, feasible={}, budget={}, seed={}, interrupted={})",
-            opt_repr(self.score()),
-            opt_repr(self.squeeze_lambda()),
+            r(py, self.score()),
+            r(py, self.squeeze_lambda()),
             self.r.counts.evaluated,
             self.r.counts.feasible,
             self.r.budget,
             self.r.seed,
-            if self.r.interrupted { "True" } else { "False" }
+            r(py, self.r.interrupted)
         )
     }
 }
