@@ -99,9 +99,35 @@ impl Stop {
 }
 
 /// From inside `Python::detach`: take the GIL back for a moment and run Python's signal
-/// handlers (a no-op off the main thread).
-fn check_signals() -> Result<(), Stop> {
-    Python::attach(|py| py.check_signals()).map_err(Stop::Py)
+/// handlers (a no-op off the main thread). An exception they raise says how far the
+/// call got (`what`: "graspwell.plan", "candidates"), see `mark_progress`.
+fn check_signals(done: usize, total: usize, what: (&str, &str)) -> Result<(), Stop> {
+    Python::attach(|py| {
+        py.check_signals()
+            .map_err(|e| Stop::Py(mark_progress(py, e, done, total, what)))
+    })
+}
+
+/// An exception that stopped a long call, marked with how far the call got: its
+/// `graspwell_progress` is (done, total) and, from Python 3.11 on, a note printed with
+/// its traceback names them.
+fn mark_progress(
+    py: Python<'_>,
+    e: PyErr,
+    done: usize,
+    total: usize,
+    (call, unit): (&str, &str),
+) -> PyErr {
+    let v = e.value(py);
+    // Best effort: an exception object that refuses attributes is raised as it is.
+    let _ = v.setattr("graspwell_progress", (done, total));
+    if v.hasattr("add_note").unwrap_or(false) {
+        let _ = v.call_method1(
+            "add_note",
+            (format!("{call} stopped after {done} of {total} {unit}"),),
+        );
+    }
+    e
 }
 
 /// A bad argument of a Python call, as `graspwell.errors.InputError` (a ValueError).
@@ -424,7 +450,7 @@ impl Scenario {
         let mut out = Vec::with_capacity(dirs.len());
         for (k, d) in dirs.iter().enumerate() {
             if k > 0 {
-                check_signals()?;
+                check_signals(k, dirs.len(), ("graspwell alpha_max_all", "directions"))?;
             }
             let r = if linear {
                 alpha_max_linear(&grasp, &pre, d, &sc.settings, &mut ws)
@@ -738,19 +764,13 @@ fn plan(
         Ok((r, texts))
     });
     if let Some((e, done, total)) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        // Say how far the search got: the exception's `graspwell_progress` (done,
-        // total) and, from Python 3.11 on, a note printed with its traceback.
-        let v = e.value(py);
-        let _ = v.setattr("graspwell_progress", (done, total));
-        if v.hasattr("add_note").unwrap_or(false) {
-            let _ = v.call_method1(
-                "add_note",
-                (format!(
-                    "graspwell.plan stopped after {done} of {total} candidates"
-                ),),
-            );
-        }
-        return Err(e);
+        return Err(mark_progress(
+            py,
+            e,
+            done,
+            total,
+            ("graspwell.plan", "candidates"),
+        ));
     }
     let (r, (json, out_json)) = result.map_err(|e| to_py(py, e))?;
     // A signal that arrived after the last batch.

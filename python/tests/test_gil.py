@@ -152,3 +152,37 @@ def test_keyboard_interrupt_from_callback_stops_plan():
     assert e.value.graspwell_progress == (calls[-1], 20_000)
     # The scenario object is still good: a short plan on it equals one on a fresh load.
     assert gw.plan(sc, TASK, budget=20, seed=3).to_json() == gw.plan(SC, TASK, budget=20, seed=3).to_json()
+
+
+def test_interrupt_main_stops_alpha_max_all_between_directions(no_forced_switch):
+    """Ctrl-C during a long alpha_max_all (the paper scenario with its six directions
+    repeated 50 times, from Python data) stops it between two directions: the exception
+    says how many were done, fewer than all (a signal seen only when the call returned
+    would carry no progress). Sent as in the plan test above, once the call has
+    released the GIL."""
+    import tomllib
+
+    with open(TABLE, "rb") as f:
+        data = tomllib.load(f)
+    data["direction"] = [dict(d, name=f"{d['name']} #{k}") for k in range(50) for d in data["direction"]]
+    sc = gw.Scenario.from_dict(data, path=TABLE)
+    sc.preload()
+    n = len(sc.directions)
+    go = []
+
+    def send():
+        while not go:
+            time.sleep(0)
+        _thread.interrupt_main()
+
+    w = threading.Thread(target=send)
+    w.start()
+    with pytest.raises(KeyboardInterrupt) as e:
+        go.append(True)
+        sc.alpha_max_all()
+    w.join()
+    done, total = e.value.graspwell_progress
+    assert total == n == 300
+    assert 1 <= done < n
+    # Usable: the directions done again equal those of a fresh call.
+    assert sc.alpha_max(0).alpha_max == sc.alpha_max_all()[0].alpha_max
