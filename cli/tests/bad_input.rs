@@ -1,5 +1,6 @@
 //! Every kind of bad input, one table (issue 5, item 1): the hand file, the URDF it
-//! names, the scenario, its `[search]` space, the task and the command line.
+//! names, the scenario (its object shape and mesh file too), its `[search]` space, the task
+//! and the command line.
 //!
 //! Each row is a case: edits of the bundled files (examples/*.toml, robots/*), copied
 //! into a scratch folder of its own, the arguments of the real `graspwell` binary run
@@ -23,9 +24,12 @@ enum Edit {
     Remove(&'static str),
     /// Cut `file` off where `marker` (which must occur) starts.
     Cut(&'static str, &'static str),
+    /// Make `file` this many bytes long without writing them (a sparse file: a file
+    /// over a size cap costs the test nothing).
+    Grow(&'static str, u64),
 }
 
-use Edit::{Cut, Remove, Replace, Write};
+use Edit::{Cut, Grow, Remove, Replace, Write};
 
 struct Case {
     name: &'static str,
@@ -47,6 +51,10 @@ const PLAN: &str = "examples/paper_plan.toml";
 const TASK: &str = "examples/paper_task.toml";
 const MOVE: &str = "examples/pick_and_place_task.toml";
 const CL: &str = "command line";
+const BOX: &str = "examples/box_plan.toml";
+const BOTTLE: &str = "examples/bottle_plan.toml";
+const STL: &str = "examples/meshes/bottle.stl";
+const SHAPE_TASK: &str = "examples/shape_task.toml";
 
 const HAND_CMD: &[&str] = &["hand", HAND];
 const EVAL: &[&str] = &["evaluate", T1];
@@ -55,6 +63,26 @@ const PLAN_CMD: &[&str] = &[
     PLAN,
     "--task",
     TASK,
+    "--budget",
+    "4",
+    "--threads",
+    "1",
+];
+const BOX_CMD: &[&str] = &[
+    "plan",
+    BOX,
+    "--task",
+    SHAPE_TASK,
+    "--budget",
+    "4",
+    "--threads",
+    "1",
+];
+const BOTTLE_CMD: &[&str] = &[
+    "plan",
+    BOTTLE,
+    "--task",
+    SHAPE_TASK,
     "--budget",
     "4",
     "--threads",
@@ -118,6 +146,34 @@ const CASES: &[Case] = &[
         file: HAND, field: "urdf", also: &["cannot read URDF", URDF] },
     Case { name: "hand_missing_file", edits: &[Remove(HAND)], args: HAND_CMD, code: 2,
         file: HAND, field: "cannot read file", also: &[] },
+    // ------------------------------------------------------------ shapes (issue 9)
+    Case { name: "shape_unknown", edits: &[Replace(BOX, "shape = \"box\"", "shape = \"boxx\"")], args: BOX_CMD,
+        code: 2, file: BOX, field: "object.shape", also: &["unknown shape 'boxx'", "cylinder", "mesh"] },
+    Case { name: "shape_size_zero", edits: &[Replace(BOX, "size = [0.12, 0.0368, 0.03]", "size = [0.12, 0.0, 0.03]")],
+        args: BOX_CMD, code: 2, file: BOX, field: "object.size[1]", also: &["0 m", "> 0"] },
+    Case { name: "shape_size_negative",
+        edits: &[Replace(BOX, "size = [0.12, 0.0368, 0.03]", "size = [0.12, -0.0368, 0.03]")],
+        args: BOX_CMD, code: 2, file: BOX, field: "object.size[1]", also: &["-0.0368 m", "> 0"] },
+    Case { name: "shape_contact_outside_the_face", edits: &[Replace(BOX, "uv = [-0.0078, 0.0]", "uv = [0.5, 0.0]")],
+        args: BOX_CMD, code: 2, file: BOX, field: "contact[0]", also: &["u = 0.5", "outside", "[-0.015, 0.015]"] },
+    Case { name: "shape_region_outside_the_face", edits: &[Replace(BOX, "u = [-0.012, 0.0]", "u = [0.2, 0.3]")],
+        args: BOX_CMD, code: 2, file: BOX, field: "search.contact[0].region[0]",
+        also: &["[0.2, 0.3]", "outside", "[-0.015, 0.015]"] },
+    Case { name: "shape_region_unknown_face", edits: &[Replace(BOX, "face = \"+y\", u", "face = \"+w\", u")],
+        args: BOX_CMD, code: 2, file: BOX, field: "search.contact[0].region[0]", also: &["\"+w\"", "\"-z\""] },
+    Case { name: "mesh_missing", edits: &[Remove(STL)], args: BOTTLE_CMD, code: 2,
+        file: BOTTLE, field: "object.file", also: &[STL, "No such file"] },
+    Case { name: "mesh_empty", edits: &[Write(STL, "")], args: BOTTLE_CMD, code: 2,
+        file: BOTTLE, field: "object.file", also: &[STL, "empty"] },
+    Case { name: "mesh_not_a_mesh", edits: &[Write(STL, "hello world, no mesh\n")], args: BOTTLE_CMD, code: 2,
+        file: BOTTLE, field: "object.file", also: &[STL, "not a readable STL mesh"] },
+    Case { name: "mesh_no_triangles", edits: &[Write(STL, "solid x\nendsolid x\n")], args: BOTTLE_CMD, code: 2,
+        file: BOTTLE, field: "object.file", also: &[STL, "no triangles"] },
+    Case { name: "mesh_over_the_size_cap", edits: &[Grow(STL, 70 << 20)], args: BOTTLE_CMD, code: 2,
+        file: BOTTLE, field: "object.file", also: &[STL, "larger than the cap", "64 MiB"] },
+    Case { name: "mesh_region_with_no_surface",
+        edits: &[Replace(BOTTLE, "centre = [0.01363, 0.03224, 0.075]", "centre = [0.5, 0.5, 0.5]")],
+        args: BOTTLE_CMD, code: 2, file: BOTTLE, field: "search.contact[0].region[0]", also: &["no surface"] },
     // ------------------------------------------------------------ URDF
     Case { name: "urdf_malformed_xml", edits: &[Replace(URDF, F1_J1, r#"<joint name="f1_j1" type="revolute""#)],
         args: HAND_CMD, code: 2, file: URDF, field: "URDF", also: &["malformed URDF", "line 38"] },
@@ -392,13 +448,22 @@ const CASES: &[Case] = &[
 ];
 
 /// The commands above on the unedited files: each must succeed.
-const GOOD: &[&[&str]] = &[HAND_CMD, EVAL, PLAN_CMD, SQUEEZE_MOVE, SWEEP];
+const GOOD: &[&[&str]] = &[
+    HAND_CMD,
+    EVAL,
+    PLAN_CMD,
+    SQUEEZE_MOVE,
+    SWEEP,
+    BOX_CMD,
+    BOTTLE_CMD,
+];
 
 fn root() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
 }
 
-/// A scratch copy of examples/*.toml and robots/* for one case, removed on drop.
+/// A scratch copy of examples/*.toml, examples/meshes/* and robots/* for one case,
+/// removed on drop.
 struct Scratch(PathBuf);
 
 impl Scratch {
@@ -406,12 +471,12 @@ impl Scratch {
         let dir =
             std::env::temp_dir().join(format!("graspwell-bad-input-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        for sub in ["examples", "robots"] {
+        for sub in ["examples", "examples/meshes", "robots"] {
             std::fs::create_dir_all(dir.join(sub)).unwrap();
             for e in std::fs::read_dir(root().join(sub)).unwrap() {
                 let p = e.unwrap().path();
                 let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
-                if matches!(ext, "toml" | "urdf") {
+                if matches!(ext, "toml" | "urdf" | "stl" | "obj") {
                     std::fs::copy(&p, dir.join(sub).join(p.file_name().unwrap())).unwrap();
                 }
             }
@@ -437,6 +502,11 @@ impl Scratch {
                     .unwrap_or_else(|| panic!("case {case}: {marker:?} is not in {file}"));
                 std::fs::write(&p, &text[..at]).unwrap();
             }
+            Grow(file, bytes) => std::fs::File::options()
+                .write(true)
+                .open(self.0.join(file))
+                .and_then(|f| f.set_len(bytes))
+                .unwrap(),
         }
     }
 }
