@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "  {} at x = {:+.4} m on the {} side",
             c.finger,
             c.x.unwrap_or(f64::NAN),
-            c.side.map(|s| s.name()).unwrap_or("given")
+            c.side.unwrap_or("given")
         );
     }
     let gains: Vec<String> = best.gains.iter().map(|g| format!("{:.0}", g.kp)).collect();

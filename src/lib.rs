@@ -51,6 +51,7 @@
 //! use graspwell::analysis::alpha_max;
 //! use graspwell::io::{load_scenario, load_task};
 //! use graspwell::planner::{Placement, Planner, PreparedGrasp, workspace};
+//! use graspwell::shape::SurfacePoint;
 //!
 //! # fn main() -> graspwell::Result<()> {
 //! let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -67,7 +68,10 @@
 //! // The choice lies within the scenario's [search] ranges: lambda in [5, 40] N, the
 //! // supports f2 and f3 under the beam in x [-0.14, -0.06] and [0.06, 0.14] m.
 //! assert!((5.0..=40.0).contains(&best.lambda));
-//! let Placement::Beam { x, .. } = best.design.placements[1] else { unreachable!() };
+//! let Placement::Surface { point: SurfacePoint::Side { h: x, .. } } = best.design.placements[1]
+//! else {
+//!     unreachable!("a beam's contacts are Side points: h the axial position")
+//! };
 //! assert!((-0.14..=-0.06).contains(&x));
 //!
 //! // Check it: place and preload the chosen design, then alpha_max along the first

@@ -60,7 +60,8 @@ fn column(
     Ok((out, pre))
 }
 
-/// The table of a scenario: every direction against every object variant.
+/// The table of a scenario: every direction against every variant (each column the
+/// scenario with its variant's overrides: Young modulus, squeeze, friction scale).
 pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut cols = Vec::new();
     let mut preload_forces = Vec::new();
@@ -68,7 +69,13 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut tolerances = [0.0; 2];
     let mut ws = None;
     for (k, v) in sc.variants.iter().enumerate() {
-        let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
+        let (c, pre) = column(
+            sc,
+            v.young_modulus,
+            v.lambda.unwrap_or(sc.squeeze.lambda),
+            v.mu_scale.unwrap_or(1.0),
+            &mut ws,
+        )?;
         preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
         preload_untracked.push(pre.untracked.clone());
         if k == 0 {

@@ -13,9 +13,16 @@ use graspwell::error::{Error, LayoutError, Miss, ObjectError, Source};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::object::{ObjectModel, circle_second_moment};
 use graspwell::planner::{
-    Design, Outcome, Placement, PreparedGrasp, Reason, Side, evaluate_candidate, workspace,
+    Design, Outcome, Placement, PreparedGrasp, Reason, evaluate_candidate, workspace,
 };
 use graspwell::study::evaluate_table;
+
+/// A contact on a beam by its axial position (m, in O) and named side: the beam's chart.
+fn beam(x: f64, side: &str) -> Placement {
+    Placement::Surface {
+        point: graspwell::shape::beam_point(x, side).unwrap(),
+    }
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -733,13 +740,13 @@ fn planner_reasons_of_real_candidates() {
 
     // f2 on the +z side: no longer two-against-one.
     let mut d = plan_design(&sc);
-    let Placement::Beam { x, .. } = d.placements[1] else {
+    let Placement::Surface {
+        point: graspwell::shape::SurfacePoint::Side { h: x, .. },
+    } = d.placements[1]
+    else {
         panic!("a beam scenario")
     };
-    d.placements[1] = Placement::Beam {
-        x,
-        side: Side::PlusZ,
-    };
+    d.placements[1] = beam(x, "+z");
     let (r, m, e) = infeasible(&sc, &d);
     assert_eq!(r, Reason::Layout);
     assert!(
@@ -754,14 +761,8 @@ fn planner_reasons_of_real_candidates() {
     // The supports at the beam's ends with the hardest squeeze: above E_max = 0.01 J.
     let mut d = plan_design(&sc);
     d.lambda = 40.0;
-    d.placements[1] = Placement::Beam {
-        x: -0.14,
-        side: Side::MinusY,
-    };
-    d.placements[2] = Placement::Beam {
-        x: 0.14,
-        side: Side::MinusY,
-    };
+    d.placements[1] = beam(-0.14, "-y");
+    d.placements[2] = beam(0.14, "-y");
     let (r, _, e) = infeasible(&sc, &d);
     assert_eq!(r, Reason::Energy);
     match e {

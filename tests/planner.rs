@@ -15,9 +15,17 @@ use graspwell::error::{Error, Source};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::planner::{
     ContactRange, Design, GainMode, Interval, Outcome, Placement, Planner, Reason, SearchSpace,
-    Side, check_grasp, evaluate_candidate, workspace,
+    check_grasp, evaluate_candidate, workspace,
 };
+use graspwell::shape::beam_side_angle;
 use graspwell::study::evaluate_table;
+
+/// A contact on a beam by its axial position (m, in O) and named side: the beam's chart.
+fn beam(x: f64, side: &str) -> Placement {
+    Placement::Surface {
+        point: graspwell::shape::beam_point(x, side).unwrap(),
+    }
+}
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -97,13 +105,7 @@ fn the_scenarios_own_design_reproduces_the_study() {
     let sc = load_scenario(&root().join("examples/paper_table1.toml")).unwrap();
     let design = Design::from_scenario(&sc);
     assert_eq!(design.contact_frames(&sc).unwrap(), sc.x0_oc);
-    assert_eq!(
-        design.placements[1],
-        Placement::Beam {
-            x: -0.1,
-            side: Side::MinusY
-        }
-    );
+    assert_eq!(design.placements[1], beam(-0.1, "-y"));
     let directions: Vec<TaskDirection> = sc
         .directions
         .iter()
@@ -225,10 +227,7 @@ fn grid_versus_planner(
                     for &(lambda, x) in chunk {
                         let mut d = Design::from_scenario(sc);
                         d.lambda = lambda;
-                        d.placements[2] = Placement::Beam {
-                            x,
-                            side: Side::MinusY,
-                        };
+                        d.placements[2] = beam(x, "-y");
                         if let Outcome::Feasible(c) =
                             evaluate_candidate(sc, &d, dirs, &mut ws).unwrap()
                             && c.score > best.0
@@ -365,7 +364,10 @@ fn infeasible_candidates_are_counted_by_reason() {
             ContactRange {
                 finger: "f2".into(),
                 x: None,
-                sides: Some(vec![Side::MinusY, Side::PlusZ]),
+                sides: Some(vec![
+                    beam_side_angle("-y").unwrap(),
+                    beam_side_angle("+z").unwrap(),
+                ]),
                 region: None,
             },
         ],
@@ -420,14 +422,8 @@ fn energy_limit_makes_candidates_infeasible() {
     let dirs = eq26();
     let mut d = Design::from_scenario(&sc);
     d.lambda = 40.0;
-    d.placements[1] = Placement::Beam {
-        x: -0.14,
-        side: Side::MinusY,
-    };
-    d.placements[2] = Placement::Beam {
-        x: 0.14,
-        side: Side::MinusY,
-    };
+    d.placements[1] = beam(-0.14, "-y");
+    d.placements[2] = beam(0.14, "-y");
     let mut ws = workspace(&sc).unwrap();
     match evaluate_candidate(&sc, &d, &dirs, &mut ws).unwrap() {
         Outcome::Infeasible(i) => {
@@ -757,10 +753,7 @@ fn bad_api_input_is_an_input_error() {
     );
     // A design off the beam.
     let mut d = Design::from_scenario(&sc);
-    d.placements[0] = Placement::Beam {
-        x: 0.2,
-        side: Side::PlusY,
-    };
+    d.placements[0] = beam(0.2, "+y");
     let mut ws = workspace(&sc).unwrap();
     match evaluate_candidate(&sc, &d, &dirs, &mut ws) {
         Err(Error::Input { field, .. }) => assert_eq!(field, "design.placements[0].x"),

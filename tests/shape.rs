@@ -13,7 +13,7 @@ use std::sync::Arc;
 use common::Rng;
 use graspwell::Error;
 use graspwell::error::Source;
-use graspwell::planner::{Side, beam_contact_frame};
+use graspwell::grasp::contact_frame;
 use graspwell::shape::*;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
@@ -255,18 +255,26 @@ fn surface_frames_match_closed_forms_on_every_primitive() {
 }
 
 #[test]
-fn beam_side_angles_reproduce_the_planners_beam_frames_bit_for_bit() {
+fn beam_side_angles_reproduce_the_papers_beam_frames_bit_for_bit() {
+    // The paper's beam frames (docs/model.md): origin x e_x + r n_out, z = -n_out, x
+    // along the axis, built here from the outward normals directly.
     let (r, shape) = (0.01, beam());
-    for (side, angle) in [
-        (Side::PlusY, 0.0),
-        (Side::PlusZ, FRAC_PI_2),
-        (Side::MinusY, PI),
-        (Side::MinusZ, -FRAC_PI_2),
+    for (side, angle, out) in [
+        ("+y", 0.0, Vector3::y()),
+        ("+z", FRAC_PI_2, Vector3::z()),
+        ("-y", PI, -Vector3::y()),
+        ("-z", -FRAC_PI_2, -Vector3::z()),
     ] {
+        assert_eq!(beam_side_angle(side), Some(angle));
+        assert_eq!(beam_side_name(angle), Some(side));
         for x in [-0.2, 0.0, 0.0371, 0.25] {
-            let ours = surface_frame(&shape, &SurfacePoint::Side { angle, h: x }).unwrap();
-            let planner = beam_contact_frame(x, side, r);
-            assert_eq!(ours, planner, "side {side} at x = {x}");
+            let ours = surface_frame(&shape, &beam_point(x, side).unwrap()).unwrap();
+            let paper = contact_frame(
+                Point3::from(Vector3::new(x, 0.0, 0.0) + out * r),
+                &-out,
+                &Vector3::x(),
+            );
+            assert_eq!(ours, paper, "side {side} at x = {x}");
         }
     }
 }

@@ -279,7 +279,7 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
     for ct in &best.contacts {
         match (ct.x, ct.side) {
             (Some(x), Some(side)) => {
-                let _ = writeln!(s, "  {:8} x = {x:+.4} m, side {}", ct.finger, side.name());
+                let _ = writeln!(s, "  {:8} x = {x:+.4} m, side {side}", ct.finger);
             }
             _ => {
                 let p = ct.p_oc;

@@ -61,8 +61,22 @@ struct ScenarioFile {
     analysis: AnalysisEntry,
     #[serde(rename = "direction", default)]
     directions: Vec<DirectionEntry>,
-    /// The planner's search space, parsed by `crate::planner`.
+    /// The planner's search space, read by `crate::io::search`.
     search: Option<toml::Value>,
+    /// Study columns as named parameter overrides (replace the object's list).
+    #[serde(rename = "variant", default)]
+    variants: Vec<VariantEntry>,
+}
+
+/// `[[variant]]`: one column of a study, the parameters it overrides.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariantEntry {
+    label: Option<String>,
+    young_modulus: Option<f64>,
+    material: Option<String>,
+    lambda: Option<f64>,
+    mu_scale: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -225,13 +239,20 @@ impl ObjectSpec {
     }
 }
 
-/// One column of a table: an object variant (a Young modulus for a beam).
-#[derive(Debug, Clone, PartialEq)]
+/// One column of a study: a set of named parameter overrides of the scenario. A
+/// scenario's columns are its `[[variant]]` tables, or else one per Young modulus (or
+/// material) of a beam, or one column of the scenario as given.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Variant {
     /// Column label, e.g. "E = 15 GPa (wood)".
     pub label: String,
-    /// Young modulus (Pa), for a beam.
+    /// Young modulus (Pa), for a beam: this column's, or the object's first when the
+    /// variant does not override it.
     pub young_modulus: Option<f64>,
+    /// Squeeze intensity lambda (N) of this column, `None`: the scenario's.
+    pub lambda: Option<f64>,
+    /// Factor on every contact's friction coefficient (>= 0), `None`: 1.
+    pub mu_scale: Option<f64>,
 }
 
 /// A disturbance direction and its label.
@@ -609,7 +630,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             ObjectSpec::Rigid,
             vec![Variant {
                 label: "rigid".into(),
-                young_modulus: None,
+                ..Variant::default()
             }],
         ),
         "matrix" => {
@@ -642,7 +663,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                 ObjectSpec::Matrix(c),
                 vec![Variant {
                     label: "matrix".into(),
-                    young_modulus: None,
+                    ..Variant::default()
                 }],
             )
         }
@@ -689,6 +710,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     variants.push(Variant {
                         label: format!("E = {} GPa", e / 1e9),
                         young_modulus: Some(e),
+                        ..Variant::default()
                     });
                 }
             }
@@ -705,6 +727,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     variants.push(Variant {
                         label: format!("{name} (E = {} GPa)", e / 1e9),
                         young_modulus: Some(e),
+                        ..Variant::default()
                     });
                 }
             }
@@ -744,6 +767,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             }
             (ObjectSpec::Beam { j_z, length, fe }, variants)
         }
+    };
+    let variants = if file.variants.is_empty() {
+        variants
+    } else {
+        variant_overrides(&file.variants, &object, &variants, &x0_oc, kind, &bad)?
     };
     let shape = match shape {
         Some(sh) => Some(sh),
@@ -919,6 +947,106 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         directions,
         search: file.search,
     })
+}
+
+/// The columns of `[[variant]]` tables: each overrides the named parameters of the
+/// scenario (`young_modulus` or `material` for a beam of the paper's model, `lambda`,
+/// `mu_scale`); `base` are the object's own columns, whose first gives the Young
+/// modulus a variant does not override. Errors name `variant[k].<field>`.
+fn variant_overrides(
+    entries: &[VariantEntry],
+    object: &ObjectSpec,
+    base: &[Variant],
+    x0_oc: &[Isometry3<f64>],
+    kind: &str,
+    bad: &dyn Fn(&str, String) -> Error,
+) -> Result<Vec<Variant>> {
+    let mut out = Vec::with_capacity(entries.len());
+    for (k, v) in entries.iter().enumerate() {
+        let field = |f: &str| format!("variant[{k}].{f}");
+        let mut words = Vec::new();
+        let mut e = base[0].young_modulus;
+        let named = match (v.young_modulus, &v.material) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    &field("material"),
+                    "give young_modulus or material, not both".into(),
+                ));
+            }
+            (Some(y), None) => {
+                if let Some(m) = normal_positive_problem(y) {
+                    return Err(bad(&field("young_modulus"), format!("{} Pa {m}", show(y))));
+                }
+                words.push(format!("E = {} GPa", y / 1e9));
+                Some((y, "young_modulus"))
+            }
+            (None, Some(name)) => {
+                let y = material_young_modulus(name).ok_or_else(|| {
+                    let known: Vec<&str> = crate::object::MATERIALS.iter().map(|m| m.0).collect();
+                    bad(
+                        &field("material"),
+                        format!("unknown material '{name}': known are {known:?}"),
+                    )
+                })?;
+                words.push(format!("{name} (E = {} GPa)", y / 1e9));
+                Some((y, "material"))
+            }
+            (None, None) => None,
+        };
+        if let Some((y, f)) = named {
+            match object {
+                ObjectSpec::Beam { j_z, fe: None, .. } => {
+                    ObjectModel::beam(x0_oc.to_vec(), y, *j_z)
+                        .map_err(|err| bad(&field(f), err.to_string()))?;
+                }
+                ObjectSpec::Beam { fe: Some(_), .. } => {
+                    return Err(bad(
+                        &field(f),
+                        "the FE rod takes its moduli from object.young_modulus or object.material (one rod per modulus)".into(),
+                    ));
+                }
+                _ => {
+                    return Err(bad(
+                        &field(f),
+                        format!(
+                            "a {kind} object has no Young modulus (only a beam's is a parameter)"
+                        ),
+                    ));
+                }
+            }
+            e = Some(y);
+        }
+        if let Some(l) = v.lambda {
+            if !(l.is_finite() && l > 0.0) {
+                return Err(bad(
+                    &field("lambda"),
+                    format!("{l} N must be finite and > 0"),
+                ));
+            }
+            words.push(format!("lambda = {l} N"));
+        }
+        if let Some(m) = v.mu_scale {
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(bad(
+                    &field("mu_scale"),
+                    format!("{m} must be finite and >= 0"),
+                ));
+            }
+            words.push(format!("mu x {m}"));
+        }
+        let label = match &v.label {
+            Some(l) => l.clone(),
+            None if words.is_empty() => base[0].label.clone(),
+            None => words.join(", "),
+        };
+        out.push(Variant {
+            label,
+            young_modulus: e,
+            lambda: v.lambda,
+            mu_scale: v.mu_scale,
+        });
+    }
+    Ok(out)
 }
 
 /// The shapes `object.shape` may name.

@@ -5,29 +5,23 @@
 use nalgebra::{DVector, Isometry3, Vector3};
 use serde::Serialize;
 
-use super::space::{Side, beam_contact_frame};
 use crate::analysis::{
     Binding, ConstraintKind, Grasp, Preloaded, Squeeze, TaskDirection, Workspace, alpha_max,
     alpha_max_linear, label, preload,
 };
 use crate::error::{Error, FeRodError, ObjectError, Result, Source};
-use crate::io::{ObjectSpec, Scenario};
-use crate::shape::SurfacePoint;
+use crate::io::Scenario;
+use crate::shape::{Shape, SurfacePoint, beam_side_name};
 
 /// Where a contact is on the object.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Placement {
-    /// On a beam: axial position `x` in O (m) and the side touched.
-    Beam {
-        /// Axial position in O (m).
-        x: f64,
-        /// The side touched.
-        side: Side,
-    },
     /// Where the scenario's `[[contact]]` puts it (an object without a shape).
     Given,
-    /// A point on the object's shape (`Scenario::shape`), by its surface coordinates.
+    /// A point on the object's shape (`Scenario::shape`), by its surface coordinates;
+    /// on a beam, [`SurfacePoint::Side`] with h the axial position x (m, in O) and the
+    /// angle of a named side ([`crate::shape::BEAM_SIDES`]).
     Surface {
         /// Where on the surface.
         point: SurfacePoint,
@@ -47,26 +41,16 @@ pub struct Design {
 }
 
 impl Design {
-    /// The scenario's own grasp: its contacts, gains and squeeze.
+    /// The scenario's own grasp: its contacts (by their surface points when the object
+    /// has a shape, the beam included), gains and squeeze.
     pub fn from_scenario(scenario: &Scenario) -> Self {
-        let beam = matches!(scenario.object, ObjectSpec::Beam { .. });
-        let placements = scenario
-            .x0_oc
-            .iter()
-            .enumerate()
-            .map(|(i, x)| {
-                let z = x.rotation * Vector3::z();
-                match Side::of_inward(&z) {
-                    Some(side) if beam => Placement::Beam {
-                        x: x.translation.vector.x,
-                        side,
-                    },
-                    _ => match scenario.surface_points.get(i) {
-                        Some(&point) if !beam => Placement::Surface { point },
-                        _ => Placement::Given,
-                    },
-                }
-            })
+        let placements = (0..scenario.x0_oc.len())
+            .map(
+                |i| match (&scenario.shape, scenario.surface_points.get(i)) {
+                    (Some(_), Some(&point)) => Placement::Surface { point },
+                    _ => Placement::Given,
+                },
+            )
             .collect();
         Design {
             placements,
@@ -114,43 +98,30 @@ impl Design {
             ));
         }
         for (i, p) in self.placements.iter().enumerate() {
-            match (p, &scenario.object) {
-                (Placement::Given, _) => {}
-                (Placement::Beam { x, .. }, ObjectSpec::Beam { length, .. }) => {
-                    if !(x.is_finite() && x.abs() <= 0.5 * length) {
-                        return Err(bad(
-                            format!("design.placements[{i}].x"),
-                            format!("x = {x} m is off the beam (|x| <= {})", 0.5 * length),
-                        ));
-                    }
-                }
-                (Placement::Beam { .. }, _) => {
-                    return Err(bad(
-                        format!("design.placements[{i}]"),
-                        "a beam placement on an object that is not a beam".into(),
-                    ));
-                }
-                (Placement::Surface { point }, ObjectSpec::Rigid | ObjectSpec::Matrix(_)) => {
-                    let shape = scenario.shape.as_ref().ok_or_else(|| {
-                        bad(
-                            format!("design.placements[{i}]"),
-                            "a surface placement on an object without a shape".into(),
-                        )
-                    })?;
-                    crate::shape::check_point(shape, point).map_err(|e| match e {
-                        Error::Input { message, .. } => {
-                            bad(format!("design.placements[{i}].point"), message)
-                        }
-                        other => other,
-                    })?;
-                }
-                (Placement::Surface { .. }, ObjectSpec::Beam { .. }) => {
-                    return Err(bad(
-                        format!("design.placements[{i}]"),
-                        "a beam's contacts are placed by x and side".into(),
-                    ));
-                }
+            let Placement::Surface { point } = p else {
+                continue;
+            };
+            let shape = scenario.shape.as_ref().ok_or_else(|| {
+                bad(
+                    format!("design.placements[{i}]"),
+                    "a surface placement on an object without a shape".into(),
+                )
+            })?;
+            // The beam's chart names its axial coordinate x, as its [[contact]] does.
+            if let (Shape::Beam { length, .. }, SurfacePoint::Side { h: x, .. }) = (shape, point)
+                && !(x.is_finite() && x.abs() <= 0.5 * length)
+            {
+                return Err(bad(
+                    format!("design.placements[{i}].x"),
+                    format!("x = {x} m is off the beam (|x| <= {})", 0.5 * length),
+                ));
             }
+            crate::shape::check_point(shape, point).map_err(|e| match e {
+                Error::Input { message, .. } => {
+                    bad(format!("design.placements[{i}].point"), message)
+                }
+                other => other,
+            })?;
         }
         Ok(())
     }
@@ -158,13 +129,10 @@ impl Design {
     /// The undeformed contact frames X0_OC (in O) of the design.
     /// Errors: a surface placement on an object without a shape, or off its surface.
     pub fn contact_frames(&self, scenario: &Scenario) -> Result<Vec<Isometry3<f64>>> {
-        let p = scenario.x0_oc[0].translation.vector;
-        let radius = p.y.hypot(p.z);
         self.placements
             .iter()
             .zip(&scenario.x0_oc)
             .map(|(pl, x0)| match pl {
-                Placement::Beam { x, side } => Ok(beam_contact_frame(*x, *side, radius)),
                 Placement::Given => Ok(*x0),
                 Placement::Surface { point } => {
                     let shape = scenario.shape.as_ref().ok_or_else(|| {
@@ -355,9 +323,10 @@ pub struct ContactReport {
     pub finger: String,
     /// Beam: the axial position (m, in O).
     pub x: Option<f64>,
-    /// Beam: the side touched.
-    pub side: Option<Side>,
-    /// An object with a shape: the contact's surface coordinates (absent otherwise).
+    /// Beam: the side touched (`"+y"`, `"-y"`, `"+z"`, `"-z"`: the outward normal in O).
+    pub side: Option<&'static str>,
+    /// An object with a shape other than the beam (and a beam contact off its four
+    /// named sides): the contact's surface coordinates (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub surface: Option<SurfacePoint>,
     /// The undeformed contact point p_OC (m, in O).
@@ -523,9 +492,16 @@ impl<'s> PreparedGrasp<'s> {
             .zip(&self.grasp.object.x0_oc)
             .zip(&sc.fingers)
             .map(|((p, x0), &k)| {
+                // A beam's contact is reported in the beam's own chart (x and side), as
+                // its [[contact]] gives it.
+                let beam = matches!(sc.shape, Some(Shape::Beam { .. }));
                 let (x, side, surface) = match p {
-                    Placement::Beam { x, side } => (Some(*x), Some(*side), None),
                     Placement::Given => (None, None, None),
+                    Placement::Surface {
+                        point: SurfacePoint::Side { angle, h },
+                    } if beam && beam_side_name(*angle).is_some() => {
+                        (Some(*h), beam_side_name(*angle), None)
+                    }
                     Placement::Surface { point } => (None, None, Some(*point)),
                 };
                 let t = x0.translation.vector;

@@ -101,10 +101,7 @@ pub use candidate::{
     workspace,
 };
 pub use collision::HandCollision;
-pub use space::{
-    ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace, Side,
-    beam_contact_frame,
-};
+pub use space::{ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace};
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -141,11 +138,45 @@ type Progress<'a> = Box<dyn FnMut(usize, usize, Option<&Candidate>) + 'a>;
 /// Snapshot callback: the result so far.
 type Snapshot<'a> = Box<dyn FnMut(&PlanResult) + 'a>;
 
-/// The planner: a scenario (hand, object, friction, pose, analysis settings), a task's
-/// directions and a search space. Configure with the builder methods, then
-/// [`Planner::run`].
+/// What a planner holds its scenario by: it shares an `Arc` (no copy), takes an owned
+/// scenario, or copies a borrowed one once (a scenario is small: its mesh and collision
+/// geometry are shared), so that a planner owns what it uses and can live as long as
+/// its caller needs (e.g. in a Python object).
+pub trait IntoShared {
+    /// The shared scenario.
+    fn into_shared(self) -> Arc<Scenario>;
+}
+
+impl IntoShared for Arc<Scenario> {
+    fn into_shared(self) -> Arc<Scenario> {
+        self
+    }
+}
+
+impl IntoShared for &Arc<Scenario> {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::clone(self)
+    }
+}
+
+impl IntoShared for Scenario {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::new(self)
+    }
+}
+
+impl IntoShared for &Scenario {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::new(self.clone())
+    }
+}
+
+/// The planner: a typed problem, built in code (a scenario: hand, object, friction,
+/// pose, analysis settings; a task's directions; a search space), which it owns.
+/// [`crate::io`] turns files into it ([`crate::io::search_space`]). Configure with the
+/// builder methods, then [`Planner::run`]. The lifetime `'a` is the callbacks' only.
 pub struct Planner<'a> {
-    scenario: &'a Scenario,
+    scenario: Arc<Scenario>,
     directions: Vec<TaskDirection>,
     space: SearchSpace,
     budget: usize,
@@ -162,9 +193,13 @@ pub struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// A planner over `space` (budget and seed from it, until overridden) for the task
     /// `directions` (wrenches in W, each with its required magnitude s_j).
-    pub fn new(scenario: &'a Scenario, directions: &[TaskDirection], space: SearchSpace) -> Self {
+    pub fn new(
+        scenario: impl IntoShared,
+        directions: &[TaskDirection],
+        space: SearchSpace,
+    ) -> Self {
         Planner {
-            scenario,
+            scenario: scenario.into_shared(),
             directions: directions.to_vec(),
             budget: space.budget,
             seed: space.seed,
@@ -179,13 +214,17 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// A planner over the scenario's `[search]` table ([`SearchSpace::from_scenario`]).
-    pub fn from_scenario(scenario: &'a Scenario, directions: &[TaskDirection]) -> Result<Self> {
-        Ok(Self::new(
-            scenario,
-            directions,
-            SearchSpace::from_scenario(scenario)?,
-        ))
+    /// A planner over the scenario's `[search]` table, read by
+    /// [`crate::io::search_space`].
+    pub fn from_scenario(scenario: impl IntoShared, directions: &[TaskDirection]) -> Result<Self> {
+        let scenario = scenario.into_shared();
+        let space = crate::io::search_space(&scenario)?;
+        Ok(Self::new(scenario, directions, space))
+    }
+
+    /// The scenario the planner holds.
+    pub fn scenario(&self) -> &Arc<Scenario> {
+        &self.scenario
     }
 
     /// Candidates to evaluate in all (> 0). The planner evaluates fewer only when the
@@ -258,7 +297,8 @@ impl<'a> Planner<'a> {
     /// (fields named as in `[search]`), budget, threads, top or batch size 0 (named as
     /// the builder methods).
     pub fn run(mut self) -> Result<PlanResult> {
-        let sc = self.scenario;
+        let scenario = Arc::clone(&self.scenario);
+        let sc: &Scenario = &scenario;
         validate_directions(&self.directions, sc.settings.alpha_cap, &Source::Api)?;
         for (name, v) in [
             ("budget", self.budget),

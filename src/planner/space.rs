@@ -1,110 +1,32 @@
-//! The search space of the planner (docs/model.md section 7): contact placement on a beam,
-//! joint-gain scales and the squeeze intensity, each within a user-given range, read
-//! from a scenario's `[search]` table (TOML, SI units):
+//! The search space of the planner (docs/model.md section 7): contact placement on the
+//! object's shape (for a beam: each contact's axial position and side, the beam's own
+//! chart; for any other shape: a region of its surface), joint-gain scales and the
+//! squeeze intensity, each within a user-given range. A typed value, built in code or
+//! read from a scenario's `[search]` table by [`crate::io::search_space`] (the planner
+//! reads no file).
 //!
-//! ```toml
-//! [search]
-//! budget = 5000               # candidates evaluated in all (> 0)
-//! seed = 1                    # integer >= 0
-//! lambda = [5.0, 40.0]        # squeeze range, N (0 < min <= max); default: the scenario's
-//! gain_scale = [0.5, 2.0]     # factor on the scenario's gains (0 < min <= max); default [1, 1]
-//! gains = "per_finger"        # or "per_joint": one scale per finger in contact, or per joint
-//! refine = 0.2                # fraction of the budget for local refinement (0 <= refine < 1)
-//! [[search.contact]]          # per contact of the scenario, by finger name
-//! finger = "f2"
-//! x = [-0.14, -0.06]          # beam: axial interval in O, m (|x| <= length / 2)
-//! sides = ["-y"]              # beam: allowed sides ("+y", "-y", "+z", "-z": outward normal in O)
-//! ```
-//!
-//! Contacts not listed, and listed contacts without `x` or `sides`, keep the scenario's
-//! placement. A range whose ends are equal fixes that parameter. Every field is
-//! optional: `budget` defaults to 1000, `seed` to 0, `lambda` to the scenario's squeeze,
-//! `gain_scale` to [1, 1] (the scenario's gains), `gains` to "per_finger", `refine` to
-//! 0.2. Unknown fields are errors.
+//! Contacts not listed, and listed contacts without a range, keep the scenario's
+//! placement. A range whose ends are equal fixes that parameter.
 
-use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use std::sync::Arc;
 
 use super::Design;
 use crate::error::{Error, Result, Source};
-use crate::grasp::contact_frame;
 use crate::io::{ObjectSpec, Scenario};
-use crate::shape::{BoxFace, End, Patch, PreparedRegion, Region, Shape};
+use crate::shape::{PreparedRegion, Region, SurfacePoint, beam_side_name};
 
-/// Which side of a beam a contact touches: the outward normal of the touched surface,
-/// in O (the finger pushes along the opposite direction, the contact frame's z).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-pub enum Side {
-    /// The surface whose outward normal is +y of O.
-    #[serde(rename = "+y")]
-    PlusY,
-    /// Outward normal -y of O.
-    #[serde(rename = "-y")]
-    MinusY,
-    /// Outward normal +z of O.
-    #[serde(rename = "+z")]
-    PlusZ,
-    /// Outward normal -z of O.
-    #[serde(rename = "-z")]
-    MinusZ,
-}
-
-impl Side {
-    /// The four sides.
-    pub const ALL: [Side; 4] = [Side::PlusY, Side::MinusY, Side::PlusZ, Side::MinusZ];
-
-    /// Parse `"+y"`, `"-y"`, `"+z"` or `"-z"`.
-    pub fn parse(s: &str) -> Option<Side> {
-        Side::ALL.into_iter().find(|side| side.name() == s)
+/// Serialise beam side angles (rad) by their names (`"+y"`, ...), as a `[search]`
+/// table spells them.
+fn side_names<S: serde::Serializer>(
+    sides: &Option<Vec<f64>>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match sides {
+        None => s.serialize_none(),
+        Some(v) => s.collect_seq(v.iter().map(|&a| beam_side_name(a).unwrap_or("?"))),
     }
-
-    /// `"+y"`, `"-y"`, `"+z"` or `"-z"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::PlusY => "+y",
-            Side::MinusY => "-y",
-            Side::PlusZ => "+z",
-            Side::MinusZ => "-z",
-        }
-    }
-
-    /// The outward unit normal of the side, in O.
-    pub fn outward(self) -> Vector3<f64> {
-        match self {
-            Side::PlusY => Vector3::y(),
-            Side::MinusY => -Vector3::y(),
-            Side::PlusZ => Vector3::z(),
-            Side::MinusZ => -Vector3::z(),
-        }
-    }
-
-    /// The side whose inward normal (a contact frame's z, in O) is `z_oc`, if any.
-    pub fn of_inward(z_oc: &Vector3<f64>) -> Option<Side> {
-        Side::ALL
-            .into_iter()
-            .find(|s| (s.outward() + z_oc).norm() < 1e-9)
-    }
-}
-
-impl std::fmt::Display for Side {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// The undeformed contact frame X0_OC of a beam contact at axial position `x` (m, in
-/// O) on `side`, for a beam of radius `radius` (m): origin on the surface, z = inward
-/// normal, x along the beam axis. The same construction as the scenario loader's
-/// (`tests/planner.rs` checks that they agree bit for bit).
-pub fn beam_contact_frame(x: f64, side: Side, radius: f64) -> nalgebra::Isometry3<f64> {
-    let out = side.outward();
-    contact_frame(
-        Point3::from(Vector3::new(x, 0.0, 0.0) + out * radius),
-        &-out,
-        &Vector3::x(),
-    )
 }
 
 /// A closed interval [min, max].
@@ -150,16 +72,19 @@ pub struct ContactRange {
     pub finger: String,
     /// Beam: axial interval in O (m); `None` keeps the scenario's x.
     pub x: Option<Interval>,
-    /// Beam: the sides allowed; `None` keeps the scenario's side.
-    pub sides: Option<Vec<Side>>,
+    /// Beam: the sides allowed, as [`SurfacePoint::Side`] angles of the beam (rad, one
+    /// of [`crate::shape::BEAM_SIDES`]: +y 0, -y pi, +z pi/2, -z -pi/2); `None` keeps
+    /// the scenario's side. Serialised by name.
+    #[serde(serialize_with = "side_names")]
+    pub sides: Option<Vec<f64>>,
     /// An object with a shape (not a beam): the region of its surface the contact is
     /// sampled in, area-uniformly; `None` keeps the scenario's contact.
     pub region: Option<Region>,
 }
 
-/// The planner's search space. Build it with [`SearchSpace::from_scenario`] (the
-/// scenario's `[search]` table), or in code; [`super::Planner`] validates it against
-/// the scenario either way.
+/// The planner's search space. Build it in code, or from a scenario's `[search]` table
+/// ([`crate::io::search_space`], also [`SearchSpace::from_scenario`]);
+/// [`super::Planner`] validates it against the scenario either way.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchSpace {
     /// Candidates evaluated in all, global sampling and refinement together (> 0).
@@ -202,20 +127,17 @@ impl SearchSpace {
         }
     }
 
-    /// The space of the scenario's `[search]` table; errors name the scenario file and
-    /// the field (`search.lambda`, `search.contact[1].x`, ...).
+    /// The space of the scenario's `[search]` table: [`crate::io::search_space`] (the
+    /// file is read by io; kept here for callers of the planner's API). Errors name the
+    /// scenario file and the field.
     pub fn from_scenario(scenario: &Scenario) -> Result<Self> {
-        let src = Source::File(scenario.path.clone());
-        let table = scenario.search.as_ref().ok_or_else(|| {
-            Error::input(
-                src.clone(),
-                "search",
-                "the scenario has no [search] table: the planner needs the ranges to search",
-            )
-        })?;
-        let space = parse(scenario, table, &src)?;
-        space.resolve(scenario, &src)?;
-        Ok(space)
+        crate::io::search_space(scenario)
+    }
+
+    /// Check the space against `scenario`; errors name `origin` and the field as it is
+    /// spelled in a `[search]` table (`search.contact[1].x`, ...).
+    pub fn check(&self, scenario: &Scenario, origin: &Source) -> Result<()> {
+        self.resolve(scenario, origin).map(|_| ())
     }
 
     /// Check the space against `scenario` and lay out its dimensions. Errors name
@@ -273,7 +195,7 @@ impl SearchSpace {
 
         // Contacts.
         let mut x_range: Vec<Option<Interval>> = vec![None; n];
-        let mut sides: Vec<Option<Vec<Side>>> = vec![None; n];
+        let mut sides: Vec<Option<Vec<f64>>> = vec![None; n];
         let mut seen = vec![None; n];
         let mut regions: Vec<(usize, Arc<PreparedRegion>)> = Vec::new();
         for (r, c) in self.contacts.iter().enumerate() {
@@ -363,11 +285,19 @@ impl SearchSpace {
                         "is empty: give at least one of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
                     ));
                 }
-                for (a, side) in s.iter().enumerate() {
-                    if s[..a].contains(side) {
+                for (a, &side) in s.iter().enumerate() {
+                    let Some(name) = beam_side_name(side) else {
                         return Err(bad(
                             format!("search.contact[{r}].sides[{a}]"),
-                            format!("side \"{side}\" is listed twice"),
+                            format!(
+                                "{side} rad is not a side of the beam (+y 0, -y pi, +z pi/2, -z -pi/2)"
+                            ),
+                        ));
+                    };
+                    if s[..a].iter().any(|&b| beam_side_name(b) == Some(name)) {
+                        return Err(bad(
+                            format!("search.contact[{r}].sides[{a}]"),
+                            format!("side \"{name}\" is listed twice"),
                         ));
                     }
                 }
@@ -426,12 +356,16 @@ impl SearchSpace {
         // ranges (min == max), the scenario's gains scaled by a fixed scale.
         let mut base = baseline;
         for i in 0..n {
-            if let super::Placement::Beam { x, side } = &mut base.placements[i] {
+            if let super::Placement::Surface {
+                point: SurfacePoint::Side { angle, h },
+            } = &mut base.placements[i]
+                && beam.is_some()
+            {
                 if let Some(iv) = x_range[i] {
-                    *x = iv.min;
+                    *h = iv.min;
                 }
                 if let Some(s) = &sides[i] {
-                    *side = s[0];
+                    *angle = s[0];
                 }
             }
         }
@@ -510,8 +444,9 @@ pub(crate) enum Dim {
     Gain { group: usize, iv: Interval },
     /// Squeeze intensity, uniform in the interval (N).
     Lambda { iv: Interval },
-    /// The side of a beam contact, one of `sides` (coordinate split in equal parts).
-    Side { contact: usize, sides: Vec<Side> },
+    /// The side of a beam contact, one of `sides` (beam side angles, rad; the
+    /// coordinate is split in equal parts).
+    Side { contact: usize, sides: Vec<f64> },
     /// Chart coordinate `axis` (0 or 1) of search region `slot` ([`Resolved::regions`]):
     /// the unit square maps area-uniformly onto the region.
     Surface { slot: usize, axis: usize },
@@ -559,8 +494,11 @@ impl Resolved {
             match dim {
                 Dim::Surface { slot, axis } => chart[*slot][*axis] = t,
                 Dim::X { contact, iv } => {
-                    if let super::Placement::Beam { x, .. } = &mut d.placements[*contact] {
-                        *x = iv.min + t * (iv.max - iv.min);
+                    if let super::Placement::Surface {
+                        point: SurfacePoint::Side { h, .. },
+                    } = &mut d.placements[*contact]
+                    {
+                        *h = iv.min + t * (iv.max - iv.min);
                     }
                 }
                 Dim::Gain { group, iv } => {
@@ -572,8 +510,11 @@ impl Resolved {
                 Dim::Lambda { iv } => d.lambda = iv.min + t * (iv.max - iv.min),
                 Dim::Side { contact, sides } => {
                     let k = ((t * sides.len() as f64) as usize).min(sides.len() - 1);
-                    if let super::Placement::Beam { side, .. } = &mut d.placements[*contact] {
-                        *side = sides[k];
+                    if let super::Placement::Surface {
+                        point: SurfacePoint::Side { angle, .. },
+                    } = &mut d.placements[*contact]
+                    {
+                        *angle = sides[k];
                     }
                 }
             }
@@ -587,331 +528,4 @@ impl Resolved {
         }
         d
     }
-}
-
-// ---------------------------------------------------------------------------------
-// Reading the [search] table.
-
-fn parse(scenario: &Scenario, table: &toml::Value, src: &Source) -> Result<SearchSpace> {
-    let bad = |field: &str, msg: String| Error::input(src.clone(), field.to_string(), msg);
-    let t = table
-        .as_table()
-        .ok_or_else(|| bad("search", "must be a table ([search])".into()))?;
-    let mut space = SearchSpace::fixed(scenario);
-    for (key, v) in t {
-        let field = format!("search.{key}");
-        match key.as_str() {
-            "budget" => {
-                let b = v
-                    .as_integer()
-                    .ok_or_else(|| bad(&field, format!("{v} is not an integer")))?;
-                if b <= 0 {
-                    return Err(bad(
-                        &field,
-                        format!("{b} must be at least 1 (candidates evaluated in all)"),
-                    ));
-                }
-                space.budget = b as usize;
-            }
-            "seed" => {
-                let s = v
-                    .as_integer()
-                    .ok_or_else(|| bad(&field, format!("{v} is not an integer")))?;
-                if s < 0 {
-                    return Err(bad(&field, format!("{s} must be >= 0")));
-                }
-                space.seed = s as u64;
-            }
-            "lambda" => space.lambda = interval(v).map_err(|m| bad(&field, m))?,
-            "gain_scale" => space.gain_scale = interval(v).map_err(|m| bad(&field, m))?,
-            "gains" => {
-                space.gains = match v.as_str() {
-                    Some("per_finger") => GainMode::PerFinger,
-                    Some("per_joint") => GainMode::PerJoint,
-                    _ => {
-                        return Err(bad(
-                            &field,
-                            format!("{v} is not \"per_finger\" or \"per_joint\""),
-                        ));
-                    }
-                }
-            }
-            "refine" => {
-                let r = number(v).map_err(|m| bad(&field, m))?;
-                space.refine = r;
-            }
-            "contact" => {
-                let list = v.as_array().ok_or_else(|| {
-                    bad(
-                        &field,
-                        "must be an array of tables ([[search.contact]])".into(),
-                    )
-                })?;
-                for (r, c) in list.iter().enumerate() {
-                    space
-                        .contacts
-                        .push(contact(c, r, src, scenario.shape.as_ref())?);
-                }
-            }
-            other => {
-                return Err(bad(
-                    &field,
-                    format!(
-                        "unknown field '{other}': expected budget, seed, lambda, gain_scale, gains, refine or contact"
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(space)
-}
-
-fn contact(v: &toml::Value, r: usize, src: &Source, shape: Option<&Shape>) -> Result<ContactRange> {
-    let bad = |f: &str, msg: String| {
-        let field = if f.is_empty() {
-            format!("search.contact[{r}]")
-        } else {
-            format!("search.contact[{r}].{f}")
-        };
-        Error::input(src.clone(), field, msg)
-    };
-    let t = v
-        .as_table()
-        .ok_or_else(|| bad("", "must be a table ([[search.contact]])".into()))?;
-    let mut finger = None;
-    let mut out = ContactRange {
-        finger: String::new(),
-        x: None,
-        sides: None,
-        region: None,
-    };
-    for (key, v) in t {
-        match key.as_str() {
-            "finger" => {
-                finger = Some(
-                    v.as_str()
-                        .ok_or_else(|| bad("finger", format!("{v} is not a string")))?
-                        .to_string(),
-                )
-            }
-            "x" => out.x = Some(interval(v).map_err(|m| bad("x", m))?),
-            "sides" => {
-                let list = v.as_array().ok_or_else(|| {
-                    bad(
-                        "sides",
-                        "must be an array of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
-                    )
-                })?;
-                let mut s = Vec::with_capacity(list.len());
-                for (a, e) in list.iter().enumerate() {
-                    let side = e.as_str().and_then(Side::parse).ok_or_else(|| {
-                        bad(
-                            &format!("sides[{a}]"),
-                            format!("{e} is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
-                        )
-                    })?;
-                    s.push(side);
-                }
-                out.sides = Some(s);
-            }
-            "region" => {
-                let list = v.as_array().ok_or_else(|| {
-                    bad(
-                        "region",
-                        "must be an array of patches ([[search.contact.region]])".into(),
-                    )
-                })?;
-                let mut patches = Vec::with_capacity(list.len());
-                for (a, e) in list.iter().enumerate() {
-                    let f = format!("region[{a}]");
-                    patches.push(patch(shape, e).map_err(|m| bad(&f, m))?);
-                }
-                out.region = Some(Region { patches });
-            }
-            other => {
-                return Err(bad(
-                    other,
-                    format!("unknown field '{other}': expected finger, x, sides or region"),
-                ));
-            }
-        }
-    }
-    out.finger = finger.ok_or_else(|| bad("finger", "missing: the finger's name".into()))?;
-    Ok(out)
-}
-
-/// A number (TOML float or integer).
-fn number(v: &toml::Value) -> std::result::Result<f64, String> {
-    match v {
-        toml::Value::Float(f) => Ok(*f),
-        toml::Value::Integer(i) => Ok(*i as f64),
-        other => Err(format!("{other} is not a number")),
-    }
-}
-
-/// `[min, max]`, two numbers (checked for order and finiteness by `resolve`).
-fn interval(v: &toml::Value) -> std::result::Result<Interval, String> {
-    let a = v
-        .as_array()
-        .filter(|a| a.len() == 2)
-        .ok_or_else(|| format!("{v} is not a range [min, max] of two numbers"))?;
-    Ok(Interval::new(number(&a[0])?, number(&a[1])?))
-}
-
-/// Three numbers `[x, y, z]`.
-fn triple(v: &toml::Value) -> std::result::Result<[f64; 3], String> {
-    let a = v
-        .as_array()
-        .filter(|a| a.len() == 3)
-        .ok_or_else(|| format!("{v} is not three numbers [x, y, z]"))?;
-    Ok([number(&a[0])?, number(&a[1])?, number(&a[2])?])
-}
-
-/// One patch of a `region` (a table), checked for its keys; ranges a patch leaves out
-/// span the whole face, side, cap or dome of `shape`. Ranges are checked against the
-/// surface when the region is prepared ([`PreparedRegion::new`]).
-fn patch(shape: Option<&Shape>, v: &toml::Value) -> std::result::Result<Patch, String> {
-    use std::f64::consts::{FRAC_PI_2, PI};
-    let shape = shape.ok_or(
-        "the object has no shape (object.shape): its contacts stay where [[contact]] puts them",
-    )?;
-    let t = v
-        .as_table()
-        .ok_or_else(|| format!("{v} is not a table (a patch of the surface)"))?;
-    let kind = ["face", "angle", "h", "cap", "dome", "axis", "min", "centre"]
-        .into_iter()
-        .find(|k| t.contains_key(*k))
-        .ok_or("a patch gives face (box), angle and h (side), cap, dome, axis and half_angle (sphere), min and max or centre and radius (mesh)")?;
-    let allowed: &[&str] = match kind {
-        "face" => &["face", "u", "v"],
-        "angle" | "h" => &["angle", "h"],
-        "cap" => &["cap", "r", "phi"],
-        "dome" => &["dome", "elevation", "azimuth"],
-        "axis" => &["axis", "half_angle"],
-        "min" => &["min", "max"],
-        _ => &["centre", "radius"],
-    };
-    if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(format!(
-            "'{k}' does not go with '{kind}' in one patch (that patch takes {})",
-            allowed.join(", ")
-        ));
-    }
-    let range = |key: &str, default: [f64; 2]| -> std::result::Result<[f64; 2], String> {
-        match t.get(key) {
-            None => Ok(default),
-            Some(v) => {
-                let iv = interval(v).map_err(|m| format!("{key}: {m}"))?;
-                Ok([iv.min, iv.max])
-            }
-        }
-    };
-    let end = |key: &str, axis: &str| -> std::result::Result<End, String> {
-        let s = t[key].as_str().unwrap_or("");
-        match s.strip_prefix(['+', '-']) {
-            Some(a) if a == axis => Ok(if s.starts_with('+') {
-                End::Plus
-            } else {
-                End::Minus
-            }),
-            _ => Err(format!(
-                "{key}: {} is not \"+{axis}\" or \"-{axis}\"",
-                t[key]
-            )),
-        }
-    };
-    let full = [-PI, PI];
-    let mismatch = || format!("a '{kind}' patch does not apply to a {}", shape.kind());
-    Ok(match kind {
-        "face" => {
-            let Shape::Box { half_extents: he } = shape else {
-                return Err(mismatch());
-            };
-            let name = t["face"].as_str().unwrap_or("");
-            let face = BoxFace::parse(name).ok_or_else(|| {
-                format!(
-                    "face: {} is not one of \"+x\", \"-x\", \"+y\", \"-y\", \"+z\", \"-z\"",
-                    t["face"]
-                )
-            })?;
-            let (a, b) = face.uv_axes();
-            Patch::Face {
-                face,
-                u: range("u", [-he[a], he[a]])?,
-                v: range("v", [-he[b], he[b]])?,
-            }
-        }
-        "angle" | "h" => {
-            let hh = match shape {
-                Shape::Cylinder { half_height, .. } | Shape::Capsule { half_height, .. } => {
-                    *half_height
-                }
-                Shape::Beam { length, .. } => 0.5 * length,
-                _ => return Err(mismatch()),
-            };
-            Patch::Side {
-                angle: range("angle", full)?,
-                h: range("h", [-hh, hh])?,
-            }
-        }
-        "cap" => {
-            let (radius, axis) = match shape {
-                Shape::Cylinder { radius, .. } => (*radius, "z"),
-                Shape::Beam { radius, .. } => (*radius, "x"),
-                _ => return Err(mismatch()),
-            };
-            Patch::Cap {
-                end: end("cap", axis)?,
-                r: range("r", [0.0, radius])?,
-                phi: range("phi", full)?,
-            }
-        }
-        "dome" => {
-            if !matches!(shape, Shape::Capsule { .. }) {
-                return Err(mismatch());
-            }
-            Patch::Dome {
-                end: end("dome", "z")?,
-                elevation: range("elevation", [0.0, FRAC_PI_2])?,
-                azimuth: range("azimuth", full)?,
-            }
-        }
-        "axis" => {
-            if !matches!(shape, Shape::Sphere { .. }) {
-                return Err(mismatch());
-            }
-            let half_angle = match t.get("half_angle") {
-                None => PI,
-                Some(v) => number(v).map_err(|m| format!("half_angle: {m}"))?,
-            };
-            Patch::Cone {
-                axis: triple(&t["axis"]).map_err(|m| format!("axis: {m}"))?,
-                half_angle,
-            }
-        }
-        "min" => {
-            if !matches!(shape, Shape::Mesh(_)) {
-                return Err(mismatch());
-            }
-            let max = t
-                .get("max")
-                .ok_or("max: missing (the box's upper corner in O, m)")?;
-            Patch::WithinBox {
-                min: triple(&t["min"]).map_err(|m| format!("min: {m}"))?,
-                max: triple(max).map_err(|m| format!("max: {m}"))?,
-            }
-        }
-        _ => {
-            if !matches!(shape, Shape::Mesh(_)) {
-                return Err(mismatch());
-            }
-            let radius = t
-                .get("radius")
-                .ok_or("radius: missing (the ball's radius, m)")?;
-            Patch::WithinBall {
-                centre: triple(&t["centre"]).map_err(|m| format!("centre: {m}"))?,
-                radius: number(radius).map_err(|m| format!("radius: {m}"))?,
-            }
-        }
-    })
 }

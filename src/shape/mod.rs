@@ -20,8 +20,8 @@
 //! One [`SurfacePoint`] type names a point on any of them by its surface coordinates.
 //! Tangent convention of contact frames (z is always the INWARD normal): on a box the
 //! face's u direction; on the side of a cylinder, capsule or beam the axis direction (+z,
-//! or +x for the beam, as docs/model.md's beam frames, so that the beam's frames are those of
-//! `planner::beam_contact_frame` bit for bit); on flat caps the outward radial direction;
+//! or +x for the beam, as docs/model.md's beam frames, so that the beam's frames are those the
+//! paper's beam model was validated with, bit for bit); on flat caps the outward radial direction;
 //! on a sphere or a capsule's domes the "north" tangent (direction of increasing
 //! elevation, which is +z on the equator and so continues the side's convention); on a
 //! mesh O's x axis projected on the tangent plane (O's y axis where x is normal).
@@ -198,8 +198,9 @@ impl End {
 
 /// A point on a shape's surface, by surface coordinates. Which variants a shape takes:
 /// box: `Face`; cylinder and beam: `Side`, `Cap`; sphere: `Sphere`; capsule: `Side`,
-/// `Dome`; mesh: `Mesh`. This generalises the planner's beam `Side` (the four sides
-/// +y, +z, -y, -z are `Side` angles 0, pi/2, pi, -pi/2) and `Placement::Beam`.
+/// `Dome`; mesh: `Mesh`. A beam's four named sides +y, +z, -y, -z are `Side` angles 0,
+/// pi/2, pi, -pi/2 ([`BEAM_SIDES`]); the planner places every contact on every shape,
+/// the beam included, by this one type.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "surface", rename_all = "snake_case")]
 pub enum SurfacePoint {
@@ -259,6 +260,40 @@ pub enum SurfacePoint {
         /// Barycentric coordinates on the triangle's vertices.
         bary: [f64; 3],
     },
+}
+
+/// The beam's four named sides (docs/model.md, the beam's frames): the outward normal
+/// in O of the touched surface, and the [`SurfacePoint::Side`] angle (rad) that names
+/// the same points on a [`Shape::Beam`], in the order +y, -y, +z, -z.
+pub const BEAM_SIDES: [(&str, f64); 4] = [
+    ("+y", 0.0),
+    ("-y", std::f64::consts::PI),
+    ("+z", std::f64::consts::FRAC_PI_2),
+    ("-z", -std::f64::consts::FRAC_PI_2),
+];
+
+/// The [`SurfacePoint::Side`] angle (rad) of a beam side named `"+y"`, `"-y"`, `"+z"`
+/// or `"-z"` ([`BEAM_SIDES`]).
+pub fn beam_side_angle(name: &str) -> Option<f64> {
+    BEAM_SIDES.iter().find(|(n, _)| *n == name).map(|(_, a)| *a)
+}
+
+/// The name of the beam side at `angle` (rad, exactly one of [`BEAM_SIDES`]'s angles;
+/// -pi names -y too), `None` for any other angle.
+pub fn beam_side_name(angle: f64) -> Option<&'static str> {
+    if angle == -std::f64::consts::PI {
+        return Some("-y");
+    }
+    BEAM_SIDES
+        .iter()
+        .find(|(_, a)| *a == angle)
+        .map(|(n, _)| *n)
+}
+
+/// A point of a beam's surface by its axial position `x` (m, in O) and named side
+/// ([`BEAM_SIDES`]): the beam's own chart, as a scenario's `[[contact]]` gives it.
+pub fn beam_point(x: f64, side: &str) -> Option<SurfacePoint> {
+    beam_side_angle(side).map(|angle| SurfacePoint::Side { angle, h: x })
 }
 
 /// A surface point evaluated: position and normals in O.
@@ -554,7 +589,8 @@ pub(crate) fn eval_unchecked(shape: &Shape, sp: &SurfacePoint) -> SurfaceGeometr
             }
         }
         (Shape::Beam { radius, .. }, SurfacePoint::Side { angle, h }) => {
-            // The same operations as `planner::beam_contact_frame`, for bit equality.
+            // The construction of the paper's beam frames (x + r out, z = -out, x hint +x),
+            // kept operation for operation so the beam's results stay bit for bit.
             let (c, s) = cos_sin(*angle);
             let out = Vector3::new(0.0, c, s);
             SurfaceGeometry {

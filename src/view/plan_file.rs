@@ -12,7 +12,7 @@ use super::ShowDirection;
 use crate::analysis::Direction;
 use crate::error::{Error, Result, Source};
 use crate::io::{ObjectSpec, Scenario};
-use crate::planner::{Design, Placement, Side};
+use crate::planner::{Design, Placement};
 
 /// A plan's chosen grasp, checked against a scenario, and the task directions the plan
 /// was made for (empty for a plan still running: then the scenario's are used).
@@ -162,13 +162,13 @@ pub fn parse_plan(text: &str, path: &Path, sc: &Scenario) -> Result<PlanChoice> 
         let field_i = format!("{field}.contacts[{i}]");
         let p = match (beam, c.x, c.side.as_deref()) {
             (true, Some(x), Some(side)) => {
-                let side = Side::parse(side).ok_or_else(|| {
+                let point = crate::shape::beam_point(x, side).ok_or_else(|| {
                     bad(
                         &format!("{field_i}.side"),
                         format!("'{side}' is not one of +y, -y, +z, -z"),
                     )
                 })?;
-                Placement::Beam { x, side }
+                Placement::Surface { point }
             }
             (true, _, _) => {
                 return Err(bad(
