@@ -760,3 +760,55 @@ fn bad_api_input_is_an_input_error() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_variant_is_a_set_of_named_overrides_equal_to_the_scenario_written_with_them() {
+    // Columns of [[variant]] tables against scenarios written with the same values
+    // (independent files): the same table, bit for bit.
+    let with = scenario_file(
+        "variants.toml",
+        "examples/paper_table1.toml",
+        "\n[[variant]]\nyoung_modulus = 69.0e9\nlambda = 12.0\n\n[[variant]]\nlabel = \"as given\"\n",
+    );
+    let sc = load_scenario(&with).unwrap();
+    assert_eq!(sc.variants.len(), 2);
+    assert_eq!(sc.variants[1].label, "as given");
+    let t = evaluate_table(&sc).unwrap();
+    let alu12 = scenario_file_with(
+        "alu12.toml",
+        "examples/paper_table1.toml",
+        "",
+        ("young_modulus = [15.0e9, 69.0e9]", "young_modulus = 69.0e9"),
+    );
+    let text = std::fs::read_to_string(&alu12)
+        .unwrap()
+        .replace("lambda = 20.0", "lambda = 12.0");
+    std::fs::write(&alu12, text).unwrap();
+    let t_alu12 = evaluate_table(&load_scenario(&alu12).unwrap()).unwrap();
+    let t_given =
+        evaluate_table(&load_scenario(&root().join("examples/paper_table1.toml")).unwrap())
+            .unwrap();
+    for r in 0..t.cells.len() {
+        assert_eq!(
+            t.cells[r][0].alpha_max, t_alu12.cells[r][0].alpha_max,
+            "row {r}"
+        );
+        assert_eq!(
+            t.cells[r][1].alpha_max, t_given.cells[r][0].alpha_max,
+            "row {r}"
+        );
+    }
+    // A bad override is refused, naming the file and the variant's field.
+    let bad = scenario_file(
+        "variant-bad.toml",
+        "examples/paper_table1.toml",
+        "\n[[variant]]\nlambda = 5.0\n\n[[variant]]\nmu_scale = -1.0\n",
+    );
+    match load_scenario(&bad) {
+        Err(Error::Input { field, origin, .. }) => {
+            assert_eq!(field, "variant[1].mu_scale");
+            assert_eq!(origin, Source::File(bad.clone()));
+        }
+        other => panic!("{other:?}"),
+    }
+}

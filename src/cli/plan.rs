@@ -275,6 +275,14 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
         "best grasp: worst-case margin {:.4} (min over directions of alpha_max / required), squeeze lambda = {:.3} N, stored energy {:.3e} J",
         best.score, best.lambda, best.energy
     );
+    if let Some(p) = &best.object_pose {
+        let (t, q) = (p.position, p.quaternion);
+        let _ = writeln!(
+            s,
+            "object pose X_WO: p_WO = ({:.5}, {:.5}, {:.5}) m, R_WO quaternion (w, x, y, z) = ({:.6}, {:.6}, {:.6}, {:.6})",
+            t[0], t[1], t[2], q[0], q[1], q[2], q[3]
+        );
+    }
     let _ = writeln!(s, "contacts:");
     for ct in &best.contacts {
         match (ct.x, ct.side) {

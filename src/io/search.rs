@@ -26,7 +26,7 @@
 
 use crate::error::{Error, Result, Source};
 use crate::io::Scenario;
-use crate::planner::{ContactRange, GainMode, Interval, SearchSpace};
+use crate::planner::{ContactRange, GainMode, Interval, PoseRange, SearchSpace};
 use crate::shape::{BoxFace, End, Patch, Region, Shape, beam_side_angle};
 
 /// The search space of `scenario`'s `[search]` table, checked against the scenario;
@@ -94,6 +94,7 @@ fn parse(scenario: &Scenario, table: &toml::Value, src: &Source) -> Result<Searc
                 let r = number(v).map_err(|m| bad(&field, m))?;
                 space.refine = r;
             }
+            "object_pose" => space.object_pose = Some(object_pose(scenario, v, src)?),
             "contact" => {
                 let list = v.as_array().ok_or_else(|| {
                     bad(
@@ -111,7 +112,7 @@ fn parse(scenario: &Scenario, table: &toml::Value, src: &Source) -> Result<Searc
                 return Err(bad(
                     &field,
                     format!(
-                        "unknown field '{other}': expected budget, seed, lambda, gain_scale, gains, refine or contact"
+                        "unknown field '{other}': expected budget, seed, lambda, gain_scale, gains, refine, contact or object_pose"
                     ),
                 ));
             }
@@ -192,6 +193,51 @@ fn contact(v: &toml::Value, r: usize, src: &Source, shape: Option<&Shape>) -> Re
     }
     out.finger = finger.ok_or_else(|| bad("finger", "missing: the finger's name".into()))?;
     Ok(out)
+}
+
+/// `[search.object_pose]`: ranges `x`, `y`, `z` of p_WO (m, in W) and `rx`, `ry`, `rz`
+/// of the rotation vector (rad, along W's axes, about the scenario's orientation);
+/// coordinates not given keep the scenario's pose. Emptiness and bounds are checked
+/// with the space ([`SearchSpace::check`]).
+fn object_pose(scenario: &Scenario, v: &toml::Value, src: &Source) -> Result<PoseRange> {
+    let bad = |f: &str, msg: String| {
+        let field = if f.is_empty() {
+            "search.object_pose".to_string()
+        } else {
+            format!("search.object_pose.{f}")
+        };
+        Error::input(src.clone(), field, msg)
+    };
+    let t = v
+        .as_table()
+        .ok_or_else(|| bad("", "must be a table ([search.object_pose])".into()))?;
+    if t.is_empty() {
+        return Err(bad(
+            "",
+            "gives no range: give x, y, z (m) or rx, ry, rz (rad), or leave the table out".into(),
+        ));
+    }
+    let mut pose = PoseRange::fixed(scenario);
+    for (key, v) in t {
+        let slot = match key.as_str() {
+            "x" => &mut pose.position[0],
+            "y" => &mut pose.position[1],
+            "z" => &mut pose.position[2],
+            "rx" => &mut pose.rotation[0],
+            "ry" => &mut pose.rotation[1],
+            "rz" => &mut pose.rotation[2],
+            other => {
+                return Err(bad(
+                    other,
+                    format!(
+                        "unknown field '{other}': expected x, y, z (p_WO, m) or rx, ry, rz (rotation vector, rad)"
+                    ),
+                ));
+            }
+        };
+        *slot = interval(v).map_err(|m| bad(key, m))?;
+    }
+    Ok(pose)
 }
 
 /// A number (TOML float or integer).

@@ -38,6 +38,10 @@ pub struct Design {
     pub kp: Vec<f64>,
     /// Squeeze intensity lambda (N): the push of the finger that pushes hardest.
     pub lambda: f64,
+    /// X_WO: where the object sits in the hand frame W (the scenario's pose, unless
+    /// the search moves it: [`super::PoseRange`]).
+    #[serde(skip)]
+    pub x_wo: Isometry3<f64>,
 }
 
 impl Design {
@@ -56,6 +60,7 @@ impl Design {
             placements,
             kp: scenario.kp.clone(),
             lambda: scenario.squeeze.lambda,
+            x_wo: scenario.x_wo,
         }
     }
 
@@ -90,6 +95,14 @@ impl Design {
                     format!("{} {m}", crate::analysis::validate::show(k)),
                 ));
             }
+        }
+        let t = self.x_wo.translation.vector;
+        let q = self.x_wo.rotation.coords;
+        if !(t.iter().chain(q.iter()).all(|v| v.is_finite())) {
+            return Err(bad(
+                "design.x_wo".into(),
+                "the object's pose must be finite".into(),
+            ));
         }
         if !(self.lambda.is_finite() && self.lambda > 0.0) {
             return Err(bad(
@@ -161,7 +174,7 @@ impl Design {
             hand: &scenario.hand.model,
             object,
             fingers: scenario.fingers.clone(),
-            x_wo: scenario.x_wo,
+            x_wo: self.x_wo,
             kp: self.kp.clone(),
             mu: scenario.mu.clone(),
         })
@@ -383,13 +396,46 @@ pub struct Candidate {
     /// Contact forces at the end of the preload, per contact (f_x, f_y, f_z) in its
     /// contact frame (N).
     pub preload_forces: Vec<[f64; 3]>,
+    /// Where the object sits in the hand, X_WO, when the search chose it
+    /// (`[search.object_pose]`); absent otherwise (the scenario's pose, also in
+    /// `design.x_wo`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_pose: Option<Box<PoseReport>>,
     /// The design, to re-check or execute the grasp ([`check_grasp`]); not serialised
     /// (`contacts`, `gains` and `lambda` carry it).
     #[serde(skip)]
     pub design: Design,
 }
 
+/// An object pose X_WO as a result reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoseReport {
+    /// p_WO: O's origin in W (m).
+    pub position: [f64; 3],
+    /// R_WO as a unit quaternion (w, x, y, z).
+    pub quaternion: [f64; 4],
+    /// R_WO as a rotation matrix, row by row.
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl PoseReport {
+    /// The report of `x_wo`.
+    pub fn of(x_wo: &Isometry3<f64>) -> Self {
+        let t = x_wo.translation.vector;
+        let q = x_wo.rotation;
+        let m = q.to_rotation_matrix().into_inner();
+        PoseReport {
+            position: [t.x, t.y, t.z],
+            quaternion: [q.w, q.i, q.j, q.k],
+            rotation: [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
+        }
+    }
+}
+
 /// The outcome of evaluating a candidate.
+// Not boxed: a feasible outcome is moved once into the ranking, and most outcomes of a
+// run are feasible or pruned, so a box would only add an allocation per candidate.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "status", rename_all = "snake_case")]
 pub enum Outcome {
@@ -542,6 +588,7 @@ impl<'s> PreparedGrasp<'s> {
                 .chunks(3)
                 .map(|c| [c[0], c[1], c[2]])
                 .collect(),
+            object_pose: None,
             design: self.design.clone(),
         }
     }
@@ -568,7 +615,7 @@ fn prepare<'s>(
                 &preloaded.q_placed,
                 &scenario.fingers,
                 shape,
-                &scenario.x_wo,
+                &design.x_wo,
             )
             .map_err(with_reason)?
     {

@@ -97,11 +97,13 @@ mod space;
 
 pub use candidate::{
     Candidate, Check, ContactReport, Design, DirectionResult, Infeasible, JointGain, Outcome,
-    Phase, Placement, PreparedGrasp, Reason, check_grasp, evaluate_candidate, validate_directions,
-    workspace,
+    Phase, Placement, PoseReport, PreparedGrasp, Reason, check_grasp, evaluate_candidate,
+    validate_directions, workspace,
 };
 pub use collision::HandCollision;
-pub use space::{ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace};
+pub use space::{
+    ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, PoseRange, SearchSpace,
+};
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -399,6 +401,7 @@ impl<'a> Planner<'a> {
             (budget - r, r)
         };
         let mut st = State::new(self.top.max(START_POOL), self.prune);
+        st.report_pose = resolved.pose.is_some();
         let halton = ScrambledHalton::new(dim, self.seed);
         let cancelled =
             |c: &Option<Arc<AtomicBool>>| c.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
@@ -726,6 +729,8 @@ struct State {
     infeasible: [usize; 8],
     examples: [Option<InfeasibleExample>; 8],
     alpha_max_evaluations: usize,
+    /// Whether candidates report their object pose (the search chooses it).
+    report_pose: bool,
 }
 
 impl State {
@@ -746,6 +751,7 @@ impl State {
             infeasible: [0; 8],
             examples: Default::default(),
             alpha_max_evaluations: 0,
+            report_pose: false,
         }
     }
 
@@ -780,6 +786,9 @@ impl State {
                 self.feasible += 1;
                 c.index = index;
                 c.phase = phase;
+                if self.report_pose {
+                    c.object_pose = Some(Box::new(candidate::PoseReport::of(&c.design.x_wo)));
+                }
                 // Sorted by score, descending; an equal score ranks after (larger index).
                 let at = self.ranked.partition_point(|t| t.score >= c.score);
                 if at < self.k {

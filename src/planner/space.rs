@@ -55,6 +55,50 @@ impl Interval {
     }
 }
 
+/// The range of the object's pose in the hand frame W that the planner searches
+/// (docs/model.md section 7): a box of positions p_WO (m) and a box of rotation vectors
+/// r (rad, in W), R_WO = exp([r]x) R_WO0 with R_WO0 the scenario's orientation (a
+/// rotation about O's origin, along W's axes). Contacts given in O move with the object;
+/// reach and collision are checked for each candidate's pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PoseRange {
+    /// Ranges of p_WO along x, y, z of W (m).
+    pub position: [Interval; 3],
+    /// Ranges of the rotation vector's components along x, y, z of W (rad, each
+    /// within [-pi, pi]).
+    pub rotation: [Interval; 3],
+}
+
+impl PoseRange {
+    /// The fixed pose of `scenario` (nothing varies): its position, no rotation.
+    pub fn fixed(scenario: &Scenario) -> Self {
+        let p = scenario.x_wo.translation.vector;
+        PoseRange {
+            position: [
+                Interval::fixed(p.x),
+                Interval::fixed(p.y),
+                Interval::fixed(p.z),
+            ],
+            rotation: [Interval::fixed(0.0); 3],
+        }
+    }
+
+    /// X_WO at position `p` (m) and rotation vector `r` (rad) about the orientation of
+    /// `x_wo0`.
+    pub fn pose(
+        x_wo0: &nalgebra::Isometry3<f64>,
+        p: [f64; 3],
+        r: [f64; 3],
+    ) -> nalgebra::Isometry3<f64> {
+        let rot = if r == [0.0; 3] {
+            x_wo0.rotation
+        } else {
+            nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::from(r)) * x_wo0.rotation
+        };
+        nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(p[0], p[1], p[2]), rot)
+    }
+}
+
 /// How gain scales are assigned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -100,8 +144,11 @@ pub struct SearchSpace {
     /// Fraction of the budget spent on local refinement of the best candidates, in
     /// [0, 1).
     pub refine: f64,
-    /// Placement ranges of contacts (a beam only).
+    /// Placement ranges of contacts.
     pub contacts: Vec<ContactRange>,
+    /// The range of the object's pose in the hand, `None`: the scenario's pose.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_pose: Option<PoseRange>,
 }
 
 /// The range a gain scale may take: a million times softer or stiffer than the
@@ -124,6 +171,7 @@ impl SearchSpace {
             gains: GainMode::PerFinger,
             refine: DEFAULT_REFINE,
             contacts: Vec::new(),
+            object_pose: None,
         }
     }
 
@@ -343,6 +391,35 @@ impl SearchSpace {
         if self.lambda.varies() {
             continuous.push(Dim::Lambda { iv: self.lambda });
         }
+        if let Some(pr) = &self.object_pose {
+            let names = ["x", "y", "z", "rx", "ry", "rz"];
+            for (axis, iv) in pr.position.iter().chain(&pr.rotation).enumerate() {
+                let field = format!("search.object_pose.{}", names[axis]);
+                let unit = if axis < 3 { " m" } else { " rad" };
+                if iv.min > iv.max {
+                    return Err(bad(
+                        field,
+                        format!(
+                            "the range is empty: min = {}{unit} > max = {}{unit}",
+                            iv.min, iv.max
+                        ),
+                    ));
+                }
+                check_interval(*iv, unit).map_err(|m| bad(field.clone(), m))?;
+                if axis >= 3 && (iv.min < -std::f64::consts::PI || iv.max > std::f64::consts::PI) {
+                    return Err(bad(
+                        field,
+                        format!(
+                            "[{}, {}] rad must lie within [-pi, pi] (a rotation vector component)",
+                            iv.min, iv.max
+                        ),
+                    ));
+                }
+                if iv.varies() {
+                    continuous.push(Dim::Pose { axis, iv: *iv });
+                }
+            }
+        }
         for (i, s) in sides.iter().enumerate() {
             if let Some(s) = s.as_ref().filter(|s| s.len() > 1) {
                 discrete.push(Dim::Side {
@@ -375,7 +452,12 @@ impl SearchSpace {
             }
         }
         base.lambda = self.lambda.min;
+        if let Some(pr) = &self.object_pose {
+            let lo = |iv: &[Interval; 3]| [iv[0].min, iv[1].min, iv[2].min];
+            base.x_wo = PoseRange::pose(&scenario.x_wo, lo(&pr.position), lo(&pr.rotation));
+        }
         Ok(Resolved {
+            pose: self.object_pose,
             continuous,
             discrete,
             gain_groups,
@@ -447,6 +529,9 @@ pub(crate) enum Dim {
     /// The side of a beam contact, one of `sides` (beam side angles, rad; the
     /// coordinate is split in equal parts).
     Side { contact: usize, sides: Vec<f64> },
+    /// Coordinate `axis` of the object's pose (0-2: p_WO along x, y, z of W, m; 3-5:
+    /// the rotation vector's components, rad), uniform in the interval.
+    Pose { axis: usize, iv: Interval },
     /// Chart coordinate `axis` (0 or 1) of search region `slot` ([`Resolved::regions`]):
     /// the unit square maps area-uniformly onto the region.
     Surface { slot: usize, axis: usize },
@@ -469,6 +554,8 @@ pub(crate) struct Resolved {
     pub regions: Vec<(usize, Arc<PreparedRegion>)>,
     /// The design with every varying parameter at its lower end.
     pub base: Design,
+    /// The object's pose range, when searched.
+    pub pose: Option<PoseRange>,
 }
 
 impl Resolved {
@@ -479,20 +566,36 @@ impl Resolved {
     /// Whether any coordinate moves a contact (an axial position or a side): if none
     /// does, every candidate has the contacts of `base`.
     pub fn placement_varies(&self) -> bool {
-        self.continuous
-            .iter()
-            .chain(&self.discrete)
-            .any(|d| matches!(d, Dim::X { .. } | Dim::Side { .. } | Dim::Surface { .. }))
+        self.continuous.iter().chain(&self.discrete).any(|d| {
+            matches!(
+                d,
+                Dim::X { .. } | Dim::Side { .. } | Dim::Surface { .. } | Dim::Pose { .. }
+            )
+        })
     }
 
     /// The design at the unit-cube point `u` (continuous, then discrete coordinates).
     pub fn design(&self, scenario: &Scenario, u: &[f64]) -> Design {
         let mut d = self.base.clone();
         let mut chart = vec![[0.0; 2]; self.regions.len()];
+        let mut pose = self.pose.map(|pr| {
+            let lo = |iv: &[Interval; 3]| [iv[0].min, iv[1].min, iv[2].min];
+            (lo(&pr.position), lo(&pr.rotation))
+        });
         for (dim, &t) in self.continuous.iter().chain(&self.discrete).zip(u) {
             let t = t.clamp(0.0, 1.0);
             match dim {
                 Dim::Surface { slot, axis } => chart[*slot][*axis] = t,
+                Dim::Pose { axis, iv } => {
+                    if let Some((p, r)) = &mut pose {
+                        let v = iv.min + t * (iv.max - iv.min);
+                        if *axis < 3 {
+                            p[*axis] = v;
+                        } else {
+                            r[*axis - 3] = v;
+                        }
+                    }
+                }
                 Dim::X { contact, iv } => {
                     if let super::Placement::Surface {
                         point: SurfacePoint::Side { h, .. },
@@ -518,6 +621,9 @@ impl Resolved {
                     }
                 }
             }
+        }
+        if let Some((p, r)) = pose {
+            d.x_wo = PoseRange::pose(&scenario.x_wo, p, r);
         }
         if let Some(shape) = &scenario.shape {
             for ((contact, region), s) in self.regions.iter().zip(&chart) {

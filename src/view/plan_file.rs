@@ -56,6 +56,15 @@ struct CandidatePart {
     lambda: f64,
     contacts: Vec<ContactPart>,
     gains: Vec<GainPart>,
+    /// X_WO, when the plan searched the object's pose.
+    object_pose: Option<PosePart>,
+}
+
+#[derive(Debug, Deserialize)]
+struct PosePart {
+    position: [f64; 3],
+    /// (w, x, y, z).
+    quaternion: [f64; 4],
 }
 
 #[derive(Debug, Deserialize)]
@@ -210,6 +219,18 @@ pub fn parse_plan(text: &str, path: &Path, sc: &Scenario) -> Result<PlanChoice> 
         placements,
         kp: best.gains.iter().map(|g| g.kp).collect(),
         lambda: best.lambda,
+        x_wo: match &best.object_pose {
+            None => sc.x_wo,
+            Some(p) => {
+                let [w, i, j, k] = p.quaternion;
+                nalgebra::Isometry3::from_parts(
+                    nalgebra::Translation3::new(p.position[0], p.position[1], p.position[2]),
+                    nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                        w, i, j, k,
+                    )),
+                )
+            }
+        },
     };
     design.check(sc).map_err(|e| match e {
         Error::Input { field, message, .. } => bad(&field, message),
