@@ -275,11 +275,19 @@ fn summary(sc: &graspwell::io::Scenario, r: &PlanResult) -> String {
         "best grasp: worst-case margin {:.4} (min over directions of alpha_max / required), squeeze lambda = {:.3} N, stored energy {:.3e} J",
         best.score, best.lambda, best.energy
     );
+    if let Some(p) = &best.object_pose {
+        let (t, q) = (p.position, p.quaternion);
+        let _ = writeln!(
+            s,
+            "object pose X_WO: p_WO = ({:.5}, {:.5}, {:.5}) m, R_WO quaternion (w, x, y, z) = ({:.6}, {:.6}, {:.6}, {:.6})",
+            t[0], t[1], t[2], q[0], q[1], q[2], q[3]
+        );
+    }
     let _ = writeln!(s, "contacts:");
     for ct in &best.contacts {
         match (ct.x, ct.side) {
             (Some(x), Some(side)) => {
-                let _ = writeln!(s, "  {:8} x = {x:+.4} m, side {}", ct.finger, side.name());
+                let _ = writeln!(s, "  {:8} x = {x:+.4} m, side {side}", ct.finger);
             }
             _ => {
                 let p = ct.p_oc;

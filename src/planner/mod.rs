@@ -97,13 +97,12 @@ mod space;
 
 pub use candidate::{
     Candidate, Check, ContactReport, Design, DirectionResult, Infeasible, JointGain, Outcome,
-    Phase, Placement, PreparedGrasp, Reason, check_grasp, evaluate_candidate, validate_directions,
-    workspace,
+    Phase, Placement, PoseReport, PreparedGrasp, Reason, check_grasp, evaluate_candidate,
+    validate_directions, workspace,
 };
 pub use collision::HandCollision;
 pub use space::{
-    ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, SearchSpace, Side,
-    beam_contact_frame,
+    ContactRange, DEFAULT_BUDGET, DEFAULT_REFINE, GainMode, Interval, PoseRange, SearchSpace,
 };
 
 use std::path::PathBuf;
@@ -141,11 +140,45 @@ type Progress<'a> = Box<dyn FnMut(usize, usize, Option<&Candidate>) + 'a>;
 /// Snapshot callback: the result so far.
 type Snapshot<'a> = Box<dyn FnMut(&PlanResult) + 'a>;
 
-/// The planner: a scenario (hand, object, friction, pose, analysis settings), a task's
-/// directions and a search space. Configure with the builder methods, then
-/// [`Planner::run`].
+/// What a planner holds its scenario by: it shares an `Arc` (no copy), takes an owned
+/// scenario, or copies a borrowed one once (a scenario is small: its mesh and collision
+/// geometry are shared), so that a planner owns what it uses and can live as long as
+/// its caller needs (e.g. in a Python object).
+pub trait IntoShared {
+    /// The shared scenario.
+    fn into_shared(self) -> Arc<Scenario>;
+}
+
+impl IntoShared for Arc<Scenario> {
+    fn into_shared(self) -> Arc<Scenario> {
+        self
+    }
+}
+
+impl IntoShared for &Arc<Scenario> {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::clone(self)
+    }
+}
+
+impl IntoShared for Scenario {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::new(self)
+    }
+}
+
+impl IntoShared for &Scenario {
+    fn into_shared(self) -> Arc<Scenario> {
+        Arc::new(self.clone())
+    }
+}
+
+/// The planner: a typed problem, built in code (a scenario: hand, object, friction,
+/// pose, analysis settings; a task's directions; a search space), which it owns.
+/// [`crate::io`] turns files into it ([`crate::io::search_space`]). Configure with the
+/// builder methods, then [`Planner::run`]. The lifetime `'a` is the callbacks' only.
 pub struct Planner<'a> {
-    scenario: &'a Scenario,
+    scenario: Arc<Scenario>,
     directions: Vec<TaskDirection>,
     space: SearchSpace,
     budget: usize,
@@ -162,9 +195,13 @@ pub struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// A planner over `space` (budget and seed from it, until overridden) for the task
     /// `directions` (wrenches in W, each with its required magnitude s_j).
-    pub fn new(scenario: &'a Scenario, directions: &[TaskDirection], space: SearchSpace) -> Self {
+    pub fn new(
+        scenario: impl IntoShared,
+        directions: &[TaskDirection],
+        space: SearchSpace,
+    ) -> Self {
         Planner {
-            scenario,
+            scenario: scenario.into_shared(),
             directions: directions.to_vec(),
             budget: space.budget,
             seed: space.seed,
@@ -179,13 +216,17 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// A planner over the scenario's `[search]` table ([`SearchSpace::from_scenario`]).
-    pub fn from_scenario(scenario: &'a Scenario, directions: &[TaskDirection]) -> Result<Self> {
-        Ok(Self::new(
-            scenario,
-            directions,
-            SearchSpace::from_scenario(scenario)?,
-        ))
+    /// A planner over the scenario's `[search]` table, read by
+    /// [`crate::io::search_space`].
+    pub fn from_scenario(scenario: impl IntoShared, directions: &[TaskDirection]) -> Result<Self> {
+        let scenario = scenario.into_shared();
+        let space = crate::io::search_space(&scenario)?;
+        Ok(Self::new(scenario, directions, space))
+    }
+
+    /// The scenario the planner holds.
+    pub fn scenario(&self) -> &Arc<Scenario> {
+        &self.scenario
     }
 
     /// Candidates to evaluate in all (> 0). The planner evaluates fewer only when the
@@ -258,7 +299,8 @@ impl<'a> Planner<'a> {
     /// (fields named as in `[search]`), budget, threads, top or batch size 0 (named as
     /// the builder methods).
     pub fn run(mut self) -> Result<PlanResult> {
-        let sc = self.scenario;
+        let scenario = Arc::clone(&self.scenario);
+        let sc: &Scenario = &scenario;
         validate_directions(&self.directions, sc.settings.alpha_cap, &Source::Api)?;
         for (name, v) in [
             ("budget", self.budget),
@@ -359,6 +401,7 @@ impl<'a> Planner<'a> {
             (budget - r, r)
         };
         let mut st = State::new(self.top.max(START_POOL), self.prune);
+        st.report_pose = resolved.pose.is_some();
         let halton = ScrambledHalton::new(dim, self.seed);
         let cancelled =
             |c: &Option<Arc<AtomicBool>>| c.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
@@ -686,6 +729,8 @@ struct State {
     infeasible: [usize; 8],
     examples: [Option<InfeasibleExample>; 8],
     alpha_max_evaluations: usize,
+    /// Whether candidates report their object pose (the search chooses it).
+    report_pose: bool,
 }
 
 impl State {
@@ -706,6 +751,7 @@ impl State {
             infeasible: [0; 8],
             examples: Default::default(),
             alpha_max_evaluations: 0,
+            report_pose: false,
         }
     }
 
@@ -740,6 +786,9 @@ impl State {
                 self.feasible += 1;
                 c.index = index;
                 c.phase = phase;
+                if self.report_pose {
+                    c.object_pose = Some(Box::new(candidate::PoseReport::of(&c.design.x_wo)));
+                }
                 // Sorted by score, descending; an equal score ranks after (larger index).
                 let at = self.ranked.partition_point(|t| t.score >= c.score);
                 if at < self.k {
