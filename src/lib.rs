@@ -34,6 +34,9 @@
 //! - [`planner`]: the grasp planner (scrambled Halton sampling, then a pattern-search
 //!   refinement; parallel and deterministic whatever the thread count), and
 //!   [`planner::PreparedGrasp`] to check a chosen grasp against new directions;
+//! - [`report`]: what a controller needs to execute a grasp ([`report::GraspReport`]:
+//!   q at contact, q_ref, torques, contact points, normals and forces in O and W, X_WO,
+//!   alpha_max per direction) and the versioned envelope of every JSON report;
 //! - [`view`]: the scene of a grasp as plain data (links, object, contacts, cones,
 //!   forces, direction), drawn as an offline HTML page (three.js) and a three-view SVG;
 //! - `cli` (feature `cli`, on by default): the command line, rendering for people and
@@ -109,6 +112,7 @@ pub mod io;
 pub mod linalg;
 pub mod object;
 pub mod planner;
+pub mod report;
 pub mod shape;
 pub mod study;
 pub mod view;

@@ -1,12 +1,14 @@
 //! Studies over a scenario: the table of alpha_max per direction and object variant
 //! (the paper's Table 1) and sweeps of alpha_max against a parameter (Figure 4).
 
+use crate::analysis::Grasp;
 use crate::analysis::{
     AlphaMax, Preloaded, UNCONTROLLABLE_REMEDY, Workspace, alpha_max, alpha_max_linear, preload,
     result_label,
 };
 use crate::error::Result;
 use crate::io::Scenario;
+use crate::report::{DirectionInput, FORMAT_VERSION, GraspReport};
 
 /// alpha_max for every direction (rows) and object variant (columns).
 #[derive(Debug, Clone, serde::Serialize)]
@@ -24,18 +26,21 @@ pub struct Table {
     pub preload_untracked: Vec<Vec<f64>>,
     /// The placement and tracking tolerances of the first column's preload (m).
     pub tolerances: [f64; 2],
+    /// The executable grasp of each column (variant): q, q_ref, torques, contact
+    /// points, normals and forces, X_WO, and that column's alpha_max per direction.
+    pub grasps: Vec<GraspReport>,
 }
 
 /// Preload the grasp of one variant and evaluate every direction of the scenario, on
 /// `ws` (made for the scenario's grasp on the first call: every variant has the same
 /// contacts and joints, so one workspace serves them all).
-fn column(
-    sc: &Scenario,
+fn column<'s>(
+    sc: &'s Scenario,
     young_modulus: Option<f64>,
     lambda: f64,
     mu_scale: f64,
     ws: &mut Option<Workspace>,
-) -> Result<(Vec<AlphaMax>, Preloaded)> {
+) -> Result<(Vec<AlphaMax>, Preloaded, Grasp<'s>)> {
     let mut grasp = sc.grasp(young_modulus)?;
     for m in &mut grasp.mu {
         *m *= mu_scale;
@@ -57,7 +62,7 @@ fn column(
         .map_err(|e| sc.locate_error(e))?;
         out.push(r);
     }
-    Ok((out, pre))
+    Ok((out, pre, grasp))
 }
 
 /// The table of a scenario: every direction against every object variant.
@@ -66,9 +71,23 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut preload_forces = Vec::new();
     let mut preload_untracked = Vec::new();
     let mut tolerances = [0.0; 2];
+    let mut grasps = Vec::with_capacity(sc.variants.len());
     let mut ws = None;
     for (k, v) in sc.variants.iter().enumerate() {
-        let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
+        let (c, pre, grasp) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
+        let inputs: Vec<DirectionInput> = sc
+            .directions
+            .iter()
+            .zip(&c)
+            .map(|(d, r)| DirectionInput {
+                name: &d.name,
+                direction: &d.direction,
+                alpha_max: r.alpha_max,
+                binding: &r.binding,
+                required: None,
+            })
+            .collect();
+        grasps.push(GraspReport::new(&grasp, &pre, sc.linear, &inputs)?);
         preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
         preload_untracked.push(pre.untracked.clone());
         if k == 0 {
@@ -86,6 +105,7 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
         preload_forces,
         preload_untracked,
         tolerances,
+        grasps,
     })
 }
 
@@ -170,18 +190,22 @@ pub fn sweep_with(
             SweepParam::Lambda => (None, v, 1.0),
             SweepParam::MuScale => (None, sc.squeeze.lambda, v),
         };
-        let (results, _) = column(sc, e, lambda, mu, &mut ws)?;
+        let (results, _, _) = column(sc, e, lambda, mu, &mut ws)?;
         f(v, &results);
     }
     Ok(())
 }
 
 /// The report of a table as `graspwell evaluate --json` prints it (and the Python
-/// package returns it): the scenario, units, mode, the cells with their binding
-/// constraint's label (and, for an uncontrollable direction, the remedy), the preload's
-/// forces and untracked compression, and the tolerances used. Serialise it with serde.
+/// package returns it): format `graspwell.evaluate` and its version, the scenario,
+/// units, mode, the cells with their binding constraint's label (and, for an
+/// uncontrollable direction, the remedy), the preload's forces and untracked
+/// compression, the tolerances used, and the executable grasp of each variant
+/// (`grasps`). Serialise it with serde; `docs/output.md` documents every field.
 #[derive(serde::Serialize)]
 pub struct TableReport<'a> {
+    format: &'static str,
+    version: u32,
     scenario: String,
     units: &'static str,
     mode: &'static str,
@@ -197,6 +221,8 @@ pub struct TableReport<'a> {
     ik_tolerance: f64,
     /// Preload tracking tolerance used (m).
     track_tolerance: f64,
+    /// One executable grasp per variant, in `variants` order.
+    grasps: &'a [GraspReport],
 }
 
 /// One cell of a [`TableReport`]: alpha_max and its limit state, with a label.
@@ -211,6 +237,8 @@ impl<'a> TableReport<'a> {
     /// The report of table `t` of scenario `sc`.
     pub fn new(sc: &Scenario, t: &'a Table) -> Self {
         TableReport {
+            format: "graspwell.evaluate",
+            version: FORMAT_VERSION,
             scenario: sc.path.display().to_string(),
             units: "SI: alpha_max in N per unit force direction (N m for moments), forces N, q rad, energy and work J",
             mode: if sc.linear { "linear" } else { "continuation" },
@@ -239,6 +267,7 @@ impl<'a> TableReport<'a> {
             preload_untracked: &t.preload_untracked,
             ik_tolerance: t.tolerances[0],
             track_tolerance: t.tolerances[1],
+            grasps: &t.grasps,
         }
     }
 }

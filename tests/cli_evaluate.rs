@@ -239,7 +239,12 @@ fn parse_cells(mut rest: &str) -> Vec<(String, String)> {
 /// Check the text table of `graspwell evaluate` against the library's table: a row per
 /// direction, a column per variant, each cell alpha_max (3 decimals) and the binding.
 fn check_text_table(out: &str, sc: &Scenario, t: &Table) {
-    let lines: Vec<&str> = out.lines().collect();
+    // The table, then the executable grasp of each variant (checked by
+    // check_text_grasps).
+    let lines: Vec<&str> = out
+        .lines()
+        .take_while(|l| !l.starts_with("executable grasp"))
+        .collect();
     assert_eq!(
         lines.len(),
         3 + t.directions.len(),
@@ -276,9 +281,85 @@ fn check_text_table(out: &str, sc: &Scenario, t: &Table) {
     }
 }
 
+/// Check the executable grasps after the table: one block per variant, each joint's
+/// q at contact, after the preload, q_ref and tau, each contact's point, normal and
+/// force in W, as the library's report has them (6 and 4 decimals).
+fn check_text_grasps(out: &str, t: &Table) {
+    let blocks: Vec<&str> = out.split("executable grasp (").skip(1).collect();
+    assert_eq!(
+        blocks.len(),
+        t.variants.len(),
+        "a block per variant:\n{out}"
+    );
+    let f = |v: f64, d: usize| {
+        let s = format!("{v:.d$}");
+        if s.trim_start_matches('-')
+            .bytes()
+            .all(|b| b == b'0' || b == b'.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    };
+    for ((block, v), g) in blocks.iter().zip(&t.variants).zip(&t.grasps) {
+        assert!(block.starts_with(v.as_str()), "{block}");
+        let p = g.x_wo.position;
+        assert!(
+            block.contains(&format!(
+                "X_WO p = ({}, {}, {}) m",
+                f(p[0], 6),
+                f(p[1], 6),
+                f(p[2], 6)
+            )),
+            "{block}"
+        );
+        for j in &g.joints {
+            let row = block
+                .lines()
+                .find(|l| l.split_whitespace().next() == Some(j.name.as_str()))
+                .unwrap_or_else(|| panic!("a row for joint {}:\n{block}", j.name));
+            let cols: Vec<&str> = row.split_whitespace().skip(1).collect();
+            assert_eq!(
+                cols,
+                [
+                    f(j.q_contact, 6),
+                    f(j.q_preload, 6),
+                    f(j.q_ref, 6),
+                    f(j.tau, 4)
+                ],
+                "joint {}",
+                j.name
+            );
+        }
+        for (i, c) in g.contacts.iter().enumerate() {
+            let v3 =
+                |a: [f64; 3], d: usize| format!("({}, {}, {})", f(a[0], d), f(a[1], d), f(a[2], d));
+            let want = format!(
+                "contact {i} ({}): p_WC = {} m, normal {}, force {} N in W",
+                c.finger,
+                v3(c.p_wc, 6),
+                v3(c.normal_wc, 4),
+                v3(c.force_w, 4)
+            );
+            assert!(block.contains(&want), "{want} in\n{block}");
+        }
+    }
+}
+
 /// Check the JSON of `graspwell evaluate --json` against the library's table, every
 /// number bit for bit, and that each cell carries the state at the limit.
 fn check_json_table(json: &Value, sc: &Scenario, t: &Table, mode: &str) {
+    assert_eq!(json["format"], "graspwell.evaluate");
+    assert_eq!(
+        json["version"],
+        graspwell::report::FORMAT_VERSION.to_string()
+    );
+    // The executable grasps are the library's reports, bit for bit.
+    assert_eq!(
+        json["grasps"],
+        exact_json(&serde_json::to_string(&t.grasps).unwrap())
+    );
     assert_eq!(json["mode"], mode);
     assert_eq!(json["scenario"], sc.path.display().to_string());
     assert_eq!(num(&json["lambda"]).to_bits(), sc.squeeze.lambda.to_bits());
@@ -353,6 +434,7 @@ fn evaluate_table1_prints_a_row_per_direction_and_a_column_per_modulus() {
     assert!(out.starts_with(s(&path)), "names the scenario:\n{out}");
     assert!(out.contains("continuation"), "names the mode:\n{out}");
     check_text_table(&out, &sc, &t);
+    check_text_grasps(&out, &t);
 }
 
 #[test]
@@ -388,6 +470,7 @@ fn evaluate_linear_gives_the_closed_form_values() {
     let (out, _) = run_ok(&["evaluate", s(&path), "--linear"]);
     assert!(out.contains("linear mode"), "names the mode:\n{out}");
     check_text_table(&out, &sc, &t);
+    check_text_grasps(&out, &t);
     // The flag does switch the mode: the geometry updates move alpha_max.
     let (_, cont) = library_table(&path, false);
     let differ = t
@@ -415,6 +498,7 @@ fn evaluate_a_rigid_object_gives_one_column() {
     assert_eq!(t.variants, ["rigid"]);
     let (out, _) = run_ok(&["evaluate", s(&path)]);
     check_text_table(&out, &sc, &t);
+    check_text_grasps(&out, &t);
 }
 
 // ---------------------------------------------------------------- sweep

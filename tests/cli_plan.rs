@@ -68,6 +68,18 @@ fn threads_one_and_two_give_identical_json() {
         String::from_utf8_lossy(&a.stderr)
     );
     assert!(!a.stdout.is_empty());
+    let j: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
+    assert_eq!(j["format"], "graspwell.plan");
+    assert_eq!(j["version"], graspwell::report::FORMAT_VERSION);
+    assert!(
+        j["grasp"]["joints"]
+            .as_array()
+            .is_some_and(|a| !a.is_empty())
+    );
+    assert!(
+        j["best"]["score"].as_f64().unwrap() > 0.0,
+        "the result's keys at the top"
+    );
     assert_eq!(
         a.stdout, b.stdout,
         "the result must not depend on the thread count"
@@ -98,6 +110,41 @@ fn a_finished_run_file_parses_and_matches_the_summary() {
     let text = String::from_utf8(o.stdout).unwrap();
     let j = read_json(&out);
     assert_eq!(j["status"], "finished");
+    assert_eq!(j["format"], "graspwell.plan_out");
+    assert_eq!(j["version"], graspwell::report::FORMAT_VERSION);
+    // The best grasp, executable: the library's report of the planned design, as the
+    // library computes it for the same plan.
+    let sc = graspwell::io::load_scenario(&root().join("examples/paper_plan.toml")).unwrap();
+    let task = graspwell::io::load_task(&root().join("examples/paper_task.toml")).unwrap();
+    let plan = graspwell::planner::Planner::from_scenario(&sc, &task.directions)
+        .unwrap()
+        .budget(200)
+        .run()
+        .unwrap();
+    let lib = graspwell::report::best_grasp(&sc, &task.directions, &plan)
+        .unwrap()
+        .unwrap();
+    let lib_json: serde_json::Value =
+        serde_json::from_str(&serde_json::to_string(&lib).unwrap()).unwrap();
+    assert_eq!(j["grasp"], lib_json, "the file's grasp is the library's");
+    for (k, d) in lib.directions.iter().enumerate() {
+        assert_eq!(
+            d.alpha_max,
+            plan.best.as_ref().unwrap().directions[k].alpha_max
+        );
+    }
+    // The summary ends with it: a row per joint, q_ref among its columns.
+    let block = text
+        .split_once("executable grasp (the best grasp")
+        .unwrap_or_else(|| panic!("no executable grasp in\n{text}"))
+        .1;
+    for jt in &lib.joints {
+        let row = block
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(jt.name.as_str()))
+            .unwrap_or_else(|| panic!("no row for joint {} in\n{text}", jt.name));
+        assert!(row.contains(&format!("{:.6}", jt.q_ref)), "{row}");
+    }
     let best = &j["result"]["best"];
     let score = best["score"].as_f64().unwrap();
     assert!(score > 0.0);
@@ -181,6 +228,8 @@ fn optimize_squeeze_runs_on_the_paper_case() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["status"], "optimal");
+    assert_eq!(j["format"], "graspwell.optimize_squeeze");
+    assert_eq!(j["version"], graspwell::report::FORMAT_VERSION);
     assert!(j["margin"].as_f64().unwrap() > 0.0);
 }
 

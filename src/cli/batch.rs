@@ -406,8 +406,10 @@ fn run_job(
     if result.interrupted {
         return Ok(None);
     }
-    super::output::check_finite(&result, &super::inputs(&[&sc.path, &task.path]))?;
-    out.write(super::to_json(&super::plan::OutFile::ended(&result))?.as_bytes())?;
+    let grasp = crate::report::best_grasp(&sc, &task.directions, &result)?;
+    let file = crate::report::PlanOutFile::ended(&result, grasp.as_ref());
+    super::output::check_finite(&file, &super::inputs(&[&sc.path, &task.path]))?;
+    out.write(super::to_json(&file)?.as_bytes())?;
     Ok(Some(result.best.as_ref().map(|b| b.score)))
 }
 

@@ -88,7 +88,74 @@ pub fn render_table(sc: &Scenario, t: &Table, json: bool) -> Result<String> {
     if t.cells.iter().flatten().any(|c| c.unresisted.is_some()) {
         let _ = writeln!(out, "{UNCONTROLLABLE_REMEDY}");
     }
+    for (v, g) in t.variants.iter().zip(&t.grasps) {
+        out.push_str(&grasp_text(g, v));
+    }
     Ok(out)
+}
+
+/// Fixed-point with `d` decimals, without a "-0" for round-off around zero.
+fn fixed(v: f64, d: usize) -> String {
+    let s = format!("{v:.d$}");
+    if s.trim_start_matches('-')
+        .bytes()
+        .all(|b| b == b'0' || b == b'.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+fn vec_text(v: &[f64], d: usize) -> String {
+    let parts: Vec<String> = v.iter().map(|x| fixed(*x, d)).collect();
+    format!("({})", parts.join(", "))
+}
+
+/// The executable grasp as a compact block for people (`docs/output.md` has its JSON):
+/// the object pose in W, per joint q at contact, after the preload, the set-point q_ref
+/// and the torque, per contact the point, normal and preload force in W.
+pub(super) fn grasp_text(g: &crate::report::GraspReport, what: &str) -> String {
+    let mut s = String::new();
+    let p = &g.x_wo;
+    let _ = writeln!(
+        s,
+        "executable grasp ({what}; W = the hand's base): X_WO p = {} m, quaternion (w, x, y, z) = {}",
+        vec_text(&p.position, 6),
+        vec_text(&p.quaternion_wxyz, 6)
+    );
+    let w = g
+        .joints
+        .iter()
+        .map(|j| j.name.chars().count())
+        .fold("joint".len(), usize::max);
+    let _ = writeln!(
+        s,
+        "  {:w$}  {:>11} {:>11} {:>11} {:>11}  (rad and N m; m and N for prismatic)",
+        "joint", "q_contact", "q_preload", "q_ref", "tau"
+    );
+    for j in &g.joints {
+        let _ = writeln!(
+            s,
+            "  {:w$}  {:>11} {:>11} {:>11} {:>11}",
+            j.name,
+            fixed(j.q_contact, 6),
+            fixed(j.q_preload, 6),
+            fixed(j.q_ref, 6),
+            fixed(j.tau, 4)
+        );
+    }
+    for (i, c) in g.contacts.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  contact {i} ({}): p_WC = {} m, normal {}, force {} N in W",
+            c.finger,
+            vec_text(&c.p_wc, 6),
+            vec_text(&c.normal_wc, 4),
+            vec_text(&c.force_w, 4)
+        );
+    }
+    s
 }
 
 /// The header of the sweep CSV: the parameter with its unit, then per direction its

@@ -105,7 +105,11 @@ pub(crate) fn report(h: &Hand, c: &Configuration) -> KinematicsReport {
 
 pub(crate) fn render(h: &Hand, c: &Configuration, json: bool) -> Result<String> {
     let r = report(h, c);
-    if json { to_json(&r) } else { Ok(table(h, &r)) }
+    if json {
+        to_json(&crate::report::Versioned::new("kinematics", &r))
+    } else {
+        Ok(table(h, &r))
+    }
 }
 
 /// Fixed-point with 6 decimals (1 um for lengths), wide enough for signs.

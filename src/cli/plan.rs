@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::analysis::{Workspace, optimal_squeeze, preload};
 use crate::error::{Error, Result, Source};
-use crate::planner::{Candidate, PlanResult, Planner};
+use crate::planner::{PlanResult, Planner};
+use crate::report::{GraspReport, PlanOutFile, PlanReport, best_grasp};
 
 /// Command-line options of `plan`.
 pub struct PlanArgs<'a> {
@@ -22,44 +23,6 @@ pub struct PlanArgs<'a> {
     pub out: Option<&'a PathBuf>,
     pub json: bool,
 }
-
-/// The JSON file `--out` writes (and `batch` writes per job): the plan result and
-/// whether the run is complete.
-#[derive(serde::Serialize)]
-pub(super) struct OutFile<'a> {
-    /// "running" (best so far, refreshed after each batch), "finished" or "interrupted".
-    pub(super) status: &'a str,
-    pub(super) units: &'static str,
-    /// Candidates evaluated so far, of the budget.
-    pub(super) done: usize,
-    pub(super) total: usize,
-    /// The best candidate so far (while running) ...
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) best_so_far: Option<&'a Candidate>,
-    /// ... and the whole result at the end.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub(super) result: Option<&'a PlanResult>,
-}
-
-impl<'a> OutFile<'a> {
-    /// The file of a run that has ended (finished or interrupted).
-    pub(super) fn ended(result: &'a PlanResult) -> Self {
-        OutFile {
-            status: if result.interrupted {
-                "interrupted"
-            } else {
-                "finished"
-            },
-            units: UNITS,
-            done: result.counts.evaluated,
-            total: result.budget,
-            best_so_far: None,
-            result: Some(result),
-        }
-    }
-}
-
-pub(super) const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
 
 /// Run the planner; returns the text for stdout and the exit code: 0 with a grasp,
 /// [`super::EXIT_NO_FEASIBLE`] without one.
@@ -116,14 +79,7 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
                 }
             }
             if let Some(o) = out_ref {
-                let file = OutFile {
-                    status: "running",
-                    units: UNITS,
-                    done,
-                    total,
-                    best_so_far: best,
-                    result: None,
-                };
+                let file = PlanOutFile::running(done, total, best);
                 let written = super::output::check_finite(&file, input_ref)
                     .and_then(|()| super::to_json(&file))
                     .and_then(|t| o.write(t.as_bytes()));
@@ -141,17 +97,24 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    super::output::check_finite(&result, &input)?;
+    // The best grasp, executable: placed and preloaded once more (deterministic, so
+    // the planner's own preload).
+    let grasp = best_grasp(&sc, &task.directions, &result)?;
+    let report = PlanReport::new(&result, grasp.as_ref());
+    super::output::check_finite(&report, &input)?;
+    let render = || -> Result<String> {
+        if a.json {
+            super::to_json(&report)
+        } else {
+            Ok(summary(&sc, &result, grasp.as_ref()))
+        }
+    };
     if let Some(o) = &out {
-        let file = OutFile::ended(&result);
+        let file = PlanOutFile::ended(&result, grasp.as_ref());
         if let Err(e) = o.write(super::to_json(&file)?.as_bytes()) {
             // The search is done: print its result before reporting that it could not
             // be saved, so it is not lost.
-            let text = if a.json {
-                super::to_json(&result)?
-            } else {
-                summary(&sc, &result)
-            };
+            let text = render()?;
             super::output::write_stdout(&text)?;
             return Err(e);
         }
@@ -162,10 +125,7 @@ pub fn plan(a: &PlanArgs) -> Result<(String, i32)> {
     } else {
         super::EXIT_NO_FEASIBLE
     };
-    if a.json {
-        return Ok((super::to_json(&result)?, code));
-    }
-    Ok((summary(&sc, &result), code))
+    Ok((render()?, code))
 }
 
 /// The command line's overrides of the search, checked (each names its option).
@@ -223,8 +183,8 @@ pub(super) fn configured<'s>(
     Ok(planner)
 }
 
-/// The summary table of a plan, for people.
-fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
+/// The summary table of a plan, for people, and its best grasp's executable report.
+fn summary(sc: &crate::io::Scenario, r: &PlanResult, grasp: Option<&GraspReport>) -> String {
     let mut s = String::new();
     let c = &r.counts;
     let b = &c.by_reason;
@@ -312,6 +272,9 @@ fn summary(sc: &crate::io::Scenario, r: &PlanResult) -> String {
             d.limit
         );
     }
+    if let Some(g) = grasp {
+        s.push_str(&super::evaluate::grasp_text(g, "the best grasp"));
+    }
     s
 }
 
@@ -346,7 +309,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
     let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
     super::output::check_finite(&r, &super::inputs(&[&sc.path, &task.path]))?;
     if json {
-        return super::to_json(&r);
+        return super::to_json(&crate::report::Versioned::new("optimize_squeeze", &r));
     }
     let mut s = String::new();
     let _ = writeln!(

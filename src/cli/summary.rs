@@ -162,7 +162,11 @@ pub(crate) fn report(h: &Hand) -> HandReport {
 
 pub(crate) fn render(h: &Hand, json: bool) -> Result<String> {
     let r = report(h);
-    if json { to_json(&r) } else { Ok(table(&r)) }
+    if json {
+        to_json(&crate::report::Versioned::new("hand", &r))
+    } else {
+        Ok(table(&r))
+    }
 }
 
 fn kind_name(k: JointKind) -> &'static str {
