@@ -58,6 +58,43 @@ fn hands(c: &mut Criterion) {
     }
     g.finish();
 
+    // Soft-finger against point contacts (docs/model.md section 11.3) on the Franka
+    // hand's grasp, per alpha_max over the directions both resist (the moment about
+    // the contact line, 8 and 9, is uncontrollable with point contacts).
+    let mut g = c.benchmark_group("soft");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1));
+    let case = CASES.iter().find(|c| c.file == "franka_hand.toml").unwrap();
+    for (label, sc) in [
+        ("point", scenario(case)),
+        ("soft", hand_scenarios::franka_soft_scenario()),
+    ] {
+        let grasp = sc.grasp(None).unwrap();
+        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+        let mut ws = workspace(&sc).unwrap();
+        let dirs: Vec<_> = (0..sc.directions.len())
+            .filter(|k| *k != 8 && *k != 9)
+            .map(|k| sc.directions[k].direction)
+            .collect();
+        g.throughput(Throughput::Elements(dirs.len() as u64));
+        g.bench_function(format!("franka_{label}/alpha_max_continuation"), |b| {
+            b.iter(|| {
+                for d in &dirs {
+                    black_box(alpha_max(&grasp, &pre, d, &sc.settings, &mut ws).unwrap());
+                }
+            })
+        });
+        g.bench_function(format!("franka_{label}/alpha_max_linear"), |b| {
+            b.iter(|| {
+                for d in &dirs {
+                    black_box(alpha_max_linear(&grasp, &pre, d, &sc.settings, &mut ws).unwrap());
+                }
+            })
+        });
+    }
+    g.finish();
+
     let mut g = c.benchmark_group("hands_plan");
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(100))

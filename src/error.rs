@@ -212,12 +212,13 @@ pub enum Error {
     /// The contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite
     /// (its Cholesky factorisation fails at a pivot of this contact).
     #[error(
-        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: its factorisation fails at contact {contact}, direction {axis} (0, 1: tangents, 2: normal), which has no compliance independent of the directions before it (a pad without compliance on a finger with fewer than 3 joints, or a zero, negative or non-finite entry)"
+        "the contact compliance C = C_obj + C_tip + J C_q J^T is not positive definite: its factorisation fails at contact {contact}, direction {axis} (0, 1: tangents, 2: normal), (3: the moment about the normal of a soft contact), which has no compliance independent of the directions before it (a pad without compliance on a finger with fewer than 3 joints, or a zero, negative or non-finite entry)"
     )]
     ComplianceNotPositiveDefinite {
         /// Contact index at whose pivot the factorisation fails.
         contact: usize,
-        /// 0, 1 (tangents x, y) or 2 (normal z) of the contact frame.
+        /// 0, 1 (tangents x, y), 2 (normal z) of the contact frame, or 3 (a soft contact's
+        /// moment about the normal).
         axis: usize,
     },
 

@@ -4,11 +4,14 @@
 //!
 //! Contact i is touched by finger `fingers[i]`; its frame C_i has its origin on the
 //! object's surface and z along the inward normal (the direction the finger pushes).
-//! Contact forces f (3n) are those of the fingers on the object, contact i expressed in
-//! C_i. Wrenches are (force; moment) about O's origin, in O.
+//! Contact wrenches f (m = sum of the contacts' dimensions, [`ContactLayout`]) are those
+//! of the fingers on the object, contact i expressed in C_i: (f_x, f_y, f_z) for a
+//! point contact, (f_x, f_y, f_z, m_n) for a soft-finger one (docs/model.md section
+//! 11.3). Wrenches are (force; moment) about O's origin, in O.
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Rotation3, Unit, Vector3};
 
+use crate::contact::ContactLayout;
 use crate::error::{Error, Result};
 use crate::hand::{
     HandData, HandModel, IkSettings, IkTarget, for_each_point_jacobian_column, inverse_kinematics,
@@ -44,17 +47,14 @@ pub fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -p.z, p.y, p.z, 0.0, -p.x, -p.y, p.x, 0.0)
 }
 
-/// Grasp matrix G (6 x 3n) of contacts with frames `x_oc` in O: block i is
+/// Grasp matrix G (6 x 3n) of point contacts with frames `x_oc` in O: block i is
 /// `G_i = [R_OCi ; [p_OCi]x R_OCi]` (docs/model.md section 1), so that G f is the wrench of the
-/// contact forces on the object about O's origin, in O.
+/// contact forces on the object about O's origin, in O. Contacts of other models:
+/// [`ContactLayout::grasp_matrix`].
 pub fn grasp_matrix(x_oc: &[Isometry3<f64>], g: &mut DMatrix<f64>) {
     debug_assert_eq!(g.shape(), (6, 3 * x_oc.len()));
     for (i, x) in x_oc.iter().enumerate() {
-        let r = x.rotation.to_rotation_matrix().into_inner();
-        let p = x.translation.vector;
-        g.fixed_view_mut::<3, 3>(0, 3 * i).copy_from(&r);
-        g.fixed_view_mut::<3, 3>(3, 3 * i)
-            .copy_from(&(skew(&p) * r));
+        crate::contact::ContactModel::Point.grasp_block(x, g, 3 * i);
     }
 }
 
@@ -175,35 +175,45 @@ pub fn misses(
     out
 }
 
-/// Workspace of the grasp quantities for one hand and a fixed number of contacts.
+/// Workspace of the grasp quantities for one hand and a fixed contact layout (m
+/// components in all, 3n for n point contacts).
 #[derive(Debug, Clone)]
 pub struct GraspData {
-    /// G, 6 x 3n.
+    /// Where each contact's components sit in f, the rows of J and C, the columns of G.
+    pub layout: ContactLayout,
+    /// G, 6 x m.
     pub g: DMatrix<f64>,
-    /// J, 3n x n_q: contact i's rows give the velocity of its pad material point in C_i.
+    /// J, m x n_q: contact i's rows give the velocity of its pad material point in C_i,
+    /// and for a soft contact the pad's angular velocity about the normal.
     pub j: DMatrix<f64>,
-    /// C = C_obj + C_tip + J C_q J^T, 3n x 3n (m/N).
+    /// C = C_obj + C_tip + J C_q J^T, m x m (m/N; rad/(N m) on a torsional diagonal).
     pub c: DMatrix<f64>,
-    /// K = C^-1, 3n x 3n (N/m).
+    /// K = C^-1, m x m (N/m).
     pub k: DMatrix<f64>,
     /// K_O = G K G^T, 6 x 6.
     pub k_o: Matrix6<f64>,
     /// Whether [`stiffness`] forms K explicitly. The analysis only needs K_O and solves
     /// with C's factor ([`solve_compliance`]), so it switches this off.
     pub want_k: bool,
-    /// K G^T = C^-1 G^T (3n x 6): the contact force change per unit object twist is
+    /// K G^T = C^-1 G^T (m x 6): the contact force change per unit object twist is
     /// df = -K G^T dX.
     pub kgt: DMatrix<f64>,
-    /// L^-1 G^T (3n x 6), with C = L L^T.
+    /// L^-1 G^T (m x 6), with C = L L^T.
     y: DMatrix<f64>,
     chol: DMatrix<f64>,
 }
 
 impl GraspData {
-    /// Buffers for `n_contacts` contacts on `model`.
+    /// Buffers for `n_contacts` point contacts on `model`.
     pub fn new(model: &HandModel, n_contacts: usize) -> Self {
-        let m = 3 * n_contacts;
+        Self::with_layout(model, ContactLayout::points(n_contacts))
+    }
+
+    /// Buffers for contacts of any model on `model`, laid out by `layout`.
+    pub fn with_layout(model: &HandModel, layout: ContactLayout) -> Self {
+        let m = layout.dim();
         GraspData {
+            layout,
             g: DMatrix::zeros(6, m),
             j: DMatrix::zeros(m, model.nq()),
             c: DMatrix::zeros(m, m),
@@ -217,10 +227,11 @@ impl GraspData {
     }
 }
 
-/// Hand Jacobian in contact frames (3n x n_q): rows of contact i are R_CiW times the
-/// positional Jacobian in W of the material point `p_tc[i]` of finger `fingers[i]`'s
-/// tip link, with R_WCi = R_WO R_OCi from the object pose `x_wo` and contact frames
-/// `x_oc`.
+/// Hand Jacobian in contact frames (m x n_q): the first three rows of contact i are
+/// R_CiW times the positional Jacobian in W of the material point `p_tc[i]` of finger
+/// `fingers[i]`'s tip link, with R_WCi = R_WO R_OCi from the object pose `x_wo` and
+/// contact frames `x_oc`; a soft contact's fourth row is z_WCi^T times the tip link's
+/// angular Jacobian in W (its spin about the normal, docs/model.md section 11.3).
 ///
 /// Prerequisite: [`crate::hand::forward_kinematics`] at the current q.
 pub fn hand_jacobian(
@@ -238,12 +249,20 @@ pub fn hand_jacobian(
             .to_rotation_matrix();
         // Contact i's rows are nonzero only in its finger's chain: rotate those columns
         // alone (this runs at every state of a path).
-        gd.j.fixed_rows_mut::<3>(3 * i).fill(0.0);
+        let o = gd.layout.offset(i);
+        gd.j.rows_mut(o, gd.layout.model(i).dim()).fill(0.0);
         let j = &mut gd.j;
         for_each_point_jacobian_column(model, data, k, &p_tc[i], |var, col_w| {
-            let mut c = j.fixed_view_mut::<3, 1>(3 * i, var);
+            let mut c = j.fixed_view_mut::<3, 1>(o, var);
             c += r_cw * col_w;
         });
+        if gd.layout.model(i).is_soft() {
+            // Spin about the normal: z_WC . omega per joint (revolute joints only).
+            let z_wc = r_cw.transpose() * Vector3::z();
+            crate::hand::for_each_angular_jacobian_column(model, data, k, |var, w| {
+                j[(o + 3, var)] += z_wc.dot(&w);
+            });
+        }
     }
 }
 
@@ -251,8 +270,10 @@ pub fn hand_jacobian(
 ///
 /// `kp` holds the servo gain of every joint variable (C_q = diag(1/kp)); C_tip is
 /// diag(c_t, c_t, c_n) + c_s I per contact from each finger's pad and structural
-/// compliance c_s; `c_obj` (3n x 3n, m/N) is the
-/// object's local compliance, `None` for a rigid object.
+/// compliance c_s, and a soft contact adds its pad's torsional compliance c_r on its
+/// fourth diagonal entry; `c_obj` (3n x 3n, m/N, force components only: the object
+/// is rigid in torsion at a contact) is the object's local compliance, `None` for a
+/// rigid object.
 /// Prerequisite: [`hand_jacobian`] filled `gd.j`.
 pub fn contact_compliance(
     model: &HandModel,
@@ -261,16 +282,33 @@ pub fn contact_compliance(
     c_obj: Option<&DMatrix<f64>>,
     gd: &mut GraspData,
 ) {
+    let lay = &gd.layout;
     match c_obj {
-        Some(co) => gd.c.copy_from(co),
+        Some(co) if lay.dim() == co.nrows() => gd.c.copy_from(co),
+        Some(co) => {
+            // Object blocks are 3 x 3 per pair of contacts; a soft contact's moment
+            // row and column get none.
+            gd.c.fill(0.0);
+            let n = lay.n();
+            for i in 0..n {
+                for j in 0..n {
+                    gd.c.fixed_view_mut::<3, 3>(lay.offset(i), lay.offset(j))
+                        .copy_from(&co.fixed_view::<3, 3>(3 * i, 3 * j));
+                }
+            }
+        }
         None => gd.c.fill(0.0),
     }
     for (i, &k) in fingers.iter().enumerate() {
         let pad = &model.fingers[k].pad;
         let c_s = model.fingers[k].structural_compliance;
-        gd.c[(3 * i, 3 * i)] += pad.c_tangential + c_s;
-        gd.c[(3 * i + 1, 3 * i + 1)] += pad.c_tangential + c_s;
-        gd.c[(3 * i + 2, 3 * i + 2)] += pad.c_normal + c_s;
+        let o = lay.offset(i);
+        gd.c[(o, o)] += pad.c_tangential + c_s;
+        gd.c[(o + 1, o + 1)] += pad.c_tangential + c_s;
+        gd.c[(o + 2, o + 2)] += pad.c_normal + c_s;
+        if lay.model(i).is_soft() {
+            gd.c[(o + 3, o + 3)] += lay.model(i).torsional_compliance();
+        }
     }
     // J is block-sparse: contact i's rows are nonzero only in the variables of finger
     // i's chain, so only pairs of contacts that share a variable couple.
@@ -286,13 +324,15 @@ pub fn contact_compliance(
                     continue;
                 }
                 let inv_kp = 1.0 / kp[v];
-                for a in 0..3 {
-                    let ja = gd.j[(3 * i + a, v)] * inv_kp;
-                    for b in 0..3 {
-                        let jb = gd.j[(3 * j + b, v)];
-                        gd.c[(3 * i + a, 3 * j + b)] += ja * jb;
+                let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
+                let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
+                for a in 0..di {
+                    let ja = gd.j[(oi + a, v)] * inv_kp;
+                    for b in 0..dj {
+                        let jb = gd.j[(oj + b, v)];
+                        gd.c[(oi + a, oj + b)] += ja * jb;
                         if i != j {
-                            gd.c[(3 * j + b, 3 * i + a)] += ja * jb;
+                            gd.c[(oj + b, oi + a)] += ja * jb;
                         }
                     }
                 }
@@ -309,6 +349,7 @@ pub fn contact_compliance(
 pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     let m = gd.c.nrows();
     let GraspData {
+        layout,
         c,
         g,
         chol,
@@ -320,19 +361,19 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     let (c, g) = (c.as_slice(), g.as_slice());
     let (l, y, kgt) = (chol.as_mut_slice(), y.as_mut_slice(), kgt.as_mut_slice());
     // The usual contact counts get a copy of the kernel with m a constant: its loops
-    // unroll, which on these tiny matrices matters more than the arithmetic.
+    // unroll, which on these tiny matrices matters more than the arithmetic (8: two
+    // soft contacts, the parallel gripper's).
     let ok = match m {
         6 => stiffness_kernel(6, c, g, l, y, kgt, k_o),
+        8 => stiffness_kernel(8, c, g, l, y, kgt, k_o),
         9 => stiffness_kernel(9, c, g, l, y, kgt, k_o),
         12 => stiffness_kernel(12, c, g, l, y, kgt, k_o),
         15 => stiffness_kernel(15, c, g, l, y, kgt, k_o),
         _ => stiffness_kernel(m, c, g, l, y, kgt, k_o),
     };
     if let Err(pivot) = ok {
-        return Err(Error::ComplianceNotPositiveDefinite {
-            contact: pivot / 3,
-            axis: pivot % 3,
-        });
+        let (contact, axis) = layout.locate(pivot);
+        return Err(Error::ComplianceNotPositiveDefinite { contact, axis });
     }
     if gd.want_k {
         compliance_inverse(gd);
@@ -340,7 +381,7 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     Ok(())
 }
 
-/// The work of [`stiffness`] on column-major slices, m = 3n contact force components:
+/// The work of [`stiffness`] on column-major slices, m contact wrench components:
 /// the Cholesky factor L of C into `l` (lower triangle; the strict upper triangle keeps
 /// C's entries), Y = L^-1 G^T into `y` (m x 6), K_O = Y^T Y and K G^T = L^-T Y into
 /// `kgt` (m x 6); six triangular solves, no inverse. Returns the index of the failing
@@ -459,7 +500,7 @@ pub fn compute_grasp(
     c_obj: Option<&DMatrix<f64>>,
     gd: &mut GraspData,
 ) -> Result<()> {
-    grasp_matrix(x_oc, &mut gd.g);
+    gd.layout.grasp_matrix(x_oc, &mut gd.g);
     hand_jacobian(model, data, x_wo, fingers, x_oc, p_tc, gd);
     contact_compliance(model, fingers, kp, c_obj, gd);
     stiffness(gd)

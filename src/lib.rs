@@ -101,6 +101,7 @@
 pub mod analysis;
 #[cfg(feature = "cli")]
 pub mod cli;
+pub mod contact;
 pub mod error;
 pub mod fsio;
 pub mod grasp;

@@ -69,7 +69,7 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
     let mut ws = None;
     for (k, v) in sc.variants.iter().enumerate() {
         let (c, pre) = column(sc, v.young_modulus, sc.squeeze.lambda, 1.0, &mut ws)?;
-        preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
+        preload_forces.push(pre.forces().chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
         preload_untracked.push(pre.untracked.clone());
         if k == 0 {
             tolerances = [pre.ik_tolerance, pre.track_tolerance];

@@ -248,12 +248,15 @@ impl Constraints {
             let m = match id.kind {
                 ConstraintKind::Contact => {
                     let c = id.contact.unwrap_or(0);
-                    ws.f_c[3 * c + 2] / f_scale
+                    ws.f_c[ws.grasp.layout.offset(c) + 2] / f_scale
                 }
+                // The contact's own cone: Coulomb's for a point contact, the elliptic
+                // soft-finger cone for a soft one (docs/model.md sections 5, 11.3).
                 ConstraintKind::Friction => {
                     let c = id.contact.unwrap_or(0);
-                    let (fx, fy, fz) = (ws.f_c[3 * c], ws.f_c[3 * c + 1], ws.f_c[3 * c + 2]);
-                    (grasp.mu[c] * fz - fx.hypot(fy)) / f_scale
+                    let lay = &ws.grasp.layout;
+                    let f = &ws.f_c.as_slice()[lay.range(c)];
+                    lay.model(c).friction_margin(grasp.mu[c], f) / f_scale
                 }
                 ConstraintKind::Energy => 1.0 - object_energy(grasp, ws) / grasp.object.e_max,
                 ConstraintKind::Stress => stress_margin(grasp, k - self.first_stress, ws),

@@ -18,6 +18,10 @@ use nalgebra::Vector3;
 pub struct LimitState {
     /// Contact forces in contact frames (N), per contact (f_x, f_y, f_z).
     pub f_c: Vec<[f64; 3]>,
+    /// Moment of each contact about its normal (N m): a soft-finger contact's m_n
+    /// (docs/model.md section 11.3), 0 at a point contact. With `f_c`, contact i's
+    /// wrench in C_i is (f_c[i], m_n[i]).
+    pub m_n: Vec<f64>,
     /// Object displacement from the preloaded pose: translation of O's origin, in the
     /// initial O frame (m)...
     pub displacement: [f64; 3],
@@ -131,9 +135,8 @@ pub(crate) fn uncontrollable(
         binding,
         active: vec![binding],
         limit: LimitState {
-            f_c: (0..n)
-                .map(|i| [ws.f_c[3 * i], ws.f_c[3 * i + 1], ws.f_c[3 * i + 2]])
-                .collect(),
+            f_c: forces_of(ws, n),
+            m_n: torsions_of(ws, n),
             displacement: [0.0; 3],
             rotation: [0.0; 3],
             q: pre.state.q.clone(),
@@ -178,10 +181,7 @@ fn heun(
     apply(y_n, step, 1.0, alpha, y_star);
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
     rate(grasp, y_star, eval, v2)?;
-    let mut err: f64 = 0.0;
-    for (a, b) in v1.df_o.iter().zip(&v2.df_o) {
-        err = err.max((b - a).norm() * 0.5 * h);
-    }
+    let err = v2.largest_change(&eval.grasp.layout, Some(v1)) * 0.5 * h;
     step.combine(0.5 * h, v1, 0.5 * h, v2);
     step.add_scaled(1.0, corr);
     apply(y_n, step, 1.0, alpha, y_next);
@@ -281,8 +281,13 @@ fn stall_guard(at_floor: &mut usize, h: f64, floor: f64, steps: usize, alpha: f6
 
 /// First step: a tenth of the alpha over which the contact forces change by the
 /// preload's size at the initial rate.
-fn first_step(v1: &Increment, f_scale: f64, cap: f64) -> f64 {
-    let rate = v1.df_o.iter().map(|f| f.norm()).fold(0.0, f64::max);
+fn first_step(
+    v1: &Increment,
+    layout: &crate::contact::ContactLayout,
+    f_scale: f64,
+    cap: f64,
+) -> f64 {
+    let rate = v1.largest_change(layout, None);
     if rate > 0.0 {
         (0.1 * f_scale / rate).min(cap)
     } else {
@@ -342,7 +347,7 @@ pub fn alpha_max(
     let mut at_floor = 0usize;
     loop {
         if h.is_nan() {
-            h = first_step(&path.v1, f_scale, cap);
+            h = first_step(&path.v1, &eval.grasp.layout, f_scale, cap);
         }
         {
             let h_cap = cap - path.y_n.alpha;
@@ -522,9 +527,8 @@ fn limit_state(
     let rel = pre.state.x_wo.inverse() * s.x_wo;
     let rv = rel.rotation.scaled_axis();
     LimitState {
-        f_c: (0..n)
-            .map(|i| [eval.f_c[3 * i], eval.f_c[3 * i + 1], eval.f_c[3 * i + 2]])
-            .collect(),
+        f_c: forces_of(eval, n),
+        m_n: torsions_of(eval, n),
         displacement: [
             rel.translation.vector.x,
             rel.translation.vector.y,
@@ -538,6 +542,25 @@ fn limit_state(
         max_residual,
         max_residual_rel,
     }
+}
+
+/// The force part (f_x, f_y, f_z) of each contact at the evaluated state (N).
+pub(crate) fn forces_of(eval: &Evaluation, n: usize) -> Vec<[f64; 3]> {
+    let lay = &eval.grasp.layout;
+    (0..n)
+        .map(|i| {
+            let o = lay.offset(i);
+            [eval.f_c[o], eval.f_c[o + 1], eval.f_c[o + 2]]
+        })
+        .collect()
+}
+
+/// Each contact's moment about its normal at the evaluated state (N m, 0 at a point
+/// contact).
+pub(crate) fn torsions_of(eval: &Evaluation, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| eval.grasp.layout.torsion(eval.f_c.as_slice(), i))
+        .collect()
 }
 
 /// Integrate the path along `dir` from the preloaded state to `alpha_target`, ignoring
@@ -581,7 +604,7 @@ pub fn integrate_to(
     let (mut at_floor, mut steps) = (0usize, 0usize);
     while path.y_n.alpha < alpha_target {
         if h.is_nan() {
-            h = first_step(&path.v1, f_scale, alpha_target);
+            h = first_step(&path.v1, &eval.grasp.layout, f_scale, alpha_target);
         }
         let remaining = alpha_target - path.y_n.alpha;
         let floor = H_MIN_REL * alpha_target;

@@ -5,6 +5,7 @@
 use nalgebra::{Cholesky, DVector, Isometry3, Matrix6, SymmetricEigen, U6, Vector3, Vector6};
 
 use super::{Direction, Grasp};
+use crate::contact::ContactLayout;
 use crate::error::{Error, Result};
 use crate::grasp::{GraspData, compute_grasp, skew};
 use crate::hand::{HandData, forward_kinematics};
@@ -21,6 +22,10 @@ pub struct State {
     /// Contact forces of the fingers on the object, as vectors in O (N). Tracked as
     /// vectors because the contact frames themselves depend on them (docs/model.md section 3).
     pub f_o: Vec<Vector3<f64>>,
+    /// Moment of each contact about its inward normal (N m): a soft-finger contact's
+    /// m_n (docs/model.md section 11.3), 0 at a point contact. A scalar, since the
+    /// normal's frame is known from the contact frame.
+    pub m_n: Vec<f64>,
 }
 
 impl State {
@@ -30,27 +35,50 @@ impl State {
         self.x_wo = other.x_wo;
         self.q.copy_from_slice(&other.q);
         self.f_o.copy_from_slice(&other.f_o);
+        self.m_n.copy_from_slice(&other.m_n);
     }
 }
 
 /// An increment of the state: object twist (dp; dtheta) in O (m; rad), contact force
-/// increments as vectors in O (N) and in contact frames, and joint increments.
+/// increments as vectors in O (N), torsional moment increments (N m, 0 at point
+/// contacts), the stacked contact wrench increment in contact frames (the layout's m
+/// components), and joint increments.
 #[derive(Debug, Clone)]
 pub(crate) struct Increment {
     pub dx: Vector6<f64>,
     pub df_o: Vec<Vector3<f64>>,
+    pub dm_n: Vec<f64>,
     pub df_c: DVector<f64>,
     pub dq: Vec<f64>,
 }
 
 impl Increment {
-    pub fn new(n: usize, nq: usize) -> Self {
+    pub fn new(layout: &ContactLayout, nq: usize) -> Self {
         Increment {
             dx: Vector6::zeros(),
-            df_o: vec![Vector3::zeros(); n],
-            df_c: DVector::zeros(3 * n),
+            df_o: vec![Vector3::zeros(); layout.n()],
+            dm_n: vec![0.0; layout.n()],
+            df_c: DVector::zeros(layout.dim()),
             dq: vec![0.0; nq],
         }
+    }
+
+    /// Largest change of a contact's cone vector (N): |dF_i|, and |dm_n,i| / e_i at a
+    /// soft contact (the moment measured as the force it costs in the cone).
+    pub fn largest_change(&self, layout: &ContactLayout, other: Option<&Increment>) -> f64 {
+        let mut m: f64 = 0.0;
+        for i in 0..self.df_o.len() {
+            let (df, dm) = match other {
+                Some(o) => (self.df_o[i] - o.df_o[i], self.dm_n[i] - o.dm_n[i]),
+                None => (self.df_o[i], self.dm_n[i]),
+            };
+            m = m.max(df.norm());
+            let e = layout.model(i).friction_length();
+            if e > 0.0 {
+                m = m.max(dm.abs() / e);
+            }
+        }
+        m
     }
 
     /// self += a * x.
@@ -58,6 +86,7 @@ impl Increment {
         self.dx += x.dx * a;
         for i in 0..self.df_o.len() {
             self.df_o[i] += x.df_o[i] * a;
+            self.dm_n[i] += x.dm_n[i] * a;
         }
         self.df_c.axpy(a, &x.df_c, 1.0);
         for j in 0..self.dq.len() {
@@ -70,6 +99,7 @@ impl Increment {
         self.dx = x.dx * a + y.dx * b;
         for i in 0..self.df_o.len() {
             self.df_o[i] = x.df_o[i] * a + y.df_o[i] * b;
+            self.dm_n[i] = x.dm_n[i] * a + y.dm_n[i] * b;
         }
         self.df_c.copy_from(&x.df_c);
         self.df_c *= a;
@@ -95,6 +125,7 @@ pub(crate) fn apply(s: &State, inc: &Increment, scale: f64, alpha: f64, out: &mu
     }
     for i in 0..s.f_o.len() {
         out.f_o[i] = s.f_o[i] + inc.df_o[i] * scale;
+        out.m_n[i] = s.m_n[i] + inc.dm_n[i] * scale;
     }
     out.alpha = alpha;
 }
@@ -134,7 +165,9 @@ pub struct Evaluation {
     pub grasp: GraspData,
     /// Current contact frames X_OC (deformed), in O.
     pub frames: Vec<Isometry3<f64>>,
-    /// Contact forces in contact frames (3n, N).
+    /// Contact wrenches in contact frames, stacked by the grasp's layout
+    /// (`grasp.layout`: (f_x, f_y, f_z) per point contact, N, and m_n, N m, after them
+    /// at a soft contact).
     pub f_c: DVector<f64>,
     /// Current external wrench in O, w_ext,O (N; N m).
     pub w_o: Vector6<f64>,
@@ -165,19 +198,22 @@ impl Workspace {
     pub fn new(grasp: &Grasp) -> Self {
         let n = grasp.n_contacts();
         let nq = grasp.hand.nq();
+        let layout = ContactLayout::of_fingers(grasp.hand, &grasp.fingers);
         let st = State {
             alpha: 0.0,
             x_wo: grasp.x_wo,
             q: vec![0.0; nq],
             f_o: vec![Vector3::zeros(); n],
+            m_n: vec![0.0; n],
         };
-        let mut gd = GraspData::new(grasp.hand, n);
+        let mut gd = GraspData::with_layout(grasp.hand, layout.clone());
         gd.want_k = false;
+        let lay = &layout;
         let eval = Evaluation {
             hand: HandData::new(grasp.hand),
             grasp: gd,
             frames: grasp.object.x0_oc.clone(),
-            f_c: DVector::zeros(3 * n),
+            f_c: DVector::zeros(lay.dim()),
             w_o: Vector6::zeros(),
             a_o: Vector6::zeros(),
             stability: 0.0,
@@ -190,7 +226,7 @@ impl Workspace {
             evaluated_once: false,
             frames_tmp: grasp.object.x0_oc.clone(),
             dp_tmp: vec![Vector3::zeros(); n],
-            basis_inc: Increment::new(n, nq),
+            basis_inc: Increment::new(lay, nq),
         };
         Workspace {
             eval,
@@ -199,11 +235,11 @@ impl Workspace {
                 y_star: st.clone(),
                 y_next: st.clone(),
                 y_lo: st,
-                v1: Increment::new(n, nq),
-                v2: Increment::new(n, nq),
-                step: Increment::new(n, nq),
-                corr: Increment::new(n, nq),
-                c2: Increment::new(n, nq),
+                v1: Increment::new(lay, nq),
+                v2: Increment::new(lay, nq),
+                step: Increment::new(lay, nq),
+                corr: Increment::new(lay, nq),
+                c2: Increment::new(lay, nq),
             },
         }
     }
@@ -235,10 +271,7 @@ pub(crate) fn evaluate(
     let n = grasp.n_contacts();
     if ws.frozen && ws.evaluated_once {
         ws.w_o = ws.a_o * s.alpha;
-        for i in 0..n {
-            let f = ws.frames[i].rotation.inverse() * s.f_o[i];
-            ws.f_c.fixed_rows_mut::<3>(3 * i).copy_from(&f);
-        }
+        contact_components(&ws.grasp.layout, &ws.frames, s, &mut ws.f_c);
         return Ok(());
     }
     let r_ow = s.x_wo.rotation.inverse();
@@ -249,10 +282,8 @@ pub(crate) fn evaluate(
     ws.w_o = ws.a_o * s.alpha;
     let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
     grasp.object.contact_frames(&s.f_o, &w_f, &mut ws.frames);
-    for i in 0..n {
-        let f = ws.frames[i].rotation.inverse() * s.f_o[i];
-        ws.f_c.fixed_rows_mut::<3>(3 * i).copy_from(&f);
-    }
+    contact_components(&ws.grasp.layout, &ws.frames, s, &mut ws.f_c);
+    let _ = n;
     forward_kinematics(grasp.hand, &mut ws.hand, &s.q);
     compute_grasp(
         grasp.hand,
@@ -314,15 +345,42 @@ pub(crate) fn evaluate(
     Ok(())
 }
 
-/// Equilibrium residual r = G f + w_ext,O = sum_i (F_i; p_OCi x F_i) + w_ext,O (N; N m)
-/// at the state last passed to [`evaluate`].
-pub(crate) fn residual(ws: &Evaluation, s: &State) -> Vector6<f64> {
-    let mut r = ws.w_o;
-    for (x, f) in ws.frames.iter().zip(&s.f_o) {
-        let m = x.translation.vector.cross(f);
-        r += Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+/// The stacked contact components of state `s` in the contact frames `frames` (the
+/// layout's order): f_i = R_OCi^T F_i, then m_n at a soft contact.
+fn contact_components(
+    layout: &ContactLayout,
+    frames: &[Isometry3<f64>],
+    s: &State,
+    f_c: &mut DVector<f64>,
+) {
+    for (i, x) in frames.iter().enumerate() {
+        let f = x.rotation.inverse() * s.f_o[i];
+        let o = layout.offset(i);
+        f_c.fixed_rows_mut::<3>(o).copy_from(&f);
+        if layout.model(i).is_soft() {
+            f_c[o + 3] = s.m_n[i];
+        }
     }
-    r
+}
+
+/// G f of state `s` at contact frames `frames`: every contact's G_i block applied to
+/// its components ([`crate::contact::ContactModel::wrench`]), so that a soft contact's
+/// moment is in the sum (docs/model.md (M5), section 11.3).
+fn contact_wrench(layout: &ContactLayout, frames: &[Isometry3<f64>], s: &State) -> Vector6<f64> {
+    let mut w = Vector6::zeros();
+    for (i, x) in frames.iter().enumerate() {
+        let f = x.rotation.inverse() * s.f_o[i];
+        let c = [f.x, f.y, f.z, s.m_n[i]];
+        let model = layout.model(i);
+        w += model.wrench(x, &c[..model.dim()]);
+    }
+    w
+}
+
+/// Equilibrium residual r = G f + w_ext,O (N; N m) at the state last passed to
+/// [`evaluate`], G f from the contacts' own blocks.
+pub(crate) fn residual(ws: &Evaluation, s: &State) -> Vector6<f64> {
+    ws.w_o + contact_wrench(&ws.grasp.layout, &ws.frames, s)
 }
 
 /// Equilibrium residual at a state `s` that differs from the evaluated one only by a
@@ -351,12 +409,8 @@ pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vect
             .object
             .contact_frames(&s.f_o, &w_f, &mut ws.frames_tmp);
     }
-    let mut r = Vector6::new(w_f.x, w_f.y, w_f.z, w_m.x, w_m.y, w_m.z);
-    for (x, f) in ws.frames_tmp.iter().zip(&s.f_o) {
-        let m = x.translation.vector.cross(f);
-        r += Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-    }
-    r
+    Vector6::new(w_f.x, w_f.y, w_f.z, w_m.x, w_m.y, w_m.z)
+        + contact_wrench(&ws.grasp.layout, &ws.frames_tmp, s)
 }
 
 /// The response to a load increment `u` (in O) at the evaluated state (docs/model.md
@@ -375,7 +429,8 @@ pub(crate) fn respond(
     let gd = &ws.grasp;
     out.df_c.gemv(-1.0, &gd.kgt, &out.dx, 0.0);
     for (i, x) in ws.frames.iter().enumerate() {
-        out.df_o[i] = x.rotation * out.df_c.fixed_rows::<3>(3 * i);
+        out.df_o[i] = x.rotation * out.df_c.fixed_rows::<3>(gd.layout.offset(i));
+        out.dm_n[i] = gd.layout.torsion(out.df_c.as_slice(), i);
     }
     // dq = -C_q J^T df.
     for (j, dq) in out.dq.iter_mut().enumerate() {
@@ -450,7 +505,8 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
             let b = &mut ws.basis_inc;
             b.df_c.gemv(-1.0, &ws.grasp.kgt, &dx, 0.0);
             for i in 0..n {
-                b.df_o[i] = ws.frames[i].rotation * b.df_c.fixed_rows::<3>(3 * i);
+                b.df_o[i] =
+                    ws.frames[i].rotation * b.df_c.fixed_rows::<3>(ws.grasp.layout.offset(i));
             }
             grasp
                 .object
@@ -477,7 +533,35 @@ pub(crate) fn joint_torques(ws: &Evaluation, out: &mut [f64]) {
     }
 }
 
-/// Object energy E_obj = 1/2 f^T C_obj f (J) at the evaluated state.
+/// Object energy E_obj = 1/2 f^T C_obj f (J) at the evaluated state (the contacts'
+/// forces only: the object is rigid in torsion at a contact).
 pub(crate) fn object_energy(grasp: &Grasp, ws: &Evaluation) -> f64 {
-    grasp.object.energy(&ws.f_c)
+    0.5 * object_bilinear(grasp, &ws.grasp.layout, &ws.f_c, &ws.f_c)
+}
+
+/// a^T C_obj b (J for forces) of two stacked contact vectors of `layout`, on their
+/// force components; 0 for a rigid object.
+pub(crate) fn object_bilinear(
+    grasp: &Grasp,
+    layout: &ContactLayout,
+    a: &DVector<f64>,
+    b: &DVector<f64>,
+) -> f64 {
+    let Some(c) = grasp.object.c_obj.as_ref() else {
+        return 0.0;
+    };
+    // No product matrix: this runs at every step.
+    let n = layout.n();
+    let mut e = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            let (oi, oj) = (layout.offset(i), layout.offset(j));
+            for r in 0..3 {
+                for s in 0..3 {
+                    e += a[oi + r] * c[(3 * i + r, 3 * j + s)] * b[oj + s];
+                }
+            }
+        }
+    }
+    e
 }

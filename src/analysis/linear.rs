@@ -3,8 +3,10 @@
 //! constraint a linear or quadratic inequality in alpha.
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
-use super::continuation::{AlphaMax, LimitState, uncontrollable};
-use super::evaluate::{Increment, State, Workspace, evaluate, object_energy, residual, respond};
+use super::continuation::{AlphaMax, LimitState, forces_of, torsions_of, uncontrollable};
+use super::evaluate::{
+    Increment, State, Workspace, evaluate, object_bilinear, object_energy, residual, respond,
+};
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::Result;
 
@@ -51,7 +53,8 @@ pub fn alpha_max_linear(
     }
     let n = grasp.n_contacts();
     let nq = grasp.hand.nq();
-    let mut d1 = Increment::new(n, nq);
+    let lay = ws.grasp.layout.clone();
+    let mut d1 = Increment::new(&lay, nq);
     let a = ws.p_range * ws.a_o;
     respond(grasp, ws, &a, &mut d1)?;
     let f0 = ws.f_c.clone();
@@ -72,17 +75,23 @@ pub fn alpha_max_linear(
         for (k, id) in cons.ids.iter().enumerate() {
             roots[k] = match id.kind {
                 ConstraintKind::Contact => {
-                    let c = id.contact.unwrap_or(0);
-                    first_root(0.0, -d1.df_c[3 * c + 2], -f0[3 * c + 2])
+                    let o = lay.offset(id.contact.unwrap_or(0));
+                    first_root(0.0, -d1.df_c[o + 2], -f0[o + 2])
                 }
+                // |t(alpha)|^2 = mu^2 f_z(alpha)^2 with t the cone vector of the
+                // contact's model, linear in f: (f_x, f_y), or (f_x, f_y, m_n / e) for a
+                // soft contact (docs/model.md sections 2.8, 11.3).
                 ConstraintKind::Friction => {
                     let c = id.contact.unwrap_or(0);
                     let mu2 = grasp.mu[c] * grasp.mu[c];
-                    let (t0x, t0y, z0) = (f0[3 * c], f0[3 * c + 1], f0[3 * c + 2]);
-                    let (t1x, t1y, z1) = (d1.df_c[3 * c], d1.df_c[3 * c + 1], d1.df_c[3 * c + 2]);
-                    let qa = t1x * t1x + t1y * t1y - mu2 * z1 * z1;
-                    let qb = 2.0 * (t0x * t1x + t0y * t1y - mu2 * z0 * z1);
-                    let qc = t0x * t0x + t0y * t0y - mu2 * z0 * z0;
+                    let (r, model) = (lay.range(c), lay.model(c));
+                    let (t0, _) = model.cone_tangent(&f0.as_slice()[r.clone()]);
+                    let (t1, _) = model.cone_tangent(&d1.df_c.as_slice()[r.clone()]);
+                    let (z0, z1) = (f0[r.start + 2], d1.df_c[r.start + 2]);
+                    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+                    let qa = dot(&t1, &t1) - mu2 * z1 * z1;
+                    let qb = 2.0 * (dot(&t0, &t1) - mu2 * z0 * z1);
+                    let qc = dot(&t0, &t0) - mu2 * z0 * z0;
                     // The cone is also left where the normal force changes sign.
                     let cone = first_root(qa, qb, qc.min(-0.0));
                     let zero = if grasp.mu[c] > 0.0 {
@@ -95,10 +104,9 @@ pub fn alpha_max_linear(
                 // A rigid object stores no energy: an E_max on it never binds.
                 ConstraintKind::Energy => match grasp.object.c_obj.as_ref() {
                     None => f64::INFINITY,
-                    Some(c) => {
-                        let cf1 = c * &d1.df_c;
-                        let qa = 0.5 * d1.df_c.dot(&cf1);
-                        let qb = f0.dot(&cf1);
+                    Some(_) => {
+                        let qa = 0.5 * object_bilinear(grasp, &lay, &d1.df_c, &d1.df_c);
+                        let qb = object_bilinear(grasp, &lay, &f0, &d1.df_c);
                         let qc = object_energy(grasp, ws) - grasp.object.e_max;
                         first_root(qa, qb, qc)
                     }
@@ -165,6 +173,7 @@ pub fn alpha_max_linear(
     st.alpha = alpha;
     for i in 0..n {
         st.f_o[i] += d1.df_o[i] * alpha;
+        st.m_n[i] += d1.dm_n[i] * alpha;
     }
     for k in 0..nq {
         st.q[k] += d1.dq[k] * alpha;
@@ -179,9 +188,8 @@ pub fn alpha_max_linear(
         binding,
         active,
         limit: LimitState {
-            f_c: (0..n)
-                .map(|i| [ws.f_c[3 * i], ws.f_c[3 * i + 1], ws.f_c[3 * i + 2]])
-                .collect(),
+            f_c: forces_of(ws, n),
+            m_n: torsions_of(ws, n),
             displacement: [dx[0], dx[1], dx[2]],
             rotation: [dx[3], dx[4], dx[5]],
             q: st.q.clone(),

@@ -4,8 +4,9 @@ use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
 
 use super::evaluate::State;
 use super::{Grasp, Settings};
+use crate::contact::ContactLayout;
 use crate::error::{Error, Result};
-use crate::grasp::{grasp_matrix, null_space, pad_contact_point, place_fingers};
+use crate::grasp::{null_space, pad_contact_point, place_fingers};
 use crate::hand::{
     HandData, IkTarget, forward_kinematics, inverse_kinematics_points, point_jacobian,
 };
@@ -15,7 +16,8 @@ use crate::hand::{
 pub struct Squeeze {
     /// lambda (N): the normal push of the finger that pushes hardest.
     pub lambda: f64,
-    /// An explicit pattern f_hat (3n, contact frames); `None` for the default (the
+    /// An explicit pattern f_hat (contact frames, the grasp's layout: 3 values per
+    /// point contact, 4 per soft one with m_n last); `None` for the default (the
     /// inward normals projected onto null(G)).
     pub pattern: Option<Vec<f64>>,
 }
@@ -31,10 +33,14 @@ pub struct Preloaded {
     pub q_placed: Vec<f64>,
     /// Servo set-point held during the disturbance ramp: q_ref = q + C_q J^T f.
     pub q_ref: Vec<f64>,
-    /// The unit squeeze pattern f_hat at the undeformed geometry (3n, largest normal
-    /// component 1).
+    /// Where each contact's components sit in `f_hat` and `f_c` (3 per point contact,
+    /// 4 per soft-finger contact: f_x, f_y, f_z, m_n; docs/model.md section 11.3).
+    pub layout: ContactLayout,
+    /// The unit squeeze pattern f_hat at the undeformed geometry (the layout's
+    /// components, largest normal component 1).
     pub f_hat: Vec<f64>,
-    /// Contact forces at the end of the preload, in contact frames (3n, N).
+    /// Contact wrenches at the end of the preload, in contact frames (the layout's
+    /// components: N, and N m for m_n).
     pub f_c: Vec<f64>,
     /// Contact frames at the end of the preload, in O.
     pub frames: Vec<Isometry3<f64>>,
@@ -78,7 +84,8 @@ pub fn preload(
     let n = grasp.n_contacts();
     super::validate::check_grasp(grasp)?;
     super::validate::check_settings(settings)?;
-    super::validate::check_squeeze(squeeze, n)?;
+    let layout = ContactLayout::of_fingers(hand, &grasp.fingers);
+    super::validate::check_squeeze(squeeze, &layout)?;
     crate::hand::check_configuration(hand, q_start, false, crate::error::Source::Api, "q_start")?;
     let mut data = HandData::new(hand);
     let mut q = q_start.to_vec();
@@ -128,16 +135,14 @@ pub fn preload(
     let q_placed = q.clone();
 
     // The pattern at the undeformed geometry.
-    let mut g = DMatrix::zeros(6, 3 * n);
-    grasp_matrix(x0, &mut g);
+    let m = layout.dim();
+    let mut g = DMatrix::zeros(6, m);
+    layout.grasp_matrix(x0, &mut g);
     let (null0, g_rank) = null_space(&g, RANK_TOL)?;
     let f_hat = match &squeeze.pattern {
         None => {
-            let mut e = DVector::zeros(3 * n);
-            for i in 0..n {
-                e[3 * i + 2] = 1.0;
-            }
-            normalise(&(&null0 * (null0.transpose() * e)))?
+            let e = DVector::from_vec(layout.normal_pushes());
+            normalise(&layout, &(&null0 * (null0.transpose() * e)))?
         }
         Some(p) => {
             let v = DVector::from_column_slice(p);
@@ -146,11 +151,16 @@ pub fn preload(
             if rel > 1e-6 {
                 return Err(Error::PatternNotInternal { outside: rel });
             }
-            normalise(&proj)?
+            normalise(&layout, &proj)?
         }
     };
     for i in 0..n {
-        let (fx, fy, fz) = (f_hat[3 * i], f_hat[3 * i + 1], f_hat[3 * i + 2]);
+        let fi = &f_hat[layout.range(i)];
+        let fz = fi[2];
+        // The cone vector's length: |(f_x, f_y)|, or |(f_x, f_y, m_n / e)| at a soft
+        // contact (its elliptic cone, docs/model.md section 11.3).
+        let (t, _) = layout.model(i).cone_tangent(fi);
+        let t_len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
         if fz <= 1e-9 {
             return Err(Error::PatternPulls {
                 contact: i,
@@ -158,11 +168,11 @@ pub fn preload(
                 normal: fz,
             });
         }
-        if fx.hypot(fy) > grasp.mu[i] * fz {
+        if t_len > grasp.mu[i] * fz {
             return Err(Error::PatternOutsideCone {
                 contact: i,
                 finger: hand.fingers[grasp.fingers[i]].name.clone(),
-                tangential: fx.hypot(fy),
+                tangential: t_len,
                 normal: fz,
                 mu: grasp.mu[i],
             });
@@ -173,7 +183,8 @@ pub fn preload(
     let steps = settings.preload_steps.max(1);
     let mut frames = x0.clone();
     let mut f_o = vec![Vector3::zeros(); n];
-    let mut f_c = DVector::zeros(3 * n);
+    let mut m_n = vec![0.0; n];
+    let mut f_c = DVector::zeros(m);
     let f_hat_v = DVector::from_column_slice(&f_hat);
     let zero = Vector3::zeros();
     let mut targets: Vec<IkTarget> = Vec::with_capacity(n);
@@ -193,21 +204,23 @@ pub fn preload(
         // (C_obj f / lever arm)^passes, which grows without bound as the object softens.
         let mut settled = grasp.object.is_rigid();
         for _ in 0..if settled { 1 } else { MAX_FRAME_PASSES } {
-            grasp_matrix(&frames, &mut g);
+            layout.grasp_matrix(&frames, &mut g);
             // The pattern was checked on the undeformed contacts above: if it fails
             // here, the squeeze has bent the object so far (or past the range of f64)
             // that its deformed contacts admit none.
-            let pattern = normalise(&project_onto_null(&g, g_rank, &f_hat_v)).map_err(|_| {
-                Error::SqueezeUnbounded {
-                    lambda,
-                    increment: k,
-                    steps,
-                    frames_finite: true,
-                }
-            })?;
+            let pattern =
+                normalise(&layout, &project_onto_null(&g, g_rank, &f_hat_v)).map_err(|_| {
+                    Error::SqueezeUnbounded {
+                        lambda,
+                        increment: k,
+                        steps,
+                        frames_finite: true,
+                    }
+                })?;
             f_c = DVector::from_vec(pattern) * lambda;
             for i in 0..n {
-                f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(3 * i);
+                f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(layout.offset(i));
+                m_n[i] = layout.torsion(f_c.as_slice(), i);
             }
             frames_prev.copy_from_slice(&frames);
             grasp.object.contact_frames(&f_o, &zero, &mut frames);
@@ -239,7 +252,7 @@ pub fn preload(
             let finger = &hand.fingers[grasp.fingers[i]];
             let (pad, c_s) = (&finger.pad, finger.structural_compliance);
             let x_wc = grasp.x_wo * frames[i];
-            let fi = f_c.fixed_rows::<3>(3 * i);
+            let fi = f_c.fixed_rows::<3>(layout.offset(i));
             let comp = Vector3::new(
                 (pad.c_tangential + c_s) * fi[0],
                 (pad.c_tangential + c_s) * fi[1],
@@ -275,7 +288,7 @@ pub fn preload(
             });
         }
     }
-    grasp_matrix(&frames, &mut g);
+    layout.grasp_matrix(&frames, &mut g);
     let net = &g * &f_c;
     // Servo set-point q_ref = q + C_q J^T f, J of the material points in contact frames.
     forward_kinematics(hand, &mut data, &q);
@@ -283,10 +296,16 @@ pub fn preload(
     let mut jac = nalgebra::Matrix3xX::zeros(hand.nq());
     for i in 0..n {
         point_jacobian(hand, &data, grasp.fingers[i], &p_tc[i], &mut jac);
-        let f_w = (grasp.x_wo.rotation * frames[i].rotation) * f_c.fixed_rows::<3>(3 * i);
+        let r_wc = grasp.x_wo.rotation * frames[i].rotation;
+        let f_w = r_wc * f_c.fixed_rows::<3>(layout.offset(i));
         for j in 0..hand.nq() {
             q_ref[j] += jac.column(j).dot(&f_w) / grasp.kp[j];
         }
+        // A soft contact's moment about the normal loads the revolute joints too.
+        let m_w = r_wc * Vector3::z() * layout.torsion(f_c.as_slice(), i);
+        crate::hand::for_each_angular_jacobian_column(hand, &data, grasp.fingers[i], |v, w| {
+            q_ref[v] += w.dot(&m_w) / grasp.kp[v];
+        });
     }
     Ok(Preloaded {
         state: State {
@@ -294,10 +313,12 @@ pub fn preload(
             x_wo: grasp.x_wo,
             q,
             f_o,
+            m_n,
         },
         p_tc,
         q_placed,
         q_ref,
+        layout,
         f_hat,
         f_c: f_c.iter().copied().collect(),
         frames,
@@ -307,6 +328,20 @@ pub fn preload(
         ik_tolerance: place_ik.tolerance,
         track_tolerance: track_tol,
     })
+}
+
+impl Preloaded {
+    /// The preload's contact forces alone, (f_x, f_y, f_z) per contact stacked (3n,
+    /// N, contact frames): `f_c` without the soft contacts' moments, for what takes
+    /// forces only (the object's energy, reports of forces).
+    pub fn forces(&self) -> Vec<f64> {
+        (0..self.layout.n())
+            .flat_map(|i| {
+                let f = self.layout.force(&self.f_c, i);
+                [f.x, f.y, f.z]
+            })
+            .collect()
+    }
 }
 
 /// Fixed-point passes allowed for the preload's deformed frames; the iteration contracts
@@ -357,11 +392,10 @@ fn project_onto_null(g: &DMatrix<f64>, rank: usize, v: &DVector<f64>) -> DVector
     v - g.transpose() * y
 }
 
-/// Scale a pattern so that its largest normal component is 1.
-fn normalise(v: &DVector<f64>) -> Result<Vec<f64>> {
-    let n = v.len() / 3;
-    let max_z = (0..n)
-        .map(|i| v[3 * i + 2])
+/// Scale a pattern (components of `layout`) so that its largest normal component is 1.
+fn normalise(layout: &ContactLayout, v: &DVector<f64>) -> Result<Vec<f64>> {
+    let max_z = (0..layout.n())
+        .map(|i| v[layout.offset(i) + 2])
         .fold(f64::NEG_INFINITY, f64::max);
     // NaN-safe: a NaN pattern has no push either.
     if max_z.is_nan() || max_z <= 1e-12 * v.norm().max(f64::MIN_POSITIVE) {

@@ -81,17 +81,26 @@ pub fn show(v: f64) -> String {
 /// either way.
 pub const PATTERN_RANGE: (f64, f64) = (1e-100, 1e100);
 
-/// What is wrong with an explicit squeeze pattern for `n_contacts` contacts, if
-/// anything: 3 finite values per contact, a largest magnitude within
-/// [`PATTERN_RANGE`], and at least one contact that pushes (a positive normal
-/// component). The scenario loader and [`check_squeeze`] both apply it.
-pub fn pattern_problem(p: &[f64], n_contacts: usize) -> Option<String> {
-    if p.len() != 3 * n_contacts {
-        return Some(format!(
-            "expected {} values (3 per contact), got {}",
-            3 * n_contacts,
-            p.len()
-        ));
+/// What is wrong with an explicit squeeze pattern for contacts laid out by `layout`,
+/// if anything: one finite value per component (3 per point contact, 4 per soft one,
+/// the moment about the normal last), a largest magnitude within [`PATTERN_RANGE`],
+/// and at least one contact that pushes (a positive normal component). The scenario
+/// loader and [`check_squeeze`] both apply it.
+pub fn pattern_problem(p: &[f64], layout: &crate::contact::ContactLayout) -> Option<String> {
+    if p.len() != layout.dim() {
+        return Some(if layout.any_soft() {
+            format!(
+                "expected {} values (3 per point contact, 4 per soft contact: f_x, f_y, f_z, m_n), got {}",
+                layout.dim(),
+                p.len()
+            )
+        } else {
+            format!(
+                "expected {} values (3 per contact), got {}",
+                layout.dim(),
+                p.len()
+            )
+        });
     }
     if p.iter().any(|v| !v.is_finite()) {
         return Some("must be finite".into());
@@ -103,7 +112,7 @@ pub fn pattern_problem(p: &[f64], n_contacts: usize) -> Option<String> {
             "its largest magnitude {size:e} lies outside [{lo:e}, {hi:e}]: the pattern is a direction only (normalised so that the hardest push is 1), scale it towards 1"
         ));
     }
-    if (0..n_contacts).all(|i| p[3 * i + 2] <= 0.0) {
+    if (0..layout.n()).all(|i| p[layout.offset(i) + 2] <= 0.0) {
         return Some("no contact pushes (every normal component is <= 0)".into());
     }
     None
@@ -217,6 +226,9 @@ pub fn check_grasp(g: &Grasp) -> Result<()> {
             return Err(bad("hand.pad.p_tpad", "must be finite (m)".into()));
         }
         non_negative("grasp.mu", g.mu[i], "")?;
+        if let Some(m) = soft_contact_problem(g, k) {
+            return Err(bad("hand.finger.contact", m));
+        }
         let x = &g.object.x0_oc[i];
         if x.translation.vector.iter().any(|v| !v.is_finite())
             || x.rotation.coords.iter().any(|v| !v.is_finite())
@@ -290,10 +302,10 @@ pub fn check_grasp(g: &Grasp) -> Result<()> {
 
 /// Check a squeeze: lambda finite and > 0, a pattern (if any) that passes
 /// [`pattern_problem`].
-pub fn check_squeeze(s: &Squeeze, n_contacts: usize) -> Result<()> {
+pub fn check_squeeze(s: &Squeeze, layout: &crate::contact::ContactLayout) -> Result<()> {
     positive("squeeze.lambda", s.lambda, " N")?;
     if let Some(p) = &s.pattern
-        && let Some(m) = pattern_problem(p, n_contacts)
+        && let Some(m) = pattern_problem(p, layout)
     {
         return Err(bad("squeeze.pattern", m));
     }
@@ -336,4 +348,45 @@ pub fn direction_problem(d: &Direction, alpha_cap: f64) -> Option<String> {
         ));
     }
     None
+}
+
+/// What is wrong with finger `k`'s contact model on grasp `g`'s object, if anything:
+/// soft-finger contacts (docs/model.md section 11.3) need an object whose contact
+/// frames do not turn with the forces (rigid or compliance matrix); on the paper's
+/// beam and the FE rod the torsional moment would load the object in a way their
+/// models do not carry (the beam's frames turn with its slope, the rod's sections
+/// twist), so they are refused rather than silently wrong. A soft contact's data must
+/// also be finite: c_r >= 0 and e > 0.
+pub fn soft_contact_problem(g: &Grasp, k: usize) -> Option<String> {
+    let f = &g.hand.fingers[k];
+    let crate::contact::ContactModel::Soft {
+        torsional_compliance: c_r,
+        friction_length: e,
+    } = f.contact
+    else {
+        return None;
+    };
+    if !(c_r.is_finite() && c_r >= 0.0) {
+        return Some(format!(
+            "finger '{}': torsional_compliance {c_r} must be finite and >= 0 rad/(N m)",
+            f.name
+        ));
+    }
+    if !(e.is_finite() && e > 0.0) {
+        return Some(format!(
+            "finger '{}': friction_length {e} must be a finite length > 0 (m)",
+            f.name
+        ));
+    }
+    match g.object.kind {
+        crate::object::ObjectKind::Rigid | crate::object::ObjectKind::Matrix => None,
+        crate::object::ObjectKind::Beam(_) => Some(format!(
+            "finger '{}' has a soft-finger contact, which the paper's beam model does not support (its contact frames turn with the beam's slope and it carries no torsion): use contact = \"point\" for this finger, or a rigid or compliance-matrix object",
+            f.name
+        )),
+        crate::object::ObjectKind::Fe(_) => Some(format!(
+            "finger '{}' has a soft-finger contact, which the FE rod model does not support yet (its sections would twist under the moment about the normal): use contact = \"point\" for this finger, or a rigid or compliance-matrix object",
+            f.name
+        )),
+    }
 }

@@ -58,6 +58,11 @@ pub(crate) struct FingerReport {
     pub base: String,
     pub tip: String,
     pub pad: PadReport,
+    /// The finger's structural compliance c_s (m/N, 0: rigid links).
+    pub structural_compliance: f64,
+    /// The contact model of its pad (docs/model.md section 11.3): `{"model": "point"}`
+    /// or `{"model": "soft", "torsional_compliance": rad/(N m), "friction_length": m}`.
+    pub contact: crate::contact::ContactModel,
     /// Movable URDF joints of the chain from W to the tip, base to tip.
     pub joints: Vec<ChainJointReport>,
 }
@@ -142,6 +147,8 @@ pub(crate) fn report(h: &Hand) -> HandReport {
                     compliance_tangential: f.pad.c_tangential,
                     mu: f.pad.mu,
                 },
+                structural_compliance: f.structural_compliance,
+                contact: f.contact,
                 joints: f
                     .joints
                     .iter()
@@ -302,6 +309,27 @@ fn table(r: &HandReport) -> String {
                 p.compliance_normal,
                 p.compliance_tangential,
                 num(p.mu)
+            );
+        }
+        if f.structural_compliance != 0.0 {
+            let _ = writeln!(
+                s,
+                "  structural compliance {:e} m/N",
+                f.structural_compliance
+            );
+        } else {
+            let _ = writeln!(s, "  structural compliance 0 m/N (rigid links)");
+        }
+        if let crate::contact::ContactModel::Soft {
+            torsional_compliance,
+            friction_length,
+        } = f.contact
+        {
+            let _ = writeln!(
+                s,
+                "  soft-finger contact: torsional compliance {:e} rad/(N m), friction length {} m",
+                torsional_compliance,
+                num(friction_length)
             );
         }
         if f.joints.is_empty() {

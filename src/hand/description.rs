@@ -16,7 +16,14 @@
 //! kp = [3.0, 3.0, 3.0]                 # N m/rad (N/m for prismatic), one per joint of the finger
 //! mu = 0.8
 //! structural_compliance = 1.0e-6      # m/N, optional (default 0: rigid links)
+//! contact = "soft"                     # optional: "point" (default) or "soft"
+//! torsional_compliance = 0.5           # rad/(N m), soft contacts only
+//! friction_length = 0.004              # m, soft contacts only
 //! ```
+//!
+//! A soft-finger contact (docs/model.md section 11.3) also transmits a moment about
+//! its normal, limited by sqrt(f_x^2 + f_y^2 + (m_n / e)^2) <= mu f_z with
+//! e = `friction_length`; its pad twists by `torsional_compliance` per N m.
 //!
 //! `kp` has one gain per movable, non-mimic joint of the finger's chain, base to tip. A
 //! mimic joint follows its source and has no gain of its own.
@@ -63,6 +70,12 @@ struct FingerEntry {
     mu: f64,
     #[serde(default)]
     structural_compliance: f64,
+    #[serde(default)]
+    contact: Option<String>,
+    #[serde(default)]
+    torsional_compliance: Option<f64>,
+    #[serde(default)]
+    friction_length: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -193,6 +206,7 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
         ));
     }
     let mut specs = Vec::with_capacity(file.fingers.len());
+    let mut contacts = Vec::with_capacity(file.fingers.len());
     for (i, f) in file.fingers.iter().enumerate() {
         let ff = format!("finger[{i}]");
         // Scenarios and the planner name fingers: an empty or repeated name could not
@@ -269,6 +283,7 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
                 ));
             }
         }
+        contacts.push(contact_model(f, &ff).map_err(|(field, m)| bad(field, m))?);
         specs.push(FingerSpec {
             name: f.name.clone(),
             base_link: f.base.clone(),
@@ -310,8 +325,9 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
         ),
         e => e,
     })?;
-    for (f, entry) in model.fingers.iter_mut().zip(&file.fingers) {
+    for ((f, entry), contact) in model.fingers.iter_mut().zip(&file.fingers).zip(contacts) {
         f.structural_compliance = entry.structural_compliance;
+        f.contact = contact;
     }
     // Gains: one per owned variable, in chain order.
     let mut owner: Vec<Option<usize>> = vec![None; model.nq()];
@@ -392,4 +408,89 @@ pub fn parse_hand(text: &str, path: &Path) -> Result<LoadedHand> {
         path: path.to_path_buf(),
         urdf_path,
     })
+}
+
+/// Largest torsional compliance accepted, rad/(N m): a pad that twists a radian per
+/// 1 mN m holds no moment (real pads: 1e-2 to 10 rad/(N m)).
+const MAX_TORSIONAL_COMPLIANCE: f64 = 1.0e3;
+
+/// Largest torsional friction length accepted, m: of the order of a pad's contact
+/// patch (millimetres); 0.1 m is a unit error.
+const MAX_FRICTION_LENGTH: f64 = 0.1;
+
+/// The contact model of a finger entry (`ff` is its field prefix, `finger[i]`), or the
+/// field and what is wrong with it.
+fn contact_model(
+    f: &FingerEntry,
+    ff: &str,
+) -> std::result::Result<crate::contact::ContactModel, (String, String)> {
+    use crate::contact::ContactModel;
+    match f.contact.as_deref() {
+        None | Some("point") => {
+            for (name, v) in [
+                ("torsional_compliance", f.torsional_compliance),
+                ("friction_length", f.friction_length),
+            ] {
+                if v.is_some() {
+                    return Err((
+                        format!("{ff}.{name}"),
+                        "is only meaningful for a soft-finger contact: add contact = \"soft\" or remove it".into(),
+                    ));
+                }
+            }
+            Ok(ContactModel::Point)
+        }
+        Some("soft") => {
+            let c_r = f.torsional_compliance.ok_or_else(|| {
+                (
+                    format!("{ff}.torsional_compliance"),
+                    "is missing: a soft-finger contact needs the pad's torsional compliance (rad/(N m))".to_string(),
+                )
+            })?;
+            let e = f.friction_length.ok_or_else(|| {
+                (
+                    format!("{ff}.friction_length"),
+                    "is missing: a soft-finger contact needs its torsional friction length e (m), about 2/3 of the contact patch's radius".to_string(),
+                )
+            })?;
+            if !c_r.is_finite() || c_r < 0.0 {
+                return Err((
+                    format!("{ff}.torsional_compliance"),
+                    format!("{c_r} must be finite and >= 0 rad/(N m)"),
+                ));
+            }
+            if c_r > MAX_TORSIONAL_COMPLIANCE {
+                return Err((
+                    format!("{ff}.torsional_compliance"),
+                    format!(
+                        "{c_r:e} rad/(N m) is above the largest accepted, {MAX_TORSIONAL_COMPLIANCE:e} rad/(N m)"
+                    ),
+                ));
+            }
+            if !(e.is_finite() && e > 0.0) {
+                return Err((
+                    format!("{ff}.friction_length"),
+                    format!(
+                        "{e} must be a finite length > 0 (m); a contact without torsional friction is contact = \"point\""
+                    ),
+                ));
+            }
+            if e > MAX_FRICTION_LENGTH {
+                return Err((
+                    format!("{ff}.friction_length"),
+                    format!(
+                        "{e:e} m is above the largest accepted, {MAX_FRICTION_LENGTH:e} m (a pad's contact patch is millimetres; unit error?)"
+                    ),
+                ));
+            }
+            Ok(ContactModel::Soft {
+                torsional_compliance: c_r,
+                friction_length: e,
+            })
+        }
+        Some(other) => Err((
+            format!("{ff}.contact"),
+            format!("unknown contact model '{other}': expected \"point\" or \"soft\""),
+        )),
+    }
 }

@@ -163,6 +163,24 @@ pub fn for_each_point_jacobian_column(
     }
 }
 
+/// The angular velocity columns, in W, of finger `finger`'s tip link, one per revolute
+/// joint of its chain (`visit(var, column)`, a mimic's times its multiplier; prismatic
+/// joints contribute none), without a buffer: [`angular_jacobian`] for the inner loop.
+///
+/// Prerequisite: [`forward_kinematics`] at the current q.
+pub fn for_each_angular_jacobian_column(
+    model: &HandModel,
+    data: &HandData,
+    finger: usize,
+    mut visit: impl FnMut(usize, Vector3<f64>),
+) {
+    for (i, j) in model.fingers[finger].joints.iter().enumerate() {
+        if j.kind == JointKind::Revolute {
+            visit(j.var, data.axis_w[finger][i] * j.multiplier);
+        }
+    }
+}
+
 /// Rotational Jacobian, in W, of finger `finger`'s tip link: column j is the angular
 /// velocity of T per unit rate of q_j (rad/s per rad/s; zero for prismatic joints).
 ///

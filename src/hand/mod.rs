@@ -10,8 +10,8 @@ mod urdf_hint;
 pub use description::{LoadedHand, load_hand, parse_hand, parse_toml, read_toml};
 pub use kinematics::{
     HandData, IkSettings, IkTarget, angular_jacobian, check_configuration,
-    for_each_point_jacobian_column, forward_kinematics, inverse_kinematics,
-    inverse_kinematics_points, point_jacobian,
+    for_each_angular_jacobian_column, for_each_point_jacobian_column, forward_kinematics,
+    inverse_kinematics, inverse_kinematics_points, point_jacobian,
 };
 pub use model::{ChainJoint, Finger, HandModel, JointKind, JointVar, Pad};
 pub use model::{

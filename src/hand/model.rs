@@ -115,6 +115,11 @@ pub struct Finger {
     /// contact is diag(c_t, c_t, c_n) + c_s I (docs/model.md section 1). 0 (rigid links)
     /// unless the hand file gives `structural_compliance`.
     pub structural_compliance: f64,
+    /// What the finger's contact transmits (docs/model.md section 11.3): a point
+    /// contact (the default) or a soft-finger contact with a torsional compliance and a
+    /// torsional friction length (the hand file's `contact`, `torsional_compliance`,
+    /// `friction_length`).
+    pub contact: crate::contact::ContactModel,
 }
 
 /// A hand: fingers and joint variables. Frame W is the URDF root link.

@@ -539,6 +539,7 @@ pub fn build_hand(
             own_vars,
             pad: spec.pad.clone(),
             structural_compliance: 0.0,
+            contact: crate::contact::ContactModel::Point,
         });
     }
     let max_chain_len = out_fingers

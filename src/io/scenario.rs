@@ -464,6 +464,17 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             ));
         }
         fingers.push(k);
+        // Soft-finger contacts need an object whose frames do not turn with the
+        // forces (docs/model.md section 11.3): the beam and the FE rod refuse them.
+        if kind == "beam" && model.fingers[k].contact.is_soft() {
+            return Err(bad(
+                &field("finger"),
+                format!(
+                    "finger '{}' has a soft-finger contact (contact = \"soft\" in its hand file), which the beam models (the paper's and the FE rod) do not support: use contact = \"point\" for it, or a rigid or matrix object",
+                    c.finger
+                ),
+            ));
+        }
         let frame = if kind == "beam" {
             if let Some(name) = coordinate_fields(c)
                 .into_iter()
@@ -768,7 +779,10 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
     }
     // The same rule as the library's check of a squeeze.
     if let Some(p) = &s.pattern
-        && let Some(m) = pattern_problem(p, fingers.len())
+        && let Some(m) = pattern_problem(
+            p,
+            &crate::contact::ContactLayout::of_fingers(model, &fingers),
+        )
     {
         return Err(bad("squeeze.pattern", m));
     }

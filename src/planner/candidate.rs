@@ -562,7 +562,7 @@ impl<'s> PreparedGrasp<'s> {
             directions,
             preload_forces: self
                 .preloaded
-                .f_c
+                .forces()
                 .chunks(3)
                 .map(|c| [c[0], c[1], c[2]])
                 .collect(),
@@ -599,9 +599,7 @@ fn prepare<'s>(
         let e = Error::Collision { link };
         return Err((Reason::of(&e), e));
     }
-    let energy = grasp
-        .object
-        .energy(&DVector::from_column_slice(&preloaded.f_c));
+    let energy = grasp.object.energy(&DVector::from_vec(preloaded.forces()));
     if energy > grasp.object.e_max {
         let e = Error::PreloadEnergy {
             energy,

@@ -476,7 +476,7 @@ pub fn build_scene(
     let mut contacts = Vec::with_capacity(n);
     for i in 0..n {
         let x_wc = x_wo * pre.frames[i];
-        let f_c = [pre.f_c[3 * i], pre.f_c[3 * i + 1], pre.f_c[3 * i + 2]];
+        let f_c: [f64; 3] = pre.layout.force(&pre.f_c, i).into();
         let f_w = x_wc.rotation * Vector3::from(f_c);
         let (f_c_limit, f_w_limit, p_w_limit) = match (&limit, &x_wo_limit) {
             (Some((_, r, frames)), Some(xl)) => {

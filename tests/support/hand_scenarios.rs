@@ -155,3 +155,26 @@ pub fn scenario(case: &HandCase) -> Scenario {
     parse_scenario(&text, &fixtures().join("generated.toml"))
         .unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.file))
 }
+
+/// The Franka hand's grasp of [`scenario_text`] with soft-finger pads
+/// (`franka_hand_soft.toml`, docs/model.md section 11.3) and the default squeeze (the
+/// generated pattern has 3 values per contact; a soft contact takes 4).
+pub fn franka_soft_text() -> String {
+    let case = CASES.iter().find(|c| c.file == "franka_hand.toml").unwrap();
+    scenario_text(case, case.lambda)
+        .replace(
+            "hand = \"franka_hand.toml\"",
+            "hand = \"franka_hand_soft.toml\"",
+        )
+        .lines()
+        .filter(|l| !l.starts_with("pattern = "))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// [`franka_soft_text`], parsed.
+pub fn franka_soft_scenario() -> Scenario {
+    let text = franka_soft_text();
+    parse_scenario(&text, &fixtures().join("generated.toml"))
+        .unwrap_or_else(|e| panic!("franka_hand_soft.toml: {e}\n{text}"))
+}

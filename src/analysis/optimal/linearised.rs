@@ -23,21 +23,23 @@ const AT_BOUND: f64 = 1e-7;
 
 pub(super) struct Linearised {
     pub(super) n: usize,
-    /// N, orthonormal basis of null(G) at `pre` (3n x m).
+    /// Where each contact's components sit (3 per point contact, 4 per soft one).
+    pub(super) layout: crate::contact::ContactLayout,
+    /// N, orthonormal basis of null(G) at `pre` (m x (m - r), m the layout's size).
     pub(super) basis: DMatrix<f64>,
-    /// df_1,j per direction (3n, contact frames, N per unit alpha).
+    /// df_1,j per direction (the layout's m components, contact frames, N per unit alpha).
     pub(super) df: Vec<DVector<f64>>,
     /// dq_1,j per direction (rad or m per unit alpha).
     pub(super) dq: Vec<Vec<f64>>,
     /// Directions with a component outside range(G).
     pub(super) uncontrollable: Vec<bool>,
-    /// J at `pre` (3n x n_q, contact frames).
+    /// J at `pre` (m x n_q, contact frames).
     pub(super) j: DMatrix<f64>,
     /// Joint values at `pre`.
     pub(super) q: Vec<f64>,
     pub(super) mu: Vec<f64>,
-    /// C_obj (m/N) and its factor F (r x 3n), C_obj = F^T F, when E_max is finite and
-    /// C_obj is not zero.
+    /// C_obj (m/N, embedded in the layout's m x m with zero torsional rows) and its
+    /// factor F (r x m), C_obj = F^T F, when E_max is finite and C_obj is not zero.
     pub(super) energy: Option<(DMatrix<f64>, DMatrix<f64>)>,
     pub(super) e_max: f64,
     /// Joint variables of the fingers in contact with a finite effort: (k, effort).
@@ -104,7 +106,8 @@ pub(super) fn linearise(
         });
     }
     let r_ow = pre.state.x_wo.rotation.inverse();
-    let mut inc = Increment::new(n, nq);
+    let layout = ev.grasp.layout.clone();
+    let mut inc = Increment::new(&layout, nq);
     let mut df = Vec::with_capacity(directions.len());
     let mut dq = Vec::with_capacity(directions.len());
     let mut uncontrollable = Vec::with_capacity(directions.len());
@@ -120,7 +123,12 @@ pub(super) fn linearise(
         dq.push(inc.dq.clone());
     }
     let e_max = grasp.object.e_max;
-    let energy = match &grasp.object.c_obj {
+    let c_obj = grasp
+        .object
+        .c_obj
+        .as_ref()
+        .map(|c| embed_object_compliance(&layout, c));
+    let energy = match &c_obj {
         Some(c) if e_max.is_finite() => {
             let eig = c.clone().symmetric_eigen();
             let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
@@ -184,6 +192,7 @@ pub(super) fn linearise(
         .collect();
     Ok(Linearised {
         n,
+        layout,
         basis,
         df,
         dq,
@@ -255,9 +264,13 @@ impl Linearised {
         let f_scale = f0.norm().max(1e-9);
         let tol_f = AT_BOUND * f_scale;
         let mut found: Vec<(f64, Binding)> = Vec::new();
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         for c in 0..self.n {
-            let (x0, y0, z0) = (f0[3 * c], f0[3 * c + 1], f0[3 * c + 2]);
-            let (x1, y1, z1) = (f1[3 * c], f1[3 * c + 1], f1[3 * c + 2]);
+            let (r, model) = (self.layout.range(c), self.layout.model(c));
+            // The cone vector of the contact's model (docs/model.md section 11.3).
+            let (t0, _) = model.cone_tangent(&f0.as_slice()[r.clone()]);
+            let (t1, _) = model.cone_tangent(&f1.as_slice()[r.clone()]);
+            let (z0, z1) = (f0[r.start + 2], f1[r.start + 2]);
             let at = |kind| Binding {
                 contact: Some(c),
                 ..Binding::of(kind)
@@ -268,9 +281,9 @@ impl Linearised {
             ));
             let mu2 = self.mu[c] * self.mu[c];
             let cone = quad_limit(
-                x1 * x1 + y1 * y1 - mu2 * z1 * z1,
-                2.0 * (x0 * x1 + y0 * y1 - mu2 * z0 * z1),
-                x0 * x0 + y0 * y0 - mu2 * z0 * z0,
+                dot(&t1, &t1) - mu2 * z1 * z1,
+                2.0 * (dot(&t0, &t1) - mu2 * z0 * z1),
+                dot(&t0, &t0) - mu2 * z0 * z0,
                 AT_BOUND * f_scale * f_scale,
             );
             // The cone's quadratic also holds on the opposite nappe (f_z < 0).
@@ -355,7 +368,8 @@ impl Linearised {
     }
 }
 
-/// The linear margin of a FIXED internal force `f_int` (3n, contact i in C_i at `pre`,
+/// The linear margin of a FIXED internal force `f_int` (the layout's components,
+/// `pre.layout`: 3 per point contact, 4 per soft one; contact i in C_i at `pre`,
 /// N; used as given): per direction, the largest alpha in linear mode (geometry of
 /// `pre` frozen, docs/model.md section 2) with f(alpha) = f_int + alpha df_1,j satisfying
 /// the programme's constraints all the way from alpha = 0 (friction, f_z >= 0, energy,
@@ -378,14 +392,14 @@ pub fn linear_margin(
 }
 
 pub(super) fn fixed_force(lin: &Linearised, f: &[f64]) -> Result<DVector<f64>> {
-    if f.len() != 3 * lin.n {
+    if f.len() != lin.layout.dim() {
         return Err(bad(
             "fixed_internal",
             format!(
                 "the internal force has {} components, the grasp's {} contacts need {}",
                 f.len(),
                 lin.n,
-                3 * lin.n
+                lin.layout.dim()
             ),
         ));
     }
@@ -393,6 +407,25 @@ pub(super) fn fixed_force(lin: &Linearised, f: &[f64]) -> Result<DVector<f64>> {
         return Err(bad("fixed_internal", "the internal force is not finite"));
     }
     Ok(DVector::from_column_slice(f))
+}
+
+/// C_obj (3n x 3n, force components) embedded in the layout's m x m: the object is
+/// rigid in torsion at a contact, so a soft contact's moment row and column are zero.
+pub(super) fn embed_object_compliance(
+    layout: &crate::contact::ContactLayout,
+    c: &DMatrix<f64>,
+) -> DMatrix<f64> {
+    if c.nrows() == layout.dim() {
+        return c.clone();
+    }
+    let mut out = DMatrix::zeros(layout.dim(), layout.dim());
+    for i in 0..layout.n() {
+        for j in 0..layout.n() {
+            out.fixed_view_mut::<3, 3>(layout.offset(i), layout.offset(j))
+                .copy_from(&c.fixed_view::<3, 3>(3 * i, 3 * j));
+        }
+    }
+    out
 }
 
 #[cfg(test)]

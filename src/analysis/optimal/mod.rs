@@ -15,7 +15,7 @@
 //! Variables: y (m, N: the internal force's null-space coordinates), alpha_j (one per
 //! direction, units of alpha: N for a unit force direction) and the margin t
 //! (dimensionless: alpha over the required magnitude s_j). The internal force is
-//! f_int = N y (3n, contact frames, N) and the contact forces along direction j are
+//! f_int = N y (the contact layout's components: 3 per point contact, 4 per soft one; contact frames, N and N m) and the contact forces along direction j are
 //! f_j(alpha_j) = N y + alpha_j df_1,j. The programme maximises t subject to:
 //!
 //! * margin: alpha_j >= t s_j (N), t >= 0 (docs/model.md section 6, 7: s_j = `required`);
@@ -229,7 +229,8 @@ pub struct OptimalSqueeze {
     pub alpha_linear: Vec<f64>,
     /// What limits `alpha_linear` along each direction.
     pub binding: Vec<Binding>,
-    /// The internal force f_int = N y (3n, contact i in C_i at `pre`, N).
+    /// The internal force f_int = N y (the layout's components, `pre.layout`: 3 per
+    /// point contact, 4 per soft one; contact i in C_i at `pre`, N and N m).
     pub f_int: Vec<f64>,
     /// Its null-space coordinates y (N), N the orthonormal basis of null(G) at `pre`
     /// (with a fixed internal force: N^T f_int).
@@ -335,7 +336,7 @@ pub fn optimal_squeeze_with(
         lin.basis.ncols()
     };
     let nd = directions.len();
-    let m3 = 3 * lin.n;
+    let m3 = lin.layout.dim();
     let refs = |idx: &mut dyn Iterator<Item = usize>| -> Vec<DirectionRef> {
         idx.map(|j| DirectionRef {
             index: j,
@@ -480,7 +481,7 @@ pub fn optimal_squeeze_with(
     };
     let y = lin.basis.transpose() * &f_int;
     let lambda = (0..lin.n)
-        .map(|i| f_int[3 * i + 2])
+        .map(|i| f_int[lin.layout.offset(i) + 2])
         .fold(f64::NEG_INFINITY, f64::max);
     Ok(OptimalSqueeze {
         status,
@@ -488,7 +489,13 @@ pub fn optimal_squeeze_with(
         alpha: (0..nd).map(|j| x[ny + j].max(0.0)).collect(),
         alpha_linear: closed.alpha,
         binding: closed.binding,
-        energy: grasp.object.energy(&f_int),
+        energy: match &grasp.object.c_obj {
+            Some(c) => {
+                let c = linearised::embed_object_compliance(&lin.layout, c);
+                0.5 * f_int.dot(&(&c * &f_int))
+            }
+            None => 0.0,
+        },
         f_int: f_int.iter().copied().collect(),
         y: y.iter().copied().collect(),
         lambda,

@@ -171,11 +171,11 @@ impl Problem<'_> {
         self.ny + self.nd()
     }
 
-    /// The contact forces f = f_const + N y + alpha_j df_1,j (3n affine expressions);
-    /// `dir` None: the internal force alone (alpha = 0).
+    /// The contact wrenches f = f_const + N y + alpha_j df_1,j (one affine expression
+    /// per component of the layout); `dir` None: the internal force alone (alpha = 0).
     pub(super) fn forces(&self, dir: Option<usize>) -> Vec<Aff> {
         let nx = self.nx();
-        let m = 3 * self.lin.n;
+        let m = self.lin.layout.dim();
         (0..m)
             .map(|k| {
                 let mut e = Aff::zero(nx);
@@ -205,24 +205,27 @@ impl Problem<'_> {
     ) {
         let lin = self.lin;
         let n = lin.n;
+        let lay = &lin.layout;
         // Contact: f_z,i - floor >= 0 (N). With mu_i > 0 and no floor the friction cone
         // implies it (mu_i f_z,i >= ||f_t,i|| >= 0), so the row is left out.
         let push: Vec<Aff> = (0..n)
             .filter(|&i| floor > 0.0 || lin.mu[i] <= 0.0)
             .map(|i| {
-                let mut e = f[3 * i + 2].clone();
+                let mut e = f[lay.offset(i) + 2].clone();
                 e.c -= floor;
                 e
             })
             .collect();
         rows.nonneg(&push, hom);
-        // Friction: (mu_i f_z,i, f_x,i, f_y,i) in the second-order cone (N).
+        // Friction: (mu_i f_z,i, f_x,i, f_y,i) in the second-order cone (N); a soft
+        // contact's elliptic cone is the 4-D second-order cone
+        // (mu_i f_z,i, f_x,i, f_y,i, m_n,i / e_i), exact (docs/model.md section 11.3).
         for i in 0..n {
-            let cone = [
-                f[3 * i + 2].scaled(lin.mu[i]),
-                f[3 * i].clone(),
-                f[3 * i + 1].clone(),
-            ];
+            let o = lay.offset(i);
+            let mut cone = vec![f[o + 2].scaled(lin.mu[i]), f[o].clone(), f[o + 1].clone()];
+            if lay.model(i).is_soft() {
+                cone.push(f[o + 3].scaled(1.0 / lay.model(i).friction_length()));
+            }
             rows.soc(&cone, hom);
         }
         // Energy: (sqrt(2 E_max), F f) in the second-order cone (sqrt(J)).
@@ -283,7 +286,7 @@ impl Problem<'_> {
         if free && let Some(cap) = self.max_push {
             let ceil: Vec<Aff> = (0..lin.n)
                 .map(|i| {
-                    let mut e = f0[3 * i + 2].scaled(-1.0);
+                    let mut e = f0[lin.layout.offset(i) + 2].scaled(-1.0);
                     e.c += cap;
                     e
                 })
@@ -343,7 +346,9 @@ impl Problem<'_> {
             Goal::Margin | Goal::Recession => q[ti] = -1.0,
             Goal::LeastSqueeze { .. } => {
                 for (l, ql) in q.iter_mut().enumerate().take(self.ny) {
-                    *ql = (0..lin.n).map(|i| lin.basis[(3 * i + 2, l)]).sum();
+                    *ql = (0..lin.n)
+                        .map(|i| lin.basis[(lin.layout.offset(i) + 2, l)])
+                        .sum();
                 }
             }
             Goal::Squeeze => {}
@@ -376,7 +381,7 @@ impl Problem<'_> {
     pub(super) fn internal_force(&self, x: &[f64]) -> DVector<f64> {
         let mut f = match &self.fixed {
             Some(f) => f.clone(),
-            None => DVector::zeros(3 * self.lin.n),
+            None => DVector::zeros(self.lin.layout.dim()),
         };
         for l in 0..self.ny {
             f.axpy(x[l], &self.lin.basis.column(l), 1.0);
