@@ -12,8 +12,9 @@
 //!   M_max = mu N e (k_1 + k_2) / max(k_1, k_2), and an internal torsion m_0 (m_n,1 =
 //!   m_n,2 = m_0, no net wrench) chosen to balance the pads restores 2 mu N e;
 //! - e -> 0 with the torsional compliance growing like e^-2 (a vanishing patch): every
-//!   alpha_max tends to the point-contact one (with the moment about the contact line,
-//!   uncontrollable for point contacts, tending to 0);
+//!   alpha_max tends to the point-contact one, on three contacts whose twist the
+//!   moments load (at second order in e), and on the two-contact block (the moment
+//!   about the contact line, uncontrollable for point contacts, tending to 0 as 2 mu N e);
 //! - the cone programme against a brute-force grid over the two null-space coordinates;
 //! - linear mode against the continuation (frozen geometry: the same line; with
 //!   geometry updates: agreement to first order at small loads);
@@ -255,6 +256,126 @@ fn a_vanishing_patch_gives_back_the_point_contact_result() {
             eprintln!("update {update}, {w:?}: point {point}, soft errors {errs:?}");
         }
     }
+}
+
+/// Three prismatic fingers in the xy plane at 120 degrees, each pushing towards the
+/// origin, holding a rigid disc of radius `DISC` at three contacts: point contacts give
+/// a rank-6 G, and a moment about an in-plane axis twists the contacts about their
+/// normals, so soft contacts carry m_n.
+const TRIPOD_URDF: &str = r#"<robot name="tripod">
+  <link name="palm"/>
+  <link name="a_tip"/>
+  <link name="b_tip"/>
+  <link name="c_tip"/>
+  <joint name="a" type="prismatic">
+    <parent link="palm"/><child link="a_tip"/>
+    <origin xyz="0.05 0 0"/><axis xyz="-1 0 0"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+  <joint name="b" type="prismatic">
+    <parent link="palm"/><child link="b_tip"/>
+    <origin xyz="-0.025 0.04330127018922193 0"/><axis xyz="0.5 -0.8660254037844386 0"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+  <joint name="c" type="prismatic">
+    <parent link="palm"/><child link="c_tip"/>
+    <origin xyz="-0.025 -0.04330127018922193 0"/><axis xyz="0.5 0.8660254037844386 0"/>
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
+  </joint>
+</robot>"#;
+
+const DISC: f64 = 0.02;
+
+/// alpha_max of the tripod grasp along `d` with pads of model `m` (linear mode or the
+/// continuation).
+fn tripod_alpha(m: ContactModel, d: &Direction, update: bool) -> f64 {
+    let robot = urdf_rs::read_from_string(TRIPOD_URDF).expect("test URDF parses");
+    let pad = Pad {
+        p_tpad: [0.0; 3],
+        radius: 0.005,
+        c_normal: 1.0e-5,
+        c_tangential: 2.0e-5,
+        mu: MU,
+    };
+    let specs = ["a", "b", "c"].map(|s| FingerSpec {
+        name: s.into(),
+        base_link: "palm".into(),
+        tip_link: format!("{s}_tip"),
+        pad: pad.clone(),
+    });
+    let mut h = build_hand("tripod", &robot, &Source::Api, &specs, &|i| {
+        format!("finger[{i}]")
+    })
+    .unwrap();
+    h.kp = vec![2000.0; 3];
+    for f in h.fingers.iter_mut() {
+        f.contact = m;
+    }
+    let frames: Vec<Isometry3<f64>> = (0..3)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / 3.0;
+            let out = Vector3::new(t.cos(), t.sin(), 0.0);
+            contact_frame(Point3::from(out * DISC), &-out, &Vector3::z())
+        })
+        .collect();
+    let g = Grasp {
+        hand: &h,
+        object: ObjectModel::rigid(frames),
+        fingers: vec![0, 1, 2],
+        x_wo: Isometry3::identity(),
+        kp: h.kp.clone(),
+        mu: vec![MU; 3],
+    };
+    let settings = Settings {
+        update_geometry: update,
+        ..Settings::default()
+    };
+    let pre = preload(&g, &squeeze(), &h.mid_configuration(), &settings).unwrap();
+    assert_eq!(pre.g_rank, 6);
+    let mut ws = Workspace::new(&g);
+    if update {
+        alpha_max(&g, &pre, d, &settings, &mut ws)
+    } else {
+        alpha_max_linear(&g, &pre, d, &settings, &mut ws)
+    }
+    .unwrap()
+    .alpha_max
+}
+
+#[test]
+fn on_three_contacts_a_vanishing_patch_gives_back_the_point_contact_result() {
+    // Moments about in-plane axes twist the contacts about their normals; the force
+    // and in-plane moment directions do not, and serve as a control.
+    let dirs = [
+        [0.0, 0.0, 0.0, 0.1, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.1, 0.0],
+        [0.0, 0.0, 1.0, 0.05, -0.03, 0.0],
+        [0.5, 0.3, 0.0, 0.0, 0.0, 0.02],
+    ];
+    for update in [false, true] {
+        for w in dirs {
+            let d = Direction::wrench(w);
+            let point = tripod_alpha(ContactModel::Point, &d, update);
+            assert!(point > 0.0 && point.is_finite());
+            let errs: Vec<f64> = [1e-3, 1e-4, 1e-5]
+                .iter()
+                .map(|&e| {
+                    let a = tripod_alpha(soft(C_R * (E / e) * (E / e), e), &d, update);
+                    (a - point).abs() / point
+                })
+                .collect();
+            eprintln!("tripod, update {update}, {w:?}: point {point}, relative errors {errs:?}");
+            // Second order in e: the torsional stiffness c_r^-1 ~ e^2 takes a share
+            // of the load of that order (observed: 3.6e-3, 3.6e-5, 3.6e-7).
+            assert!(
+                errs[2] <= 1e-5 && errs[2] <= 2e-4 * errs[0] + 1e-12,
+                "update {update}, {w:?}: point {point}, relative errors {errs:?}"
+            );
+        }
+    }
+    // With a real patch the soft pads hold more about an in-plane axis.
+    let d = Direction::wrench(dirs[0]);
+    assert!(tripod_alpha(soft(C_R, E), &d, false) > tripod_alpha(ContactModel::Point, &d, false));
 }
 
 #[test]
