@@ -108,6 +108,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
+pub mod contact;
 pub mod error;
 pub mod fsio;
 pub mod grasp;

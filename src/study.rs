@@ -95,7 +95,7 @@ pub fn evaluate_table(sc: &Scenario) -> Result<Table> {
             })
             .collect();
         grasps.push(GraspReport::new(&grasp, &pre, sc.linear, &inputs)?);
-        preload_forces.push(pre.f_c.chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
+        preload_forces.push(pre.forces().chunks(3).map(|c| [c[0], c[1], c[2]]).collect());
         preload_untracked.push(pre.untracked.clone());
         if k == 0 {
             tolerances = [pre.ik_tolerance, pre.track_tolerance];
