@@ -416,6 +416,18 @@ pub enum FeRodError {
         /// The count given.
         got: usize,
     },
+    /// No element count up to the largest meets the target accuracy.
+    #[error(
+        "accuracy {accuracy:e} is not reached by {elements} elements (relative change of the compliance {reached:e} on doubling); ask for at least {reached:e}"
+    )]
+    AccuracyNotReached {
+        /// The target (relative).
+        accuracy: f64,
+        /// The change reached at the largest count tried (relative).
+        reached: f64,
+        /// The largest count tried.
+        elements: usize,
+    },
     /// Fewer than two contacts: a rod cannot be squeezed by one.
     #[error("a rod needs at least two contacts, got {got}")]
     ContactCount {

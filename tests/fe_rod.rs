@@ -966,3 +966,58 @@ fn the_cone_programme_refuses_a_stress_limited_rod() {
         other => panic!("{other:?}"),
     }
 }
+
+// ---------------------------------------------------------------------------------
+// Timoshenko shear (docs/model.md section 11.2, "Shear").
+// ---------------------------------------------------------------------------------
+
+/// A thick cantilever in Timoshenko elements: the tip deflection under a tip force P is
+/// P a^3 / (3 E I) + P a / (k G A) (Timoshenko and Gere; Cowper's k), in both planes of
+/// a rectangle (I_y != I_z, one k), at any element count (the element is exact for end
+/// loads); the section's rotation at the tip stays P a^2 / (2 E I) (the shear strain
+/// turns the axis, not the section). Euler-Bernoulli elements miss the shear term,
+/// and its share is the (d / L)^2 order the docs state.
+#[test]
+fn timoshenko_cantilever_deflection_has_the_shear_term() {
+    let nu = 0.3;
+    let m = RodMaterial::from_poisson(E, nu).unwrap();
+    let (w, h, len) = (0.04, 0.02, 0.2);
+    let shape = SectionShape::Rectangle {
+        width: w,
+        height: h,
+    };
+    let sec = shape.properties().unwrap();
+    let k = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+    assert_eq!(shape.shear_coefficient(nu), k);
+    let a = 0.5 * len;
+    let pts = [Vector3::new(a, 0.0, 0.0), Vector3::new(-a, 0.0, 0.0)];
+    let shear = a / (k * m.shear_modulus * sec.area);
+    for n in [2usize, 3, 10, 64] {
+        let rod = FeRod::new(len, shape, m, n).unwrap().with_shear().unwrap();
+        assert_eq!(rod.shear_coefficient(), Some(k));
+        let (c, t) = rod.point_compliance(&pts);
+        for i in 0..2 {
+            let s = if i == 0 { 1.0 } else { -1.0 };
+            let want_y = a.powi(3) / (3.0 * E * sec.i_z) + shear;
+            let want_z = a.powi(3) / (3.0 * E * sec.i_y) + shear;
+            assert!(rel(block(&c, i, i, 1, 1), want_y) < 1e-10, "{n} elements");
+            assert!(rel(block(&c, i, i, 2, 2), want_z) < 1e-10, "{n} elements");
+            assert!(rel(block(&t, i, i, 2, 1), s * a * a / (2.0 * E * sec.i_z)) < 1e-10);
+            assert!(rel(block(&t, i, i, 1, 2), -s * a * a / (2.0 * E * sec.i_y)) < 1e-10);
+            // Axial and twist do not change.
+            assert!(rel(block(&c, i, i, 0, 0), a / (E * sec.area)) < 1e-10);
+        }
+    }
+    // The Euler-Bernoulli rod lacks exactly the shear term.
+    let eb = FeRod::new(len, shape, m, 4).unwrap();
+    let (c, _) = eb.point_compliance(&pts);
+    assert!(rel(block(&c, 0, 0, 1, 1), a.powi(3) / (3.0 * E * sec.i_z)) < 1e-12);
+    // Cowper's circle and the thin-tube limit (k -> 1/2 for nu = 0, m -> 1).
+    let circle = SectionShape::Circle { d: 0.01 };
+    assert_eq!(circle.shear_coefficient(nu), 6.0 * 1.3 / (7.0 + 1.8));
+    let thin = SectionShape::Tube {
+        outer: 0.01,
+        inner: 0.01 * (1.0 - 1e-9),
+    };
+    assert!((thin.shear_coefficient(0.0) - 0.5).abs() < 1e-6);
+}

@@ -746,6 +746,7 @@ fn beam_end_scenario(name: &str, length: f64, x_s: f64) -> std::path::PathBuf {
 
 [object]
 kind = "beam"
+model = "paper"
 position = [0.0, 0.0, 0.09]
 rpy = [0.0, 0.0, 0.0]
 length = {length:e}

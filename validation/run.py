@@ -178,6 +178,8 @@ def graspwell_files(out, sc, case, elements, model="fe"):
         ]
         if model == "fe":
             lines += ['model = "fe"', f"elements = {elements}", f"poisson_ratio = {POISSON}"]
+        else:
+            lines += ['model = "paper"']
     for c in contacts:
         lines += ["", "[[contact]]", f'finger = "{c["finger"]}"']
         if rigid:

@@ -42,7 +42,7 @@ use crate::error::{Error, ObjectError, Result, Source};
 use crate::fsio::read_text;
 use crate::grasp::contact_frame;
 use crate::hand::{LoadedHand, load_hand, parse_toml};
-use crate::object::fe_rod::{ELEMENTS_DEFAULT, POISSON_DEFAULT, RodSpec};
+use crate::object::fe_rod::{ACCURACY_MIN, ELEMENTS_DEFAULT, POISSON_DEFAULT, RodSpec};
 use crate::object::{ObjectModel, SectionShape, circle_second_moment, material_young_modulus};
 use crate::shape::{
     BoxFace, End, MeshOptions, NormalMode, Repair, Shape, SurfacePoint, SurfaceTolerance,
@@ -105,10 +105,14 @@ struct ObjectEntry {
     scale: Option<Scale>,
     normals: Option<String>,
     // --- The finite-element rod (docs/model.md section 11.2), beams only. ---
-    /// "paper" (default) or "fe".
+    /// "fe" (default) or "paper".
     model: Option<String>,
     /// FE: element count.
     elements: Option<usize>,
+    /// FE: target accuracy that picks the element count (relative change of C_obj).
+    accuracy: Option<f64>,
+    /// FE: Timoshenko elements (shear deformation).
+    shear: Option<bool>,
     /// FE: a tube's inner diameter (m).
     inner_diameter: Option<f64>,
     /// FE: Poisson's ratio (G = E / (2 (1 + nu))).
@@ -387,6 +391,8 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         ("contact_stiffness", o.contact_stiffness.is_some()),
         ("model", o.model.is_some()),
         ("elements", o.elements.is_some()),
+        ("accuracy", o.accuracy.is_some()),
+        ("shear", o.shear.is_some()),
         ("inner_diameter", o.inner_diameter.is_some()),
         ("poisson_ratio", o.poisson_ratio.is_some()),
         ("allowable_stress", o.allowable_stress.is_some()),
@@ -406,6 +412,8 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
             "material",
             "model",
             "elements",
+            "accuracy",
+            "shear",
             "inner_diameter",
             "poisson_ratio",
             "allowable_stress",
@@ -467,17 +475,18 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         let frame = if kind == "beam" {
             if let Some(name) = coordinate_fields(c)
                 .into_iter()
-                .find(|n| !["x", "side", "point", "normal"].contains(n))
+                .find(|n| !["x", "side", "angle", "point", "normal"].contains(n))
             {
                 return Err(bad(
                     &field(name),
-                    "a beam contact is given by x and side".into(),
+                    "a beam contact is given by x and side (or x and angle)".into(),
                 ));
             }
             if c.point.is_some() || c.normal.is_some() {
                 return Err(bad(
                     &field("point"),
-                    "a beam contact is given by x and side, not point/normal".into(),
+                    "a beam contact is given by x and side (or x and angle), not point/normal"
+                        .into(),
                 ));
             }
             let x = c.x.ok_or_else(|| {
@@ -486,24 +495,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                     "missing: the axial position on the beam (m)".into(),
                 )
             })?;
-            let side = c.side.as_deref().ok_or_else(|| {
-                bad(
-                    &field("side"),
-                    "missing: one of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
-                )
-            })?;
-            let out = match side {
-                "+y" => Vector3::y(),
-                "-y" => -Vector3::y(),
-                "+z" => Vector3::z(),
-                "-z" => -Vector3::z(),
-                other => {
-                    return Err(bad(
-                        &field("side"),
-                        format!("'{other}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
-                    ));
-                }
-            };
+            let (out, angle) = beam_contact_direction(c, &field, &bad)?;
             let length = o.length.unwrap_or(f64::NAN);
             if !x.is_finite() {
                 return Err(bad(&field("x"), format!("{x} is not finite")));
@@ -518,10 +510,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
                 ));
             }
             let radius = 0.5 * o.diameter.unwrap_or(0.0);
-            surface_points.push(SurfacePoint::Side {
-                angle: beam_side_angle(side),
-                h: x,
-            });
+            surface_points.push(SurfacePoint::Side { angle, h: x });
             contact_frame(
                 Point3::from(Vector3::new(x, 0.0, 0.0) + out * radius),
                 &-out,
@@ -1076,6 +1065,50 @@ fn coordinate_fields(c: &ContactEntry) -> Vec<&'static str> {
     .collect()
 }
 
+/// Where around a beam's section contact `c` touches: the outward normal of the
+/// surface there (in O, unit, across the axis) and its angle (rad), from `side` (one
+/// of "+y", "-y", "+z", "-z", exact axes) or `angle` (rad, about O's x axis from +y
+/// towards +z: outward normal (0, cos angle, sin angle), so "+y" is 0 and "+z" pi/2;
+/// docs/model.md section 11.2, "Contacts"). Exactly one of the two.
+fn beam_contact_direction(
+    c: &ContactEntry,
+    field: &dyn Fn(&str) -> String,
+    bad: &Bad,
+) -> Result<(Vector3<f64>, f64)> {
+    match (c.side.as_deref(), c.angle) {
+        (Some(_), Some(_)) => Err(bad(
+            &field("angle"),
+            "give side or angle, not both (angle places the contact anywhere around the section)"
+                .into(),
+        )),
+        (None, None) => Err(bad(
+            &field("side"),
+            "missing: one of \"+y\", \"-y\", \"+z\", \"-z\" (or angle, rad)".into(),
+        )),
+        (None, Some(a)) => {
+            if !a.is_finite() {
+                return Err(bad(&field("angle"), format!("{a} rad is not finite")));
+            }
+            Ok((Vector3::new(0.0, a.cos(), a.sin()), a))
+        }
+        (Some(side), None) => {
+            let out = match side {
+                "+y" => Vector3::y(),
+                "-y" => -Vector3::y(),
+                "+z" => Vector3::z(),
+                "-z" => -Vector3::z(),
+                other => {
+                    return Err(bad(
+                        &field("side"),
+                        format!("'{other}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
+                    ));
+                }
+            };
+            Ok((out, beam_side_angle(side)))
+        }
+    }
+}
+
 /// The angle of a beam side (`"+y"` 0, `"+z"` pi/2, `"-y"` pi, `"-z"` -pi/2): the
 /// [`SurfacePoint::Side`] angle whose frame is the side's.
 fn beam_side_angle(side: &str) -> f64 {
@@ -1445,6 +1478,7 @@ fn fe_rod_field(r: &FeRodError) -> String {
         }
         FeRodError::PoissonRatio { .. } => "object.poisson_ratio".into(),
         FeRodError::Elements { .. } => "object.elements".into(),
+        FeRodError::AccuracyNotReached { .. } => "object.accuracy".into(),
         FeRodError::AllowableStress { .. } => "object.allowable_stress".into(),
         FeRodError::ContactCount { .. } | FeRodError::OneSided => "contact".into(),
         FeRodError::OffRod { contact, .. }
@@ -1465,9 +1499,11 @@ fn fe_rod_spec(
     bad: &dyn Fn(&str, String) -> Error,
 ) -> Result<Option<RodSpec>> {
     match o.model.as_deref() {
-        None | Some("paper") => {
+        Some("paper") => {
             for (name, set) in [
                 ("elements", o.elements.is_some()),
+                ("accuracy", o.accuracy.is_some()),
+                ("shear", o.shear.is_some()),
                 ("inner_diameter", o.inner_diameter.is_some()),
                 ("poisson_ratio", o.poisson_ratio.is_some()),
                 ("allowable_stress", o.allowable_stress.is_some()),
@@ -1482,7 +1518,7 @@ fn fe_rod_spec(
             }
             return Ok(None);
         }
-        Some("fe") => {}
+        None | Some("fe") => {}
         Some(m) => {
             return Err(bad(
                 "object.model",
@@ -1491,10 +1527,12 @@ fn fe_rod_spec(
         }
     }
     if o.j_z.is_some() {
-        return Err(bad(
-            "object.j_z",
-            "the FE rod takes its section from diameter (and inner_diameter), not j_z".into(),
-        ));
+        let why = if o.model.is_none() {
+            "j_z is the paper's beam's (add model = \"paper\"); the FE rod, the default, takes its section from diameter (and inner_diameter)"
+        } else {
+            "the FE rod takes its section from diameter (and inner_diameter), not j_z"
+        };
+        return Err(bad("object.j_z", why.into()));
     }
     let shape = match o.inner_diameter {
         None => SectionShape::Circle { d: diameter },
@@ -1536,9 +1574,43 @@ fn fe_rod_spec(
         length,
         shape,
         poisson_ratio: o.poisson_ratio.unwrap_or(POISSON_DEFAULT),
-        elements: o.elements.unwrap_or(ELEMENTS_DEFAULT),
+        elements: ELEMENTS_DEFAULT,
         allowable_stress,
         material_stress,
+        shear: o.shear.unwrap_or(false),
+    };
+    let mut spec = spec;
+    spec.elements = match (o.elements, o.accuracy) {
+        (Some(_), Some(_)) => {
+            return Err(bad(
+                "object.accuracy",
+                "give elements or accuracy, not both (accuracy picks the element count)".into(),
+            ));
+        }
+        (Some(n), None) => n,
+        (None, None) => ELEMENTS_DEFAULT,
+        (None, Some(acc)) => {
+            if !(acc.is_finite() && (ACCURACY_MIN..1.0).contains(&acc)) {
+                return Err(bad(
+                    "object.accuracy",
+                    format!("{acc} must be in [{ACCURACY_MIN:e}, 1) (a relative change)"),
+                ));
+            }
+            // The count is picked on the stiffest variant's rod and the layout; the
+            // criterion is relative, so it does not depend on E (docs/model.md 11.2).
+            let e = variants
+                .iter()
+                .filter_map(|v| v.young_modulus)
+                .next()
+                .unwrap_or(f64::NAN);
+            match spec.elements_for_accuracy(e, x0_oc, acc) {
+                Ok(n) => n,
+                Err(err @ FeRodError::AccuracyNotReached { .. }) => {
+                    return Err(bad("object.accuracy", err.to_string()));
+                }
+                Err(err) => return Err(bad(&fe_rod_field(&err), err.to_string())),
+            }
+        }
     };
     for (k, v) in variants.iter().enumerate() {
         let e = v.young_modulus.unwrap_or(f64::NAN);

@@ -273,6 +273,7 @@ impl Reason {
                     | FeRodError::Modulus { .. }
                     | FeRodError::PoissonRatio { .. }
                     | FeRodError::Elements { .. }
+                    | FeRodError::AccuracyNotReached { .. }
                     | FeRodError::AllowableStress { .. }
                     | FeRodError::Singular
                     | FeRodError::Overflow => Reason::Other,
