@@ -334,7 +334,7 @@ pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<Stri
         "worst-case margin t = {:.4}, lambda = {:.4} N, object energy {:.3e} J",
         r.margin, r.lambda, r.energy
     );
-    let layout = crate::contact::ContactLayout::of_fingers(&sc.hand.model, &sc.fingers);
+    let layout = graspwell::contact::ContactLayout::of_fingers(&sc.hand.model, &sc.fingers);
     for i in 0..layout.n() {
         let f = &r.f_int[layout.range(i)];
         let finger = &sc.hand.model.fingers[sc.fingers[i]].name;

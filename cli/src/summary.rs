@@ -62,7 +62,7 @@ pub(crate) struct FingerReport {
     pub structural_compliance: f64,
     /// The contact model of its pad (docs/model.md section 11.3): `{"model": "point"}`
     /// or `{"model": "soft", "torsional_compliance": rad/(N m), "friction_length": m}`.
-    pub contact: crate::contact::ContactModel,
+    pub contact: graspwell::contact::ContactModel,
     /// Movable URDF joints of the chain from W to the tip, base to tip.
     pub joints: Vec<ChainJointReport>,
 }
@@ -324,7 +324,7 @@ fn table(r: &HandReport) -> String {
         } else {
             let _ = writeln!(s, "  structural compliance 0 m/N (rigid links)");
         }
-        if let crate::contact::ContactModel::Soft {
+        if let graspwell::contact::ContactModel::Soft {
             torsional_compliance,
             friction_length,
         } = f.contact
