@@ -6,6 +6,7 @@
 //! servo law q_ref = q + tau / k_p (docs/model.md section 4.4); the reported pose maps
 //! the contact points from O to W; the quaternion and the matrix are the same rotation.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use common::{crate_root, oracle_link_pose, split_pose};
