@@ -15,7 +15,10 @@ use serde::Serialize;
 
 use crate::analysis::{Binding, ConstraintKind, Direction, Grasp, Preloaded, label};
 use crate::error::{Error, Result};
-use crate::hand::{HandData, HandModel, JointKind, forward_kinematics, point_jacobian};
+use crate::hand::{
+    HandData, HandModel, JointKind, for_each_angular_jacobian_column, forward_kinematics,
+    point_jacobian,
+};
 
 /// Version of every JSON format graspwell writes (`"version"` beside `"format"`). It
 /// rises when a field is removed, renamed or changes meaning or unit; adding a field
@@ -135,6 +138,10 @@ pub struct ContactState {
     pub force_c: [f64; 3],
     /// The same force in W (N): R_WC force_c.
     pub force_w: [f64; 3],
+    /// A soft-finger contact's moment about its inward normal (N m, docs/model.md
+    /// section 11.3), the fourth component of its wrench; 0 for a point contact, which
+    /// transmits none.
+    pub normal_moment: f64,
     /// Friction coefficient mu at this contact.
     pub mu: f64,
     /// The part of the pad's compression the finger could not follow (m,
@@ -254,8 +261,9 @@ impl GraspReport {
     /// The report of `grasp` preloaded as `pre`, evaluated in linear mode if `linear`,
     /// with the results `directions`.
     ///
-    /// Errors ([`Error::Internal`]): a preload whose sizes do not match the grasp (3
-    /// force components per contact, one joint value per variable).
+    /// Errors ([`Error::Internal`]): a preload whose sizes do not match the grasp (the
+    /// contact layout's components, 3 per point contact and 4 per soft one; one joint
+    /// value per variable).
     pub fn new(
         grasp: &Grasp,
         pre: &Preloaded,
@@ -266,7 +274,9 @@ impl GraspReport {
         let n = grasp.n_contacts();
         let nq = hand.nq();
         let q = &pre.state.q;
-        if pre.f_c.len() != 3 * n
+        let layout = &pre.layout;
+        if layout.n() != n
+            || pre.f_c.len() != layout.dim()
             || pre.frames.len() != n
             || pre.p_tc.len() != n
             || q.len() != nq
@@ -292,14 +302,19 @@ impl GraspReport {
             let finger = &hand.fingers[k];
             let x_oc = pre.frames[i];
             let x_wc = x_wo * x_oc;
-            let f_c = Vector3::new(pre.f_c[3 * i], pre.f_c[3 * i + 1], pre.f_c[3 * i + 2]);
+            let f_c = layout.force(&pre.f_c, i);
             let f_w = x_wc.rotation * f_c;
+            let m_n = layout.torsion(&pre.f_c, i);
             // tau = J^T f with J of the pad's material point (docs/model.md 1.4), at the
-            // preloaded posture: the torque each servo holds, k_p (q_ref - q).
+            // preloaded posture: the torque each servo holds, k_p (q_ref - q); a soft
+            // contact's moment about the normal loads the revolute joints through the
+            // tip link's angular Jacobian (section 11.3).
             point_jacobian(hand, &data, k, &pre.p_tc[i], &mut jac);
             for (j, t) in tau.iter_mut().enumerate() {
                 *t += jac.column(j).dot(&f_w);
             }
+            let m_w = x_wc.rotation * Vector3::z() * m_n;
+            for_each_angular_jacobian_column(hand, &data, k, |v, w| tau[v] += w.dot(&m_w));
             let normal = |x: &Isometry3<f64>| arr(&(x.rotation * Vector3::z()));
             contacts.push(ContactState {
                 finger: finger.name.clone(),
@@ -313,6 +328,7 @@ impl GraspReport {
                 p_tc: arr(&pre.p_tc[i]),
                 force_c: arr(&f_c),
                 force_w: arr(&f_w),
+                normal_moment: m_n,
                 mu: grasp.mu[i],
                 untracked: pre.untracked.get(i).copied().unwrap_or(0.0),
             });
@@ -333,8 +349,12 @@ impl GraspReport {
                 kp: grasp.kp[j],
             })
             .collect();
-        let f = nalgebra::DVector::from_column_slice(&pre.f_c);
-        let lambda = (0..n).map(|i| pre.f_c[3 * i + 2]).fold(0.0, f64::max);
+        // The object's compliance acts on the forces alone: a soft contact's moment about
+        // the normal meets only the pad's torsional compliance (docs/model.md 11.3).
+        let f = nalgebra::DVector::from_vec(pre.forces());
+        let lambda = (0..n)
+            .map(|i| layout.force(&pre.f_c, i).z)
+            .fold(0.0, f64::max);
         let directions = directions
             .iter()
             .map(|d| {
