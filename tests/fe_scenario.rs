@@ -395,3 +395,34 @@ fn the_planner_plans_on_a_default_fe_beam() {
     let _: PathBuf = root().into();
     let _ = Vector3::<f64>::zeros();
 }
+
+/// `shear = true` makes the rod's elements Timoshenko's: every contact's normal
+/// compliance grows by the shear term a / (k G A) of its distance a from O (the
+/// closed form of tests/fe_rod.rs), and the paper's beam refuses the field.
+#[test]
+fn shear_in_a_scenario_adds_the_shear_compliance() {
+    let base = "examples/paper_table1_fe.toml";
+    let eb = load_scenario(&root().join(base)).unwrap();
+    let tim = edited(base, &[("elements = 16", "elements = 16\nshear = true")]).unwrap();
+    let (e, nu, d) = (15e9, 0.3, 0.01);
+    let c0 = eb.grasp(Some(e)).unwrap().object.c_obj.unwrap();
+    let c1 = tim.grasp(Some(e)).unwrap().object.c_obj.unwrap();
+    let k = 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu);
+    let kga = k * e / (2.0 * (1.0 + nu)) * PI * d * d / 4.0;
+    for (i, x) in eb.x0_oc.iter().enumerate() {
+        let a = x.translation.vector.x.abs();
+        let extra = c1[(3 * i + 2, 3 * i + 2)] - c0[(3 * i + 2, 3 * i + 2)];
+        assert!(
+            (extra - a / kga).abs() <= 1e-9 * c0[(3 * i + 2, 3 * i + 2)].max(a / kga),
+            "contact {i}: {extra} vs {}",
+            a / kga
+        );
+    }
+    assert_field(
+        edited(
+            "examples/paper_table1.toml",
+            &[("diameter = 0.01", "diameter = 0.01\nshear = true")],
+        ),
+        "object.shear",
+    );
+}

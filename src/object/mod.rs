@@ -8,6 +8,7 @@
 
 pub mod beam;
 pub mod fe_rod;
+pub mod rolling;
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Vector3};
 
