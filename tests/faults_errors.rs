@@ -510,7 +510,12 @@ fn a_squeeze_above_e_max_prints_the_stored_energy_and_the_limit() {
     let o = s.run(&["evaluate", T1]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
-    let rows: Vec<&str> = text.lines().skip(3).collect();
+    // The table's rows: after them come the executable grasps (tests/report.rs).
+    let rows: Vec<&str> = text
+        .lines()
+        .skip(3)
+        .take_while(|l| !l.starts_with("executable grasp"))
+        .collect();
     assert_eq!(rows.len(), 6, "{text}");
     for row in &rows {
         let cells: Vec<&str> = row.split("0.000 (object energy: ").skip(1).collect();

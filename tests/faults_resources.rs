@@ -376,7 +376,13 @@ fn a_plan_whose_fixed_contact_is_out_of_reach_stops_at_once_and_exits_3() {
     let f: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(f["status"], "finished");
-    assert_eq!(f["result"], j);
+    // `plan --json` is the result with its format and version in front
+    // (docs/output.md).
+    let mut result = j.clone();
+    let fields = result.as_object_mut().unwrap();
+    assert_eq!(fields.remove("format").unwrap(), "graspwell.plan");
+    assert_eq!(fields.remove("version").unwrap(), 1);
+    assert_eq!(f["result"], result);
     // The summary names the finger.
     let o = run(&[
         "plan",

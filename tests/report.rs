@@ -12,7 +12,7 @@ use common::{crate_root, oracle_link_pose, split_pose};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::report::GraspReport;
 use graspwell::study::evaluate_table;
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 fn v3(a: &[f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
@@ -23,23 +23,41 @@ fn m3(r: &[[f64; 3]; 3]) -> Matrix3<f64> {
 }
 
 /// The scenarios checked: the paper's beam (it deforms under the preload, two
-/// variants), the FE rod, and the bundled four-finger hand on a rigid box.
-fn scenarios() -> Vec<Scenario> {
-    ["paper_table1.toml", "paper_table1_fe.toml", "box_plan.toml"]
-        .iter()
-        .map(|f| load_scenario(&crate_root().join("examples").join(f)).unwrap())
-        .collect()
+/// variants), the FE rod, and the bundled four-finger hand on a rigid box, also with the
+/// whole scene (hand and box) turned and moved rigidly, so that W is not the URDF root
+/// and R_WO is not the identity. Each with X_WR, the pose of the URDF root in W.
+fn scenarios() -> Vec<(Scenario, Isometry3<f64>)> {
+    let mut out: Vec<(Scenario, Isometry3<f64>)> =
+        ["paper_table1.toml", "paper_table1_fe.toml", "box_plan.toml"]
+            .iter()
+            .map(|f| {
+                let sc = load_scenario(&crate_root().join("examples").join(f)).unwrap();
+                (sc, Isometry3::identity())
+            })
+            .collect();
+    let mut sc = load_scenario(&crate_root().join("examples/box_plan.toml")).unwrap();
+    let x_wr = Isometry3::from_parts(
+        Translation3::new(0.3, -0.2, 0.5),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.4, -0.9, 0.7)),
+    );
+    sc.hand.model.mount(&x_wr);
+    sc.x_wo = x_wr * sc.x_wo;
+    out.push((sc, x_wr));
+    out
 }
 
 /// The tip link's pose in W at joint values `q` (in the order of the report's
-/// `joints`), by the test's URDF oracle.
+/// `joints`), by the test's URDF oracle (which gives it in the URDF root R) and X_WR.
 fn tip_pose(
     robot: &urdf_rs::Robot,
     sc: &Scenario,
+    x_wr: &Isometry3<f64>,
     q: &[f64],
     tip: &str,
 ) -> (Matrix3<f64>, Vector3<f64>) {
-    split_pose(&oracle_link_pose(robot, &sc.hand.model, q, tip))
+    let (r, p) = split_pose(&oracle_link_pose(robot, &sc.hand.model, q, tip));
+    let r_wr = x_wr.rotation.to_rotation_matrix().into_inner();
+    (r_wr * r, r_wr * p + x_wr.translation.vector)
 }
 
 /// Scale of the grasp: its largest contact distance from W's origin (m).
@@ -50,20 +68,23 @@ fn scale(g: &GraspReport) -> f64 {
         .fold(1e-3, f64::max)
 }
 
-fn each_report(mut f: impl FnMut(&Scenario, &urdf_rs::Robot, &GraspReport, usize)) {
-    for sc in scenarios() {
+/// Every report of every scenario: `f(scenario, its URDF, X_WR, report, variant)`.
+fn each_report(
+    mut f: impl FnMut(&Scenario, &urdf_rs::Robot, &Isometry3<f64>, &GraspReport, usize),
+) {
+    for (sc, x_wr) in scenarios() {
         let robot = urdf_rs::read_file(&sc.hand.urdf_path).unwrap();
         let t = evaluate_table(&sc).unwrap();
         assert_eq!(t.grasps.len(), t.variants.len(), "{}", sc.path.display());
         for (v, g) in t.grasps.iter().enumerate() {
-            f(&sc, &robot, g, v);
+            f(&sc, &robot, &x_wr, g, v);
         }
     }
 }
 
 #[test]
 fn the_joint_order_and_names_are_the_urdf_joints_of_q() {
-    each_report(|sc, robot, g, _| {
+    each_report(|sc, robot, _, g, _| {
         let names: Vec<&str> = g.joints.iter().map(|j| j.name.as_str()).collect();
         let model: Vec<&str> = sc
             .hand
@@ -84,7 +105,7 @@ fn the_joint_order_and_names_are_the_urdf_joints_of_q() {
 
 #[test]
 fn at_q_contact_each_pads_material_point_is_at_the_contact_point_in_w() {
-    each_report(|sc, robot, g, v| {
+    each_report(|sc, robot, x_wr, g, v| {
         let q: Vec<f64> = g.joints.iter().map(|j| j.q_contact).collect();
         let at = format!("{} variant {v}", sc.path.display());
         // The contacts of the report are those of the end of the preload; on a rigid
@@ -92,7 +113,7 @@ fn at_q_contact_each_pads_material_point_is_at_the_contact_point_in_w() {
         // preload moves them by its deformation: compare with the undeformed contacts.
         let deforms = !matches!(sc.object, graspwell::io::ObjectSpec::Rigid);
         for (i, c) in g.contacts.iter().enumerate() {
-            let (r_wt, p_wt) = tip_pose(robot, sc, &q, &c.tip_link);
+            let (r_wt, p_wt) = tip_pose(robot, sc, x_wr, &q, &c.tip_link);
             let p = p_wt + r_wt * v3(&c.p_tc);
             let target = if deforms {
                 let x0 = sc.x_wo * sc.x0_oc[i];
@@ -132,7 +153,7 @@ fn at_q_contact_each_pads_material_point_is_at_the_contact_point_in_w() {
             let f = v3(&c.force_c);
             let comp = Vector3::new((ct + cs) * f.x, (ct + cs) * f.y, (cn + cs) * f.z);
             let target = v3(&c.p_wc) + m3(&c.r_wc) * comp;
-            let (r_wt, p_wt) = tip_pose(robot, sc, &q, &c.tip_link);
+            let (r_wt, p_wt) = tip_pose(robot, sc, x_wr, &q, &c.tip_link);
             let err = (p_wt + r_wt * v3(&c.p_tc) - target).norm();
             assert!(
                 err <= c.untracked + 2.0 * g.preload.ik_tolerance,
@@ -147,7 +168,7 @@ fn at_q_contact_each_pads_material_point_is_at_the_contact_point_in_w() {
 
 #[test]
 fn the_preload_forces_are_internal_and_agree_between_frames() {
-    each_report(|sc, _, g, v| {
+    each_report(|sc, _, _, g, v| {
         let at = format!("{} variant {v}", sc.path.display());
         let p_wo = v3(&g.x_wo.position);
         let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
@@ -191,14 +212,14 @@ fn the_preload_forces_are_internal_and_agree_between_frames() {
 
 #[test]
 fn tau_is_j_transpose_f_with_j_from_finite_differences_of_the_urdf() {
-    each_report(|sc, robot, g, v| {
+    each_report(|sc, robot, x_wr, g, v| {
         let at = format!("{} variant {v}", sc.path.display());
         let q: Vec<f64> = g.joints.iter().map(|j| j.q_preload).collect();
         let h = 1e-6;
         let mut tau = vec![0.0; q.len()];
         for c in &g.contacts {
             let point = |q: &[f64]| {
-                let (r, p) = tip_pose(robot, sc, q, &c.tip_link);
+                let (r, p) = tip_pose(robot, sc, x_wr, q, &c.tip_link);
                 p + r * v3(&c.p_tc)
             };
             for j in 0..q.len() {
@@ -225,7 +246,7 @@ fn tau_is_j_transpose_f_with_j_from_finite_differences_of_the_urdf() {
 
 #[test]
 fn q_ref_follows_the_servo_law_and_q_ref_is_where_the_servos_hold_tau() {
-    each_report(|sc, _, g, v| {
+    each_report(|sc, _, _, g, v| {
         for j in &g.joints {
             // Section 4.4 (M10): q_ref = q + C_q J^T f = q + tau / k_p, so the servo
             // torque k_p (q_ref - q) equals the joint's share of the preload.
@@ -255,36 +276,44 @@ fn q_ref_follows_the_servo_law_and_q_ref_is_where_the_servos_hold_tau() {
 
 #[test]
 fn the_pose_maps_o_to_w_and_its_quaternion_is_its_matrix() {
-    each_report(|sc, _, g, v| {
+    let mut turned = 0;
+    each_report(|sc, _, _, g, v| {
         let at = format!("{} variant {v}", sc.path.display());
         let [w, x, y, z] = g.x_wo.quaternion_wxyz;
         assert!(w >= 0.0);
         let quat = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
         let r = m3(&g.x_wo.rotation);
         assert!(
-            (quat.to_rotation_matrix().into_inner() - r).amax() < 1e-15,
+            (quat.to_rotation_matrix().into_inner() - r).amax() < 1e-14,
             "{at}"
         );
+        if (r - Matrix3::identity()).amax() > 0.1 {
+            turned += 1;
+        }
         // The scenario's own pose, as given in its file.
         assert!((v3(&g.x_wo.position) - sc.x_wo.translation.vector).norm() == 0.0);
-        assert!((sc.x_wo.rotation.to_rotation_matrix().into_inner() - r).amax() < 1e-15);
+        assert!((sc.x_wo.rotation.to_rotation_matrix().into_inner() - r).amax() < 1e-14);
         let p_wo = v3(&g.x_wo.position);
         for (i, c) in g.contacts.iter().enumerate() {
             let p = p_wo + r * v3(&c.p_oc);
             assert!(
-                (p - v3(&c.p_wc)).norm() < 1e-15 * (1.0 + p.norm()) * 10.0,
+                (p - v3(&c.p_wc)).norm() < 1e-14 * (1.0 + p.norm()),
                 "{at}: {i}"
             );
             let n = r * v3(&c.normal_oc);
-            assert!((n - v3(&c.normal_wc)).norm() < 1e-15 * 10.0, "{at}: {i}");
+            assert!((n - v3(&c.normal_wc)).norm() < 1e-14, "{at}: {i}");
             assert!((r * m3(&c.r_oc) - m3(&c.r_wc)).amax() < 1e-14, "{at}: {i}");
         }
     });
+    assert!(
+        turned > 0,
+        "a scene with R_WO far from the identity was checked"
+    );
 }
 
 #[test]
 fn each_direction_carries_the_tables_alpha_max_its_load_and_binding() {
-    for sc in scenarios() {
+    for (sc, _) in scenarios() {
         let t = evaluate_table(&sc).unwrap();
         for (v, g) in t.grasps.iter().enumerate() {
             assert_eq!(g.directions.len(), sc.directions.len());

@@ -10,7 +10,8 @@ use super::to_json;
 use crate::error::Result;
 use crate::hand::{HandData, forward_kinematics, point_jacobian};
 
-/// The JSON report of `graspwell kinematics --json` (schema in README.md). SI units,
+/// The JSON report of `graspwell kinematics --json` (format `graspwell.kinematics`,
+/// every field in docs/output.md; schema also in README.md). SI units,
 /// full f64 precision, frames in monogram notation (X_WT: pose of tip link T in W).
 #[derive(Debug, Serialize)]
 pub(crate) struct KinematicsReport {

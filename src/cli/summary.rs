@@ -9,7 +9,8 @@ use super::{finite, num, to_json};
 use crate::error::Result;
 use crate::hand::{HandModel, JointKind};
 
-/// The JSON report of `graspwell hand --json` (schema in README.md). SI units; `null`
+/// The JSON report of `graspwell hand --json` (format `graspwell.hand`, every field in
+/// docs/output.md; schema also in README.md). SI units; `null`
 /// stands for an unbounded limit, a missing effort limit or a missing gain.
 #[derive(Debug, Serialize)]
 pub(crate) struct HandReport {
