@@ -443,13 +443,14 @@ pub fn build_scene(
     let limit = match chosen {
         Some(k) => {
             let r = run(&directions[k], &mut ws)?;
+            // Force components by the contact layout (a soft contact's m_n follows its
+            // force in the workspace, docs/model.md section 11.3).
+            let lay = &ws.eval.grasp.layout;
             let exact = r == results[k]
-                && r.limit
-                    .f_c
-                    .iter()
-                    .flatten()
-                    .zip(ws.eval.f_c.iter())
-                    .all(|(a, b)| a.to_bits() == b.to_bits());
+                && r.limit.f_c.iter().enumerate().all(|(i, f)| {
+                    let o = lay.offset(i);
+                    (0..3).all(|a| f[a].to_bits() == ws.eval.f_c[o + a].to_bits())
+                });
             if !exact {
                 return Err(Error::Internal(
                     "show: the workspace does not hold the limit state of the direction shown"
