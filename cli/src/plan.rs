@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use graspwell::analysis::{Workspace, optimal_squeeze, preload};
 use graspwell::error::{Error, Result, Source};
-use graspwell::planner::{Candidate, PlanResult, Planner};
+use graspwell::planner::{PlanResult, Planner};
 use graspwell::report::{GraspReport, PlanOutFile, PlanReport, best_grasp};
 
 /// Command-line options of `plan`.

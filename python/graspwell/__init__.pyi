@@ -76,6 +76,9 @@ class LimitState:
     def f_c(self) -> FloatArray:
         """Contact forces in the contact frames (N), shape (n, 3)."""
     @property
+    def m_n(self) -> FloatArray:
+        """Each contact's moment about its inward normal (N m), shape (n,): a soft contact's m_n, 0 at a point contact."""
+    @property
     def displacement(self) -> FloatArray:
         """Translation of O's origin from the preloaded pose, initial O frame (m), (3,)."""
     @property
@@ -143,8 +146,14 @@ class Preload:
     def f_c(self) -> FloatArray:
         """Contact forces in the contact frames (N), (n, 3)."""
     @property
+    def m_n(self) -> FloatArray:
+        """Each contact's moment about its inward normal (N m), shape (n,): a soft contact's m_n, 0 at a point contact."""
+    @property
     def f_hat(self) -> FloatArray:
         """The unit squeeze pattern, (n, 3)."""
+    @property
+    def m_n_hat(self) -> FloatArray:
+        """The squeeze pattern's moment about each normal (N m per N of squeeze), shape (n,)."""
     @property
     def p_wo(self) -> FloatArray:
         """Object position p_WO (m), (3,)."""

@@ -749,18 +749,13 @@ fn plan(
                 });
             });
         let r = planner.run()?;
-        let file = OutFile {
-            status: if r.interrupted {
-                "interrupted"
-            } else {
-                "finished"
-            },
-            units: UNITS,
-            done: r.counts.evaluated,
-            total: r.budget,
-            result: &r,
-        };
-        let texts = (to_json(&r)?, to_json(&file)?);
+        // The CLI's own reports (graspwell::report): `plan --json` and the `--out`
+        // file, with the best grasp's executable report, byte for byte.
+        let grasp = graspwell::report::best_grasp(sc, &task.directions, &r)?;
+        let texts = (
+            to_json(&graspwell::report::PlanReport::new(&r, grasp.as_ref()))?,
+            to_json(&graspwell::report::PlanOutFile::ended(&r, grasp.as_ref()))?,
+        );
         Ok((r, texts))
     });
     if let Some((e, done, total)) = raised.into_inner().unwrap_or_else(|p| p.into_inner()) {
@@ -780,19 +775,6 @@ fn plan(
     }
     PlanResult::new(py, r, json, out_json)
 }
-
-/// The file `graspwell plan --out` writes at the end of a run (src/cli/plan.rs, which
-/// the bindings do not link): the same fields in the same order.
-#[derive(serde::Serialize)]
-struct OutFile<'a> {
-    status: &'static str,
-    units: &'static str,
-    done: usize,
-    total: usize,
-    result: &'a graspwell::planner::PlanResult,
-}
-
-const UNITS: &str = "SI: lambda N, kp N m/rad (N/m prismatic), x m, alpha_max and required N per unit force direction, energy J";
 
 /// The extension module.
 #[pymodule]

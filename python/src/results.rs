@@ -166,6 +166,12 @@ impl LimitState {
     fn f_c<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         rows3(py, &self.s.f_c)
     }
+    /// Each contact's moment about its inward normal (N m), shape (n,): a soft-finger
+    /// contact's m_n (docs/model.md section 11.3), 0 at a point contact.
+    #[getter]
+    fn m_n<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, &self.s.m_n, &[self.s.m_n.len()])
+    }
     /// Translation of O's origin from the preloaded pose, in the initial O frame (m),
     /// shape (3,).
     #[getter]
@@ -334,6 +340,19 @@ impl Preload {
     fn n(&self) -> usize {
         self.p.frames.len()
     }
+    /// The moments about the normals of a vector stacked by the preload's layout.
+    fn moments(&self, f: &[f64]) -> Vec<f64> {
+        (0..self.n()).map(|i| self.p.layout.torsion(f, i)).collect()
+    }
+    /// The force components of the squeeze pattern, (f_x, f_y, f_z) per contact.
+    fn hat_forces(&self) -> Vec<f64> {
+        (0..self.n())
+            .flat_map(|i| {
+                let f = self.p.layout.force(&self.p.f_hat, i);
+                [f.x, f.y, f.z]
+            })
+            .collect()
+    }
     /// R_WO and p_WO; the contact frames' R_OC and p_OC, rotations row-major.
     fn poses(&self) -> ([f64; 3], [f64; 9], Vec<[f64; 3]>, Vec<f64>) {
         fn split(x: &nalgebra::Isometry3<f64>) -> ([f64; 3], [f64; 9]) {
@@ -377,15 +396,29 @@ impl Preload {
     fn q_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         array(py, &self.p.q_ref, &[self.p.q_ref.len()])
     }
-    /// Contact forces in the contact frames (N), shape (n, 3).
+    /// Contact forces in the contact frames (N), shape (n, 3); a soft contact's moment
+    /// about its normal is `m_n`.
     #[getter]
     fn f_c<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        array(py, &self.p.f_c, &[self.n(), 3])
+        array(py, &self.p.forces(), &[self.n(), 3])
     }
-    /// The unit squeeze pattern f_hat, shape (n, 3) (largest normal component 1).
+    /// Each contact's moment about its inward normal (N m), shape (n,): a soft-finger
+    /// contact's m_n (docs/model.md section 11.3), 0 at a point contact.
+    #[getter]
+    fn m_n<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, &self.moments(&self.p.f_c), &[self.n()])
+    }
+    /// The unit squeeze pattern f_hat, its forces, shape (n, 3) (largest normal
+    /// component 1); a soft contact's internal torsion is `m_n_hat`.
     #[getter]
     fn f_hat<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        array(py, &self.p.f_hat, &[self.n(), 3])
+        array(py, &self.hat_forces(), &[self.n(), 3])
+    }
+    /// The squeeze pattern's moment about each normal (N m per N of squeeze), shape
+    /// (n,): 0 at a point contact.
+    #[getter]
+    fn m_n_hat<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, &self.moments(&self.p.f_hat), &[self.n()])
     }
     /// Object position p_WO after the preload (m), shape (3,).
     #[getter]
@@ -440,7 +473,9 @@ impl Preload {
             q: &'a [f64],
             q_ref: &'a [f64],
             f_c: Vec<&'a [f64]>,
+            m_n: Vec<f64>,
             f_hat: Vec<&'a [f64]>,
+            m_n_hat: Vec<f64>,
             p_wo: [f64; 3],
             r_wo: Vec<&'a [f64]>,
             p_oc: Vec<[f64; 3]>,
@@ -453,14 +488,17 @@ impl Preload {
         }
         let (p_wo, r_wo, p_oc, r_oc) = self.poses();
         let p = &self.p;
+        let (forces, hat) = (p.forces(), self.hat_forces());
         to_object(
             py,
             &D {
                 q_placed: &p.q_placed,
                 q: &p.state.q,
                 q_ref: &p.q_ref,
-                f_c: p.f_c.chunks(3).collect(),
-                f_hat: p.f_hat.chunks(3).collect(),
+                f_c: forces.chunks(3).collect(),
+                m_n: self.moments(&p.f_c),
+                f_hat: hat.chunks(3).collect(),
+                m_n_hat: self.moments(&p.f_hat),
                 p_wo,
                 r_wo: r_wo.chunks(3).collect(),
                 p_oc,
