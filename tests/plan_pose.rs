@@ -275,6 +275,9 @@ fn the_bundled_box_pose_example_plans_a_grasp_within_its_pose_range() {
     let best = r.best.as_ref().expect("a feasible grasp");
     let p = best.object_pose.as_ref().unwrap().position;
     for (iv, v) in pr.position.iter().zip(p) {
-        assert!(iv.min - 1e-12 <= v && v <= iv.max + 1e-12, "{v} outside {iv:?}");
+        assert!(
+            iv.min - 1e-12 <= v && v <= iv.max + 1e-12,
+            "{v} outside {iv:?}"
+        );
     }
 }
