@@ -117,6 +117,7 @@ pub mod io;
 pub mod linalg;
 pub mod object;
 pub mod planner;
+pub mod pose;
 pub mod report;
 pub mod shape;
 pub mod study;

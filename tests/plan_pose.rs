@@ -178,7 +178,7 @@ fn the_centred_unrotated_pose_is_optimal_by_symmetry_and_the_search_finds_it() {
     let pose = best.object_pose.as_ref().expect("the pose is reported");
     assert!(pose.position[0].abs() <= 0.01 + 1e-12);
     // The best rotation is small: the quaternion's z part is sin(rz / 2).
-    assert!(pose.quaternion[3].abs() < (0.3f64 / 2.0).sin());
+    assert!(pose.quaternion_wxyz[3].abs() < (0.3f64 / 2.0).sin());
 }
 
 const REACH: &str = r#"[search]

@@ -236,7 +236,7 @@ fn summary(sc: &graspwell::io::Scenario, r: &PlanResult, grasp: Option<&GraspRep
         best.score, best.lambda, best.energy
     );
     if let Some(p) = &best.object_pose {
-        let (t, q) = (p.position, p.quaternion);
+        let (t, q) = (p.position, p.quaternion_wxyz);
         let _ = writeln!(
             s,
             "object pose X_WO: p_WO = ({:.5}, {:.5}, {:.5}) m, R_WO quaternion (w, x, y, z) = ({:.6}, {:.6}, {:.6}, {:.6})",

@@ -401,36 +401,11 @@ pub struct Candidate {
     /// (`[search.object_pose]`); absent otherwise (the scenario's pose, also in
     /// `design.x_wo`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub object_pose: Option<Box<PoseReport>>,
+    pub object_pose: Option<Box<crate::pose::Pose>>,
     /// The design, to re-check or execute the grasp ([`check_grasp`]); not serialised
     /// (`contacts`, `gains` and `lambda` carry it).
     #[serde(skip)]
     pub design: Design,
-}
-
-/// An object pose X_WO as a result reports it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PoseReport {
-    /// p_WO: O's origin in W (m).
-    pub position: [f64; 3],
-    /// R_WO as a unit quaternion (w, x, y, z).
-    pub quaternion: [f64; 4],
-    /// R_WO as a rotation matrix, row by row.
-    pub rotation: [[f64; 3]; 3],
-}
-
-impl PoseReport {
-    /// The report of `x_wo`.
-    pub fn of(x_wo: &Isometry3<f64>) -> Self {
-        let t = x_wo.translation.vector;
-        let q = x_wo.rotation;
-        let m = q.to_rotation_matrix().into_inner();
-        PoseReport {
-            position: [t.x, t.y, t.z],
-            quaternion: [q.w, q.i, q.j, q.k],
-            rotation: [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
-        }
-    }
 }
 
 /// The outcome of evaluating a candidate.

@@ -97,8 +97,8 @@ mod space;
 
 pub use candidate::{
     Candidate, Check, ContactReport, Design, DirectionResult, Infeasible, JointGain, Outcome,
-    Phase, Placement, PoseReport, PreparedGrasp, Reason, check_grasp, evaluate_candidate,
-    validate_directions, workspace,
+    Phase, Placement, PreparedGrasp, Reason, check_grasp, evaluate_candidate, validate_directions,
+    workspace,
 };
 pub use collision::HandCollision;
 pub use space::{
@@ -787,7 +787,7 @@ impl State {
                 c.index = index;
                 c.phase = phase;
                 if self.report_pose {
-                    c.object_pose = Some(Box::new(candidate::PoseReport::of(&c.design.x_wo)));
+                    c.object_pose = Some(Box::new(crate::pose::Pose::of(&c.design.x_wo)));
                 }
                 // Sorted by score, descending; an equal score ranks after (larger index).
                 let at = self.ranked.partition_point(|t| t.score >= c.score);

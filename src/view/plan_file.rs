@@ -64,7 +64,7 @@ struct CandidatePart {
 struct PosePart {
     position: [f64; 3],
     /// (w, x, y, z).
-    quaternion: [f64; 4],
+    quaternion_wxyz: [f64; 4],
 }
 
 #[derive(Debug, Deserialize)]
@@ -222,7 +222,7 @@ pub fn parse_plan(text: &str, path: &Path, sc: &Scenario) -> Result<PlanChoice> 
         x_wo: match &best.object_pose {
             None => sc.x_wo,
             Some(p) => {
-                let [w, i, j, k] = p.quaternion;
+                let [w, i, j, k] = p.quaternion_wxyz;
                 nalgebra::Isometry3::from_parts(
                     nalgebra::Translation3::new(p.position[0], p.position[1], p.position[2]),
                     nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
