@@ -656,7 +656,7 @@ fn optimize_squeeze(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> PyRes
             .map_err(|e| sc.locate_error(e))?;
         let mut ws = Workspace::new(&grasp);
         let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
-        let json = to_json(&r)?;
+        let json = to_json(&graspwell::report::Versioned::new("optimize_squeeze", &r))?;
         let names = task.directions.iter().map(|d| d.name.clone()).collect();
         Ok(SqueezeResult::new(r, names, json))
     })

@@ -755,7 +755,7 @@ impl SqueezeResult {
     }
     /// That JSON as Python data.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_object(py, &self.r)
+        json_to_py(py, &self.json)
     }
     fn __repr__(&self, py: Python<'_>) -> String {
         format!(
@@ -1257,7 +1257,7 @@ impl PlanResult {
     }
     /// The JSON of `to_json()` as Python data.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_object(py, &*self.r)
+        json_to_py(py, &self.json)
     }
     fn __repr__(&self, py: Python<'_>) -> String {
         format!(
