@@ -41,12 +41,7 @@ fn column<'s>(
     mu_scale: f64,
     ws: &mut Option<Workspace>,
 ) -> Result<(Vec<AlphaMax>, Preloaded, Grasp<'s>)> {
-    let mut grasp = sc.grasp(young_modulus)?;
-    for m in &mut grasp.mu {
-        *m *= mu_scale;
-    }
-    let mut squeeze = sc.squeeze.clone();
-    squeeze.lambda = lambda;
+    let (grasp, squeeze) = sc.grasp_with(young_modulus, lambda, mu_scale)?;
     let pre =
         preload(&grasp, &squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
     let ws = ws.get_or_insert_with(|| Workspace::new(&grasp));

@@ -380,9 +380,9 @@ impl Scenario {
             return Ok(p.clone());
         }
         let sc = &self.sc;
-        let grasp = sc.grasp(sc.variants[v].young_modulus)?;
-        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings)
-            .map_err(|e| sc.locate_error(e))?;
+        let (grasp, squeeze) = sc.variant_grasp(v)?;
+        let pre =
+            preload(&grasp, &squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
         let pre = Arc::new(pre);
         self.cache().insert(v, pre.clone());
         Ok(pre)
@@ -445,7 +445,7 @@ impl Scenario {
     ) -> Result<Vec<(AlphaMax, String)>, Stop> {
         let sc = &self.sc;
         let pre = self.preloaded(v)?;
-        let grasp = sc.grasp(sc.variants[v].young_modulus)?;
+        let (grasp, _) = sc.variant_grasp(v)?;
         let mut ws = Workspace::new(&grasp);
         let mut out = Vec::with_capacity(dirs.len());
         for (k, d) in dirs.iter().enumerate() {

@@ -131,3 +131,27 @@ def test_hand_equals_cli(cli):
     assert np.array_equal(h.kp, [j["kp"] for j in ref["joints"]])
     bare = gw.load_hand("robots/paper_hand.urdf", tips=["f1_distal", ("f2_distal", [0.0, 0.0, 0.03])])
     assert bare.fingers == ["f1_distal", "f2_distal"]
+
+
+def test_variant_overrides_reach_every_call(root):
+    """A column's overrides ([[variant]]: Young modulus, squeeze, friction scale) apply
+    to the per-call preload and alpha_max exactly as to the library's table, and they
+    change the result (so the comparison is not between two unmodified grasps)."""
+    import tomllib
+
+    path = "examples/paper_table1.toml"
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    data["variant"] = [
+        {"label": "alu, lambda 12", "young_modulus": 69.0e9, "lambda": 12.0},
+        {"label": "alu, slippery", "young_modulus": 69.0e9, "mu_scale": 0.8},
+    ]
+    sc = gw.Scenario.from_dict(data, path=path)
+    assert sc.variants == ["alu, lambda 12", "alu, slippery"]
+    table = sc.evaluate()
+    cells = table.alpha_max()
+    for v in range(2):
+        for i in range(len(sc.directions)):
+            assert sc.alpha_max(i, variant=v).alpha_max == cells[i, v]
+    assert max(sc.preload(variant=0).f_c[:, 2]) == pytest.approx(12.0, rel=1e-12)
+    assert not np.array_equal(cells[:, 0], cells[:, 1])

@@ -1587,6 +1587,36 @@ impl Scenario {
             mu: self.mu.clone(),
         })
     }
+
+    /// The grasp and the squeeze of variant `k` (0 <= k < `variants.len()`), with its
+    /// overrides applied: the Young modulus, the squeeze intensity lambda (N) and the
+    /// factor on every friction coefficient. What a table column evaluates.
+    pub fn variant_grasp(&self, k: usize) -> Result<(Grasp<'_>, Squeeze)> {
+        let v = &self.variants[k];
+        self.grasp_with(
+            v.young_modulus,
+            v.lambda.unwrap_or(self.squeeze.lambda),
+            v.mu_scale.unwrap_or(1.0),
+        )
+    }
+
+    /// The grasp with the beam's Young modulus `young_modulus` (Pa; `None`: the first
+    /// variant's), every friction coefficient times `mu_scale`, and the scenario's
+    /// squeeze at intensity `lambda` (N).
+    pub fn grasp_with(
+        &self,
+        young_modulus: Option<f64>,
+        lambda: f64,
+        mu_scale: f64,
+    ) -> Result<(Grasp<'_>, Squeeze)> {
+        let mut grasp = self.grasp(young_modulus)?;
+        for m in &mut grasp.mu {
+            *m *= mu_scale;
+        }
+        let mut squeeze = self.squeeze.clone();
+        squeeze.lambda = lambda;
+        Ok((grasp, squeeze))
+    }
 }
 
 // --- The finite-element rod (docs/model.md section 11.2): the scenario fields
