@@ -1,4 +1,4 @@
-//! The public hands of `../shared/robots` (issue 10), on the grasps of `tests/hands.rs`
+//! The public hands of `../shared/robots` (issue 10), on the grasps of `cli/tests/hands.rs`
 //! (`tests/support/hand_scenarios.rs`): alpha_max per direction for each hand, by
 //! continuation and in linear mode (the time of the 12 directions of its scenario,
 //! reported per direction through the throughput), and a 5000-candidate plan on the

@@ -1,6 +1,6 @@
-//! The grasps of the public hands used by `tests/hands.rs` and `benches/hands.rs`:
+//! The grasps of the public hands used by `cli/tests/hands.rs` and `benches/hands.rs`:
 //! the hand files of `tests/fixtures/hands/` and, for each, a scenario built from
-//! forward kinematics at a chosen posture (see `tests/hands.rs`).
+//! forward kinematics at a chosen posture (see `cli/tests/hands.rs`).
 
 // Each user compiles this module and uses only part of it.
 #![allow(dead_code)]
