@@ -1,13 +1,15 @@
 //! Studies over a scenario: the table of alpha_max per direction and object variant
-//! (the paper's Table 1) and sweeps of alpha_max against a parameter (Figure 4).
+//! (the paper's Table 1), sweeps of alpha_max against a parameter (Figure 4), and the
+//! optimal squeeze of the scenario's grasp against a task.
 
 use crate::analysis::Grasp;
 use crate::analysis::{
     AlphaMax, Preloaded, UNCONTROLLABLE_REMEDY, Workspace, alpha_max, alpha_max_linear, preload,
     result_label,
 };
+use crate::analysis::{OptimalSqueeze, optimal_squeeze as cone_programme};
 use crate::error::Result;
-use crate::io::Scenario;
+use crate::io::{Scenario, Task};
 use crate::report::{DirectionInput, FORMAT_VERSION, GraspReport};
 
 /// alpha_max for every direction (rows) and object variant (columns).
@@ -272,4 +274,17 @@ impl<'a> TableReport<'a> {
             grasps: &t.grasps,
         }
     }
+}
+
+/// The optimal internal forces (docs/model.md section 6) of the scenario's own grasp
+/// (its first variant's object, its squeeze) against `task`: the task checked against
+/// the scenario, the grasp placed and preloaded, then the cone programme. What
+/// `graspwell optimize-squeeze` and the Python package's `optimize_squeeze` report.
+pub fn optimize_squeeze(sc: &Scenario, task: &Task) -> Result<OptimalSqueeze> {
+    crate::io::check_task(sc, task)?;
+    let grasp = sc.grasp(None)?;
+    let pre =
+        preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
+    let mut ws = Workspace::new(&grasp);
+    cone_programme(&grasp, &pre, &task.directions, &sc.settings, &mut ws)
 }

@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use graspwell::analysis::{Workspace, optimal_squeeze, preload};
 use graspwell::error::{Error, Result, Source};
 use graspwell::planner::{PlanResult, Planner};
 use graspwell::report::{GraspReport, PlanOutFile, PlanReport, best_grasp};
@@ -309,12 +308,7 @@ fn cell4(v: f64) -> String {
 pub fn optimize_squeeze(scenario: &Path, task: &Path, json: bool) -> Result<String> {
     let sc = graspwell::io::load_scenario(scenario)?;
     let task = graspwell::io::load_task(task)?;
-    graspwell::io::check_task(&sc, &task)?;
-    let grasp = sc.grasp(None)?;
-    let pre =
-        preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).map_err(|e| sc.locate_error(e))?;
-    let mut ws = Workspace::new(&grasp);
-    let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+    let r = graspwell::study::optimize_squeeze(&sc, &task)?;
     super::output::check_finite(&r, &super::inputs(&[&sc.path, &task.path]))?;
     if json {
         return super::to_json(&graspwell::report::Versioned::new("optimize_squeeze", &r));

@@ -27,8 +27,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use graspwell::analysis::{
-    AlphaMax, Direction, Preloaded, Workspace, alpha_max, alpha_max_linear, optimal_squeeze,
-    preload, result_label,
+    AlphaMax, Direction, Preloaded, Workspace, alpha_max, alpha_max_linear, preload, result_label,
 };
 use graspwell::error::{Error, Source};
 use graspwell::hand::{HandModel, load_hand as lib_load_hand};
@@ -650,12 +649,7 @@ fn optimize_squeeze(py: Python<'_>, scenario: &Scenario, task: PathBuf) -> PyRes
     py.detach(|| {
         let sc = &scenario.sc;
         let task = load_task(&task)?;
-        graspwell::io::check_task(sc, &task)?;
-        let grasp = sc.grasp(None)?;
-        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings)
-            .map_err(|e| sc.locate_error(e))?;
-        let mut ws = Workspace::new(&grasp);
-        let r = optimal_squeeze(&grasp, &pre, &task.directions, &sc.settings, &mut ws)?;
+        let r = graspwell::study::optimize_squeeze(sc, &task)?;
         let json = to_json(&graspwell::report::Versioned::new("optimize_squeeze", &r))?;
         let names = task.directions.iter().map(|d| d.name.clone()).collect();
         Ok(SqueezeResult::new(r, names, json))
