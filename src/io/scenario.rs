@@ -1234,32 +1234,21 @@ fn beam_contact_direction(
             Ok((Vector3::new(0.0, a.cos(), a.sin()), a))
         }
         (Some(side), None) => {
+            let Some(angle) = crate::shape::beam_side_angle(side) else {
+                return Err(bad(
+                    &field("side"),
+                    format!("'{side}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
+                ));
+            };
+            // A named side's normal is an exact axis (cos pi and sin pi are not).
             let out = match side {
                 "+y" => Vector3::y(),
                 "-y" => -Vector3::y(),
                 "+z" => Vector3::z(),
-                "-z" => -Vector3::z(),
-                other => {
-                    return Err(bad(
-                        &field("side"),
-                        format!("'{other}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
-                    ));
-                }
+                _ => -Vector3::z(),
             };
-            Ok((out, beam_side_angle(side)))
+            Ok((out, angle))
         }
-    }
-}
-
-/// The angle of a beam side (`"+y"` 0, `"+z"` pi/2, `"-y"` pi, `"-z"` -pi/2): the
-/// [`SurfacePoint::Side`] angle whose frame is the side's.
-fn beam_side_angle(side: &str) -> f64 {
-    use std::f64::consts::{FRAC_PI_2, PI};
-    match side {
-        "+y" => 0.0,
-        "+z" => FRAC_PI_2,
-        "-y" => PI,
-        _ => -FRAC_PI_2,
     }
 }
 
@@ -1456,16 +1445,13 @@ fn surface_contact(
                         "missing: one of \"+y\", \"-y\", \"+z\", \"-z\"".into(),
                     )
                 })?;
-                if !["+y", "-y", "+z", "-z"].contains(&side) {
+                let Some(angle) = crate::shape::beam_side_angle(side) else {
                     return Err(bad(
                         &field("side"),
                         format!("'{side}' is not one of \"+y\", \"-y\", \"+z\", \"-z\""),
                     ));
-                }
-                SurfacePoint::Side {
-                    angle: beam_side_angle(side),
-                    h: x,
-                }
+                };
+                SurfacePoint::Side { angle, h: x }
             }
         }
     };
