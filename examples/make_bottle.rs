@@ -7,6 +7,11 @@
 //!   neck at 190 mm, the neck up to 220 mm.
 //! - `box.obj` (Wavefront OBJ, m): a 0.10 x 0.06 x 0.04 m box centred on O, each face
 //!   split 3 x 3 (108 triangles), from `graspwell::shape::to_mesh`.
+//! - `pen_mm.stl` (ASCII STL, mm): a marker pen, a cylinder of radius 6.4 mm and length
+//!   120 mm about the z axis of O, centred, [`PEN_AROUND`] segments around (a vertex
+//!   line at every multiple of 2 pi / 64, so at +-90 degrees), one band along the axis
+//!   and fan caps: 256 triangles. Used with `scale = 0.001` by
+//!   `examples/allegro_pen_mesh.toml`.
 //!
 //! Run: `cargo run --example make_bottle [-- OUT_DIR]` (default `examples/meshes`).
 
@@ -18,6 +23,8 @@ use graspwell::shape::{NormalMode, Shape, to_mesh};
 
 /// Segments around the axis.
 const AROUND: usize = 96;
+/// Segments around the pen's axis.
+const PEN_AROUND: usize = 64;
 
 /// The bottle's profile: (radius, z) in m, from the bottom rim to the top rim (the
 /// centres of the bottom and top discs are added).
@@ -106,5 +113,24 @@ fn main() -> std::io::Result<()> {
         writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
     }
     println!("box.obj: {} triangles", m.triangles().len());
+
+    let pen = Shape::cylinder(6.4, 60.0).expect("positive sizes");
+    let m = to_mesh(&pen, PEN_AROUND, NormalMode::Face).expect("a cylinder meshes");
+    let mut stl = std::io::BufWriter::new(std::fs::File::create(out.join("pen_mm.stl"))?);
+    writeln!(stl, "solid pen_mm")?;
+    let v = m.vertices();
+    for t in m.triangles() {
+        let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
+        let n = (b - a).cross(&(c - a)).normalize();
+        writeln!(stl, "  facet normal {:e} {:e} {:e}", n.x, n.y, n.z)?;
+        writeln!(stl, "    outer loop")?;
+        for p in [a, b, c] {
+            writeln!(stl, "      vertex {:e} {:e} {:e}", p.x, p.y, p.z)?;
+        }
+        writeln!(stl, "    endloop")?;
+        writeln!(stl, "  endfacet")?;
+    }
+    writeln!(stl, "endsolid pen_mm")?;
+    println!("pen_mm.stl: {} triangles", m.triangles().len());
     Ok(())
 }

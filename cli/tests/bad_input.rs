@@ -55,6 +55,7 @@ const BOX: &str = "examples/box_plan.toml";
 const BOTTLE: &str = "examples/bottle_plan.toml";
 const STL: &str = "examples/meshes/bottle.stl";
 const SHAPE_TASK: &str = "examples/shape_task.toml";
+const POSE: &str = "examples/box_pose_plan.toml";
 
 const HAND_CMD: &[&str] = &["hand", HAND];
 const EVAL: &[&str] = &["evaluate", T1];
@@ -81,6 +82,16 @@ const BOX_CMD: &[&str] = &[
 const BOTTLE_CMD: &[&str] = &[
     "plan",
     BOTTLE,
+    "--task",
+    SHAPE_TASK,
+    "--budget",
+    "4",
+    "--threads",
+    "1",
+];
+const POSE_CMD: &[&str] = &[
+    "plan",
+    POSE,
     "--task",
     SHAPE_TASK,
     "--budget",
@@ -174,6 +185,19 @@ const CASES: &[Case] = &[
     Case { name: "mesh_region_with_no_surface",
         edits: &[Replace(BOTTLE, "centre = [0.01363, 0.03224, 0.075]", "centre = [0.5, 0.5, 0.5]")],
         args: BOTTLE_CMD, code: 2, file: BOTTLE, field: "search.contact[0].region[0]", also: &["no surface"] },
+    // ------------------------------------------------------------ object-pose search
+    Case { name: "pose_range_reversed", edits: &[Replace(POSE, "x = [-0.005, 0.005]", "x = [0.005, -0.005]")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.x", also: &["empty", "0.005 m > max = -0.005 m"] },
+    Case { name: "pose_range_not_finite", edits: &[Replace(POSE, "z = [0.065, 0.075]", "z = [0.065, nan]")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.z", also: &["must be finite"] },
+    Case { name: "pose_rotation_beyond_pi", edits: &[Replace(POSE, "rz = [-0.1, 0.1]", "rz = [-4.0, 0.1]")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.rz", also: &["[-pi, pi]", "rad"] },
+    Case { name: "pose_unknown_coordinate", edits: &[Replace(POSE, "rz = [-0.1, 0.1]", "roll = [-0.1, 0.1]")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.roll", also: &["unknown field", "rx, ry, rz"] },
+    Case { name: "pose_range_not_a_pair", edits: &[Replace(POSE, "x = [-0.005, 0.005]", "x = [0.005]")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.x", also: &["not a range [min, max]"] },
+    Case { name: "pose_range_of_text", edits: &[Replace(POSE, "x = [-0.005, 0.005]", "x = \"wide\"")],
+        args: POSE_CMD, code: 2, file: POSE, field: "search.object_pose.x", also: &["not a range [min, max]"] },
     // ------------------------------------------------------------ URDF
     Case { name: "urdf_malformed_xml", edits: &[Replace(URDF, F1_J1, r#"<joint name="f1_j1" type="revolute""#)],
         args: HAND_CMD, code: 2, file: URDF, field: "URDF", also: &["malformed URDF", "line 38"] },
@@ -450,6 +474,7 @@ const CASES: &[Case] = &[
 /// The commands above on the unedited files: each must succeed.
 const GOOD: &[&[&str]] = &[
     HAND_CMD,
+    POSE_CMD,
     EVAL,
     PLAN_CMD,
     SQUEEZE_MOVE,

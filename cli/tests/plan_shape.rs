@@ -439,9 +439,10 @@ fn the_bundled_shape_examples_plan_a_feasible_grasp() {
     }
 }
 
-/// The shape examples with public hands of `../shared/robots` (Allegro and LEAP, each
-/// holding a sphere between thumb, index and middle fingertips): each loads, its own
-/// grasp is feasible (reach and collision checked) and holds against gravity, and a
+/// The shape examples with public hands of `../shared/robots` (Allegro and LEAP each
+/// holding a sphere between thumb, index and middle fingertips; the Allegro pinching a
+/// box, a cylinder and the same cylinder as a mesh in mm): each loads, its own grasp is
+/// feasible (reach and collision checked) and holds the task's required loads, and a
 /// small plan finds a feasible grasp. Skipped, with a message, where `../shared/robots`
 /// is absent.
 #[test]
@@ -460,6 +461,9 @@ fn the_shared_robot_examples_plan_a_feasible_grasp_where_present() {
     for (name, urdf) in [
         ("allegro_sphere.toml", "allegro_right.urdf"),
         ("leap_sphere.toml", "leap_right.urdf"),
+        ("allegro_box.toml", "allegro_right.urdf"),
+        ("allegro_pen.toml", "allegro_right.urdf"),
+        ("allegro_pen_mesh.toml", "allegro_right.urdf"),
     ] {
         if !shared.join(urdf).is_file() {
             eprintln!("skipped {name}: {urdf} is not in {}", shared.display());
@@ -480,5 +484,52 @@ fn the_shared_robot_examples_plan_a_feasible_grasp_where_present() {
             .run()
             .unwrap();
         assert!(r.best.is_some_and(|b| b.score > 1.0), "{name}");
+    }
+}
+
+/// The Allegro's pen as a mesh (`examples/meshes/pen_mm.stl`, a 64-sided prism in mm read
+/// with `scale = 0.001` and smoothed normals) and as the cylinder primitive: the contacts
+/// lie on the prism's vertex lines, where the smoothed normal is the radial one and the
+/// surface point is on the true cylinder, so the two grasps are the same up to the
+/// single-precision vertices of STL (a relative 1e-7 of the radius) and give the same
+/// preload forces and the same alpha_max along every task direction to 1e-6. Skipped,
+/// with a message, where `../shared/robots` is absent.
+#[test]
+fn the_pen_mesh_and_the_pen_cylinder_hold_alike() {
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    let urdf = root.join("../shared/robots/allegro_right.urdf");
+    if !urdf.is_file() {
+        eprintln!("skipped: {} is absent", urdf.display());
+        return;
+    }
+    let task = graspwell::io::load_task(&root.join("examples/shape_task.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let run = |name: &str| {
+        let sc = load(&root.join("examples").join(name));
+        let mut ws = workspace(&sc).unwrap();
+        match evaluate_candidate(&sc, &Design::from_scenario(&sc), &task.directions, &mut ws)
+            .unwrap()
+        {
+            Outcome::Feasible(c) => c,
+            o => panic!("{name}: {o:?}"),
+        }
+    };
+    let (mesh, cyl) = (run("allegro_pen_mesh.toml"), run("allegro_pen.toml"));
+    assert_eq!(mesh.directions.len(), task.directions.len());
+    assert_eq!(cyl.directions.len(), task.directions.len());
+    for (k, (a, b)) in mesh.directions.iter().zip(&cyl.directions).enumerate() {
+        let (a, b) = (a.alpha_max, b.alpha_max);
+        assert!(
+            ((a - b) / b).abs() < 1e-6 && b.is_finite() && b > 0.0,
+            "direction {k}: mesh {a}, cylinder {b}"
+        );
+    }
+    // Preload forces are in each contact's frame, whose tangent axes differ between the
+    // shapes (a mesh's x is O's x projected, a cylinder side's the axis): compare the
+    // normal components and the tangential magnitudes, to 1e-6 of the squeeze (10 N).
+    for (fa, fb) in mesh.preload_forces.iter().zip(&cyl.preload_forces) {
+        let t = |f: &[f64; 3]| f[0].hypot(f[1]);
+        assert!((fa[2] - fb[2]).abs() < 1e-5, "{fa:?} {fb:?}");
+        assert!((t(fa) - t(fb)).abs() < 1e-5, "{fa:?} {fb:?}");
     }
 }
