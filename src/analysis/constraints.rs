@@ -169,6 +169,11 @@ pub(crate) fn stress_margin(grasp: &Grasp, k: usize, ws: &Evaluation) -> f64 {
 
 /// Stability margin below which K_O counts as singular.
 const STABILITY_FLOOR: f64 = 1e-10;
+/// det M (= det K_T / det K_O, 1 at zero load) below which the tangent stiffness under
+/// the load counts as singular: the path's limit point. det M falls to zero linearly
+/// or faster there, so alpha_max is within about 1e-8 (relative, times the path's
+/// slope) of the limit point, well inside alpha_tolerance.
+const PATH_DET_FLOOR: f64 = 1e-8;
 
 impl Constraints {
     pub fn new(grasp: &Grasp) -> Self {
@@ -260,7 +265,20 @@ impl Constraints {
                 }
                 ConstraintKind::Energy => 1.0 - object_energy(grasp, ws) / grasp.object.e_max,
                 ConstraintKind::Stress => stress_margin(grasp, k - self.first_stress, ws),
-                ConstraintKind::Stability => ws.stability - STABILITY_FLOOR,
+                // K_O positive definite on range(G), and, once M is built at this
+                // state (the continuation builds it before the margins), det M > 0:
+                // the tangent stiffness under the dead load has not turned singular.
+                // Without the second, a path runs into its limit point, where d(state)
+                // / d alpha grows without bound, and creeps on (or past it, onto the
+                // unstable branch) until the step limit.
+                ConstraintKind::Stability => {
+                    let k = ws.stability - STABILITY_FLOOR;
+                    if ws.path_det.is_nan() {
+                        k
+                    } else {
+                        k.min(ws.path_det - PATH_DET_FLOOR)
+                    }
+                }
                 ConstraintKind::JointLimit => {
                     let j = id.joint.unwrap_or(0);
                     let jv = &grasp.hand.joints[j];

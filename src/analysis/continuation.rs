@@ -6,8 +6,8 @@
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
-    Evaluation, Increment, PathBuffers, State, Workspace, apply, evaluate, object_energy, rate,
-    residual, residual_at, respond_geometric,
+    Evaluation, Increment, PathBuffers, State, Workspace, apply, build_geometric, evaluate,
+    object_energy, rate, residual, residual_at, respond_geometric,
 };
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::{Error, Result};
@@ -255,6 +255,22 @@ fn settle(
     Ok(r.norm())
 }
 
+/// The constraints' margins at `y` (evaluated in `eval`), with M built there first, so
+/// that the stability margin sees the tangent stiffness under the load (det M) and
+/// not only K_O; the rate at an accepted `y` then reuses this M. Returns the smallest.
+fn margins(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    cons: &mut Constraints,
+    y: &State,
+    f_scale: f64,
+) -> Result<f64> {
+    if eval.stability > 0.0 {
+        build_geometric(grasp, y, eval)?;
+    }
+    Ok(cons.evaluate(grasp, eval, &y.q, f_scale))
+}
+
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
 
@@ -365,7 +381,7 @@ pub fn alpha_max(
                 &mut evaluations,
             )?;
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
-            let min = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
+            let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
             if min >= 0.0 {
                 work += 0.5 * (w_n + eval.w_o).dot(&path.step.dx);
                 w_n = eval.w_o;
@@ -438,7 +454,7 @@ pub fn alpha_max(
                 }
                 heun(grasp, pre, eval, path, s, f_scale)?;
                 evaluations += 2;
-                let m = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
+                let m = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
                 if m >= 0.0 {
                     lo = s;
                     margin_lo.copy_from_slice(&cons.margin);

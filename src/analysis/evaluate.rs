@@ -184,6 +184,14 @@ pub struct Evaluation {
     kinv_p: Matrix6<f64>,
     /// LU of M = I - P Gamma T from the last [`build_geometric`] (None if singular).
     m_lu: Option<nalgebra::LU<f64, U6, U6>>,
+    /// det M = det K_T / det K_O at the evaluated state (docs/model.md section 5.1):
+    /// 1 at zero load, and 0 where the tangent stiffness K_T under the dead load turns
+    /// singular (the load path's limit point, where the grasp loses stability). NaN
+    /// until [`build_geometric`] has run at the evaluated state.
+    pub(crate) path_det: f64,
+    /// Whether [`build_geometric`] has run since the last [`evaluate`], so that M is
+    /// built once per evaluated state whoever asks first (the margins or the rate).
+    geometric_built: bool,
     pub(crate) dir: Direction,
     frozen: bool,
     evaluated_once: bool,
@@ -221,6 +229,8 @@ impl Workspace {
             ko_chol: None,
             kinv_p: Matrix6::zeros(),
             m_lu: None,
+            path_det: f64::NAN,
+            geometric_built: false,
             dir: Direction::force([0.0; 3]),
             frozen: false,
             evaluated_once: false,
@@ -269,6 +279,8 @@ pub(crate) fn evaluate(
     ws: &mut Evaluation,
 ) -> Result<()> {
     let n = grasp.n_contacts();
+    ws.geometric_built = false;
+    ws.path_det = f64::NAN;
     if ws.frozen && ws.evaluated_once {
         ws.w_o = ws.a_o * s.alpha;
         contact_components(&ws.grasp.layout, &ws.frames, s, &mut ws.f_c);
@@ -478,9 +490,11 @@ pub(crate) fn respond_geometric(
     respond(grasp, ws, &u, out)
 }
 
-/// Build and factor M = I - P Gamma T at the evaluated state `s` (see [`rate`]).
+/// Build and factor M = I - P Gamma T at the evaluated state `s` (see [`rate`]), once
+/// per [`evaluate`]: a second call at the same evaluated state returns at once. Also
+/// fills [`Evaluation::path_det`].
 pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> Result<()> {
-    if ws.frozen {
+    if ws.frozen || ws.geometric_built {
         return Ok(());
     }
     let n = grasp.n_contacts();
@@ -522,7 +536,9 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
         m.set_column(k, &(e - ws.p_range * gamma));
     }
     let lu = m.lu();
+    ws.path_det = lu.determinant();
     ws.m_lu = if lu.is_invertible() { Some(lu) } else { None };
+    ws.geometric_built = true;
     Ok(())
 }
 
