@@ -18,49 +18,17 @@
 
 use std::path::{Path, PathBuf};
 
-use graspwell::analysis::{Direction, TaskDirection};
+#[path = "support/cartesian_hand.rs"]
+mod cartesian_hand;
+use cartesian_hand::{directions, finger_toml, finger_urdf};
+
+/// Both fingers' gains, N/m.
+const KP: [f64; 3] = [1000.0, 400.0, 400.0];
+
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::planner::{
     Design, Outcome, Planner, PoseRange, SearchSpace, check_grasp, evaluate_candidate, workspace,
 };
-
-fn finger_urdf(name: &str, x: f64, axis: f64) -> String {
-    format!(
-        r#"  <link name="{name}_x"/><link name="{name}_y"/><link name="{name}_tip"/>
-  <joint name="{name}_jx" type="prismatic">
-    <parent link="palm"/><child link="{name}_x"/>
-    <origin xyz="{x} 0 0"/><axis xyz="{axis} 0 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jy" type="prismatic">
-    <parent link="{name}_x"/><child link="{name}_y"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jz" type="prismatic">
-    <parent link="{name}_y"/><child link="{name}_tip"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-"#
-    )
-}
-
-fn finger_toml(name: &str) -> String {
-    format!(
-        r#"[[finger]]
-name = "{name}"
-base = "palm"
-tip = "{name}_tip"
-tip_offset = [0.0, 0.0, 0.0]
-pad_radius = 0.005
-pad_compliance = {{ normal = 1.0e-5, tangential = 2.0e-5 }}
-kp = [1000.0, 400.0, 400.0]
-mu = 0.5
-
-"#
-    )
-}
 
 const SCENARIO: &str = r#"hand = "duo.toml"
 
@@ -90,35 +58,19 @@ fn setup(name: &str, search: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     let urdf = format!(
         "<robot name=\"duo\">\n  <link name=\"palm\">\n    <collision><origin xyz=\"0 0 -0.06\"/><geometry><box size=\"0.3 0.3 0.04\"/></geometry></collision>\n  </link>\n{}{}</robot>\n",
-        finger_urdf("left", -0.07, 1.0),
-        finger_urdf("right", 0.07, -1.0),
+        finger_urdf("left", -0.07, 0.0, 1.0),
+        finger_urdf("right", 0.07, 0.0, -1.0),
     );
     std::fs::write(d.join("duo.urdf"), urdf).unwrap();
     let hand = format!(
         "name = \"duo\"\nurdf = \"duo.urdf\"\n\n{}{}",
-        finger_toml("left"),
-        finger_toml("right")
+        finger_toml("left", KP),
+        finger_toml("right", KP)
     );
     std::fs::write(d.join("duo.toml"), hand).unwrap();
     let sc = d.join("scenario.toml");
     std::fs::write(&sc, format!("{SCENARIO}\n{search}")).unwrap();
     sc
-}
-
-fn directions() -> Vec<TaskDirection> {
-    [
-        ("+y", [0.0, 1.0, 0.0]),
-        ("-y", [0.0, -1.0, 0.0]),
-        ("+z", [0.0, 0.0, 1.0]),
-        ("-z", [0.0, 0.0, -1.0]),
-    ]
-    .iter()
-    .map(|(n, f)| TaskDirection {
-        name: n.to_string(),
-        direction: Direction::force(*f),
-        required: 1.0,
-    })
-    .collect()
 }
 
 fn load(p: &Path) -> Scenario {

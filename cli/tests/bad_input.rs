@@ -59,46 +59,26 @@ const POSE: &str = "examples/box_pose_plan.toml";
 
 const HAND_CMD: &[&str] = &["hand", HAND];
 const EVAL: &[&str] = &["evaluate", T1];
-const PLAN_CMD: &[&str] = &[
-    "plan",
-    PLAN,
-    "--task",
-    TASK,
-    "--budget",
-    "4",
-    "--threads",
-    "1",
-];
-const BOX_CMD: &[&str] = &[
-    "plan",
-    BOX,
-    "--task",
-    SHAPE_TASK,
-    "--budget",
-    "4",
-    "--threads",
-    "1",
-];
-const BOTTLE_CMD: &[&str] = &[
-    "plan",
-    BOTTLE,
-    "--task",
-    SHAPE_TASK,
-    "--budget",
-    "4",
-    "--threads",
-    "1",
-];
-const POSE_CMD: &[&str] = &[
-    "plan",
-    POSE,
-    "--task",
-    SHAPE_TASK,
-    "--budget",
-    "4",
-    "--threads",
-    "1",
-];
+/// `plan FILE --task TASK` with four candidates on one thread: enough to reach every
+/// check of the files, fast.
+macro_rules! plan_cmd {
+    ($file:expr, $task:expr) => {
+        &[
+            "plan",
+            $file,
+            "--task",
+            $task,
+            "--budget",
+            "4",
+            "--threads",
+            "1",
+        ]
+    };
+}
+const PLAN_CMD: &[&str] = plan_cmd!(PLAN, TASK);
+const BOX_CMD: &[&str] = plan_cmd!(BOX, SHAPE_TASK);
+const BOTTLE_CMD: &[&str] = plan_cmd!(BOTTLE, SHAPE_TASK);
+const POSE_CMD: &[&str] = plan_cmd!(POSE, SHAPE_TASK);
 const SQUEEZE_MOVE: &[&str] = &["optimize-squeeze", T1, "--task", MOVE];
 const SWEEP: &[&str] = &[
     "sweep", T1, "--param", "lambda", "--from", "10", "--to", "30", "--steps", "3",

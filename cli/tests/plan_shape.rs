@@ -12,52 +12,17 @@
 //! the -x face lies on the face's centre lines.
 
 use std::path::{Path, PathBuf};
+
+#[path = "../../tests/support/cartesian_hand.rs"]
+mod cartesian_hand;
+use cartesian_hand::{directions, finger_toml, finger_urdf};
 use std::process::Command;
 
-use graspwell::analysis::{Direction, TaskDirection};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::planner::{
     Design, Outcome, Placement, Planner, SearchSpace, evaluate_candidate, workspace,
 };
 use graspwell::shape::{BoxFace, SurfacePoint};
-
-fn finger_urdf(name: &str, x: f64, z: f64, axis: f64) -> String {
-    format!(
-        r#"  <link name="{name}_x"/><link name="{name}_y"/><link name="{name}_tip"/>
-  <joint name="{name}_jx" type="prismatic">
-    <parent link="palm"/><child link="{name}_x"/>
-    <origin xyz="{x} 0 {z}"/><axis xyz="{axis} 0 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jy" type="prismatic">
-    <parent link="{name}_x"/><child link="{name}_y"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jz" type="prismatic">
-    <parent link="{name}_y"/><child link="{name}_tip"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-"#
-    )
-}
-
-fn finger_toml(name: &str, kp: [f64; 3]) -> String {
-    format!(
-        r#"[[finger]]
-name = "{name}"
-base = "palm"
-tip = "{name}_tip"
-tip_offset = [0.0, 0.0, 0.0]
-pad_radius = 0.005
-pad_compliance = {{ normal = 1.0e-5, tangential = 2.0e-5 }}
-kp = {kp:?}
-mu = 0.5
-
-"#
-    )
-}
 
 const BOX: &str = r#"[object]
 kind = "rigid"
@@ -144,22 +109,6 @@ refine = 0.3
 finger = "left"
 region = [{ face = "-x", u = [-0.015, 0.015], v = [-0.025, 0.025] }]
 "#;
-
-fn directions() -> Vec<TaskDirection> {
-    [
-        ("+y", [0.0, 1.0, 0.0]),
-        ("-y", [0.0, -1.0, 0.0]),
-        ("+z", [0.0, 0.0, 1.0]),
-        ("-z", [0.0, 0.0, -1.0]),
-    ]
-    .iter()
-    .map(|(n, f)| TaskDirection {
-        name: n.to_string(),
-        direction: Direction::force(*f),
-        required: 1.0,
-    })
-    .collect()
-}
 
 fn load(p: &Path) -> Scenario {
     load_scenario(p).unwrap_or_else(|e| panic!("{e}"))
