@@ -13,6 +13,10 @@
 
 use std::path::PathBuf;
 
+#[path = "support/cartesian_hand.rs"]
+mod cartesian_hand;
+use cartesian_hand::{finger_urdf, finger_urdf_with};
+
 use graspwell::analysis::{Direction, TaskDirection};
 use graspwell::io::{Scenario, load_scenario};
 use graspwell::planner::{
@@ -20,33 +24,10 @@ use graspwell::planner::{
 };
 
 fn urdf(middle_collision: &str, tip_collision: &str) -> String {
-    let finger = |name: &str, x: f64, axis: f64, mid: &str, tip: &str| {
-        format!(
-            r#"  <link name="{name}_x"/>
-  <link name="{name}_y">{mid}</link>
-  <link name="{name}_tip">{tip}</link>
-  <joint name="{name}_jx" type="prismatic">
-    <parent link="palm"/><child link="{name}_x"/>
-    <origin xyz="{x} 0 0"/><axis xyz="{axis} 0 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jy" type="prismatic">
-    <parent link="{name}_x"/><child link="{name}_y"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="{name}_jz" type="prismatic">
-    <parent link="{name}_y"/><child link="{name}_tip"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-"#
-        )
-    };
     format!(
         "<robot name=\"g\">\n  <link name=\"palm\"><collision><origin xyz=\"0 0 -0.2\"/><geometry><box size=\"0.2 0.1 0.02\"/></geometry></collision></link>\n{}{}</robot>\n",
-        finger("left", -0.07, 1.0, middle_collision, tip_collision),
-        finger("right", 0.07, -1.0, "", "")
+        finger_urdf_with("left", -0.07, 0.0, 1.0, middle_collision, tip_collision),
+        finger_urdf("right", 0.07, 0.0, -1.0)
     )
 }
 

@@ -9,6 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
+#[path = "support/cartesian_hand.rs"]
+mod cartesian_hand;
+use cartesian_hand::finger_urdf;
+
 use graspwell::analysis::{
     ConstraintKind, Direction, Workspace, alpha_max, alpha_max_linear, preload,
 };
@@ -20,41 +24,14 @@ use nalgebra::{Isometry3, Vector3};
 const MU: f64 = 0.5;
 const SQUEEZE: f64 = 10.0;
 
-const URDF: &str = r#"<robot name="block_gripper">
-  <link name="palm"/>
-  <link name="left_x"/><link name="left_y"/><link name="left_tip"/>
-  <link name="right_x"/><link name="right_y"/><link name="right_tip"/>
-  <joint name="left_jx" type="prismatic">
-    <parent link="palm"/><child link="left_x"/>
-    <origin xyz="-0.07 0 0"/><axis xyz="1 0 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="left_jy" type="prismatic">
-    <parent link="left_x"/><child link="left_y"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="left_jz" type="prismatic">
-    <parent link="left_y"/><child link="left_tip"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="right_jx" type="prismatic">
-    <parent link="palm"/><child link="right_x"/>
-    <origin xyz="0.07 0 0"/><axis xyz="-1 0 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="right_jy" type="prismatic">
-    <parent link="right_x"/><child link="right_y"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-  <joint name="right_jz" type="prismatic">
-    <parent link="right_y"/><child link="right_tip"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
-  </joint>
-</robot>"#;
+/// The gripper: "left" pushing +x from x = -0.07 m, "right" pushing -x from +0.07 m.
+fn gripper_urdf() -> String {
+    format!(
+        "<robot name=\"block_gripper\">\n  <link name=\"palm\"/>\n{}{}</robot>",
+        finger_urdf("left", -0.07, 0.0, 1.0),
+        finger_urdf("right", 0.07, 0.0, -1.0)
+    )
+}
 
 const HAND: &str = r#"name = "block_gripper"
 urdf = "gripper.urdf"
@@ -92,7 +69,7 @@ fn dir(name: &str) -> PathBuf {
     ));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("gripper.urdf"), URDF).unwrap();
+    std::fs::write(d.join("gripper.urdf"), gripper_urdf()).unwrap();
     std::fs::write(d.join("gripper.toml"), HAND).unwrap();
     d
 }

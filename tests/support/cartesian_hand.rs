@@ -11,8 +11,16 @@ use graspwell::analysis::{Direction, TaskDirection};
 /// URDF lines of finger `name`: a chain of prismatic joints from `palm`, the first at
 /// (x, 0, z) m along `axis` times x of W, then along y and z of W, to link `{name}_tip`.
 pub fn finger_urdf(name: &str, x: f64, z: f64, axis: f64) -> String {
+    finger_urdf_with(name, x, z, axis, "", "")
+}
+
+/// [`finger_urdf`] with URDF elements (e.g. `<collision>`) inside the link `{name}_y`
+/// (`mid`, the middle of the chain) and the tip link (`tip`).
+pub fn finger_urdf_with(name: &str, x: f64, z: f64, axis: f64, mid: &str, tip: &str) -> String {
     format!(
-        r#"  <link name="{name}_x"/><link name="{name}_y"/><link name="{name}_tip"/>
+        r#"  <link name="{name}_x"/>
+  <link name="{name}_y">{mid}</link>
+  <link name="{name}_tip">{tip}</link>
   <joint name="{name}_jx" type="prismatic">
     <parent link="palm"/><child link="{name}_x"/>
     <origin xyz="{x} 0 {z}"/><axis xyz="{axis} 0 0"/>
