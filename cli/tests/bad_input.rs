@@ -445,6 +445,33 @@ const CASES: &[Case] = &[
         file: "<TASK>", field: "--task", also: &["required"] },
     Case { name: "cli_unknown_command", edits: &[], args: &["evalute", T1], code: 2,
         file: "'evalute'", field: "unrecognized subcommand", also: &[] },
+    // A contact type per contact (README "Soft-finger contacts"; the constraints
+    // worktree's rows, kept together): the [[contact]] entry's own contact model.
+    Case { name: "scn_contact_type_unknown",
+        edits: &[Replace(BOX, "finger = \"thumb\"", "finger = \"thumb\"\ncontact = \"sticky\"")], args: BOX_CMD,
+        code: 2, file: BOX, field: "contact[0].contact", also: &["unknown contact model 'sticky'", "\"point\" or \"soft\""] },
+    Case { name: "scn_contact_soft_without_friction_length",
+        edits: &[Replace(BOX, "finger = \"thumb\"", "finger = \"thumb\"\ncontact = \"soft\"\ntorsional_compliance = 0.5")], args: BOX_CMD,
+        code: 2, file: BOX, field: "contact[0].friction_length", also: &["is missing", "gives none in its hand file"] },
+    Case { name: "scn_contact_soft_negative_torsional_compliance",
+        edits: &[Replace(BOX, "finger = \"thumb\"", "finger = \"thumb\"\ncontact = \"soft\"\ntorsional_compliance = -0.5\nfriction_length = 0.004")], args: BOX_CMD,
+        code: 2, file: BOX, field: "contact[0].torsional_compliance", also: &["-0.5", ">= 0"] },
+    Case { name: "scn_contact_soft_negative_friction_length",
+        edits: &[Replace(BOX, "finger = \"thumb\"", "finger = \"thumb\"\ncontact = \"soft\"\ntorsional_compliance = 0.5\nfriction_length = -0.004")], args: BOX_CMD,
+        code: 2, file: BOX, field: "contact[0].friction_length", also: &["-0.004", "> 0"] },
+    Case { name: "scn_contact_torsion_on_a_point_contact",
+        edits: &[Replace(BOX, "finger = \"thumb\"", "finger = \"thumb\"\nfriction_length = 0.004")], args: BOX_CMD,
+        code: 2, file: BOX, field: "contact[0].friction_length", also: &["only meaningful for a soft-finger contact"] },
+    Case { name: "scn_contact_soft_on_a_beam",
+        edits: &[Replace(T1, "finger = \"f1\"", "finger = \"f1\"\ncontact = \"soft\"\ntorsional_compliance = 0.5\nfriction_length = 0.004")], args: EVAL,
+        code: 2, file: T1, field: "contact[0].contact", also: &["soft-finger contact", "beam"] },
+    // A tolerance below round-off at the grasp's scale, refused with the smallest that works.
+    Case { name: "scn_ik_tolerance_below_round_off",
+        edits: &[Replace(T1, "alpha_cap = 1000.0", "alpha_cap = 1000.0\nik_tolerance = 1e-20")], args: EVAL,
+        code: 2, file: T1, field: "analysis.ik_tolerance", also: &["below the round-off", "smallest value that works is"] },
+    Case { name: "scn_track_tolerance_below_round_off",
+        edits: &[Replace(T1, "alpha_cap = 1000.0", "alpha_cap = 1000.0\ntrack_tolerance = 1e-20")], args: EVAL,
+        code: 2, file: T1, field: "analysis.track_tolerance", also: &["below the round-off", "smallest value that works is"] },
 ];
 
 /// The commands above on the unedited files: each must succeed.

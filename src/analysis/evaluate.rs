@@ -173,9 +173,10 @@ pub struct Evaluation {
     pub w_o: Vector6<f64>,
     /// d w_ext,O / d alpha at the current pose: the direction in O.
     pub a_o: Vector6<f64>,
-    /// Smallest Cholesky pivot of K_O on range(G) relative to its largest diagonal
-    /// entry, or the r-th eigenvalue of G G^T over the first for a rank-deficient G:
-    /// the stability margin.
+    /// The stability measure (docs/model.md section 5.1 item 4,
+    /// `constraints::stability::measure`): the smallest squared Cholesky pivot of K_O
+    /// (on range(G)) symmetrically normalised by its diagonal, dimensionless in (0, 1];
+    /// 0 when the factorisation fails.
     pub stability: f64,
     /// Projector on range(G) (identity when G has full rank).
     pub(crate) p_range: Matrix6<f64>,
@@ -320,19 +321,14 @@ pub(crate) fn evaluate(
             p_null += v * v.transpose();
         }
         ws.p_range = Matrix6::identity() - p_null;
-        let lmax = eig.eigenvalues[idx[0]];
-        ws.stability = eig.eigenvalues[idx[g_rank - 1]] / lmax;
         k_o + p_null * scale
     };
     match Cholesky::new(k_mod) {
         Some(ch) => {
-            if g_rank >= 6 {
-                let l = ch.l_dirty();
-                ws.stability = (0..6)
-                    .map(|i| l[(i, i)] * l[(i, i)])
-                    .fold(f64::INFINITY, f64::min)
-                    / scale;
-            }
+            // Dimensionless and unit-free (docs/model.md section 5.1 item 4): on
+            // range(G) when G has rank r < 6, the projector's block scaled like K_O
+            // keeping the null directions' pivots of order 1.
+            ws.stability = super::constraints::stability::measure(&k_mod, ch.l_dirty());
             ws.kinv_p = ch.inverse() * ws.p_range;
             ws.ko_chol = Some(ch);
         }

@@ -159,8 +159,7 @@ pub fn preload(
         let fz = fi[2];
         // The cone vector's length: |(f_x, f_y)|, or |(f_x, f_y, m_n / e)| at a soft
         // contact (its elliptic cone, docs/model.md section 11.3).
-        let (t, _) = layout.model(i).cone_tangent(fi);
-        let t_len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+        let t_len = super::constraints::friction::tangent_norm(layout.model(i), fi);
         if fz <= 1e-9 {
             return Err(Error::PatternPulls {
                 contact: i,

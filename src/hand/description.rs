@@ -453,44 +453,126 @@ fn contact_model(
                     "is missing: a soft-finger contact needs its torsional friction length e (m), about 2/3 of the contact patch's radius".to_string(),
                 )
             })?;
-            if !c_r.is_finite() || c_r < 0.0 {
-                return Err((
-                    format!("{ff}.torsional_compliance"),
-                    format!("{c_r} must be finite and >= 0 rad/(N m)"),
-                ));
-            }
-            if c_r > MAX_TORSIONAL_COMPLIANCE {
-                return Err((
-                    format!("{ff}.torsional_compliance"),
-                    format!(
-                        "{c_r:e} rad/(N m) is above the largest accepted, {MAX_TORSIONAL_COMPLIANCE:e} rad/(N m)"
-                    ),
-                ));
-            }
-            if !(e.is_finite() && e > 0.0) {
-                return Err((
-                    format!("{ff}.friction_length"),
-                    format!(
-                        "{e} must be a finite length > 0 (m); a contact without torsional friction is contact = \"point\""
-                    ),
-                ));
-            }
-            if e > MAX_FRICTION_LENGTH {
-                return Err((
-                    format!("{ff}.friction_length"),
-                    format!(
-                        "{e:e} m is above the largest accepted, {MAX_FRICTION_LENGTH:e} m (a pad's contact patch is millimetres; unit error?)"
-                    ),
-                ));
-            }
-            Ok(ContactModel::Soft {
-                torsional_compliance: c_r,
-                friction_length: e,
-            })
+            soft_model(c_r, e, ff)
         }
         Some(other) => Err((
             format!("{ff}.contact"),
             format!("unknown contact model '{other}': expected \"point\" or \"soft\""),
         )),
     }
+}
+
+/// A soft-finger contact model with torsional compliance `c_r` (rad/(N m)) and friction
+/// length `e` (m), checked; `ff` is the field prefix of both (a hand file's
+/// `finger[i]`, a scenario's `contact[i]`).
+fn soft_model(
+    c_r: f64,
+    e: f64,
+    ff: &str,
+) -> std::result::Result<crate::contact::ContactModel, (String, String)> {
+    if !c_r.is_finite() || c_r < 0.0 {
+        return Err((
+            format!("{ff}.torsional_compliance"),
+            format!("{c_r} must be finite and >= 0 rad/(N m)"),
+        ));
+    }
+    if c_r > MAX_TORSIONAL_COMPLIANCE {
+        return Err((
+            format!("{ff}.torsional_compliance"),
+            format!(
+                "{c_r:e} rad/(N m) is above the largest accepted, {MAX_TORSIONAL_COMPLIANCE:e} rad/(N m)"
+            ),
+        ));
+    }
+    if !(e.is_finite() && e > 0.0) {
+        return Err((
+            format!("{ff}.friction_length"),
+            format!(
+                "{e} must be a finite length > 0 (m); a contact without torsional friction is contact = \"point\""
+            ),
+        ));
+    }
+    if e > MAX_FRICTION_LENGTH {
+        return Err((
+            format!("{ff}.friction_length"),
+            format!(
+                "{e:e} m is above the largest accepted, {MAX_FRICTION_LENGTH:e} m (a pad's contact patch is millimetres; unit error?)"
+            ),
+        ));
+    }
+    Ok(crate::contact::ContactModel::Soft {
+        torsional_compliance: c_r,
+        friction_length: e,
+    })
+}
+
+/// The contact model of a scenario's contact entry that overrides its finger's
+/// (README "Soft-finger contacts"): `kind` ("point" or "soft"), `c_r` (rad/(N m)) and
+/// `e` (m) as given in the entry, each falling back on the finger's hand-file value
+/// when the entry leaves it out. `None` when the entry gives none of them (the
+/// finger's model stands); the field (prefix `ff`, `contact[i]`) and what is wrong
+/// otherwise: an unknown type, torsional data on a point contact, a soft contact whose
+/// torsional data neither the entry nor the finger gives, a value out of range.
+pub fn contact_override(
+    finger: &crate::hand::Finger,
+    kind: Option<&str>,
+    c_r: Option<f64>,
+    e: Option<f64>,
+    ff: &str,
+) -> std::result::Result<Option<crate::contact::ContactModel>, (String, String)> {
+    use crate::contact::ContactModel;
+    if kind.is_none() && c_r.is_none() && e.is_none() {
+        return Ok(None);
+    }
+    let soft = match kind {
+        None => finger.contact.is_soft(),
+        Some("point") => false,
+        Some("soft") => true,
+        Some(other) => {
+            return Err((
+                format!("{ff}.contact"),
+                format!("unknown contact model '{other}': expected \"point\" or \"soft\""),
+            ));
+        }
+    };
+    if !soft {
+        for (name, v) in [("torsional_compliance", c_r), ("friction_length", e)] {
+            if v.is_some() {
+                return Err((
+                    format!("{ff}.{name}"),
+                    format!(
+                        "is only meaningful for a soft-finger contact, and finger '{}' makes this one a point contact: add contact = \"soft\" to this contact or remove it",
+                        finger.name
+                    ),
+                ));
+            }
+        }
+        return Ok(Some(ContactModel::Point));
+    }
+    let own = match finger.contact {
+        ContactModel::Soft {
+            torsional_compliance,
+            friction_length,
+        } => (Some(torsional_compliance), Some(friction_length)),
+        ContactModel::Point => (None, None),
+    };
+    let c_r = c_r.or(own.0).ok_or_else(|| {
+        (
+            format!("{ff}.torsional_compliance"),
+            format!(
+                "is missing: a soft-finger contact needs the pad's torsional compliance (rad/(N m)), and finger '{}' gives none in its hand file (it has a point contact there)",
+                finger.name
+            ),
+        )
+    })?;
+    let e = e.or(own.1).ok_or_else(|| {
+        (
+            format!("{ff}.friction_length"),
+            format!(
+                "is missing: a soft-finger contact needs its torsional friction length e (m), about 2/3 of the contact patch's radius, and finger '{}' gives none in its hand file (it has a point contact there)",
+                finger.name
+            ),
+        )
+    })?;
+    soft_model(c_r, e, ff).map(Some)
 }

@@ -4,7 +4,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
-use super::super::constraints::{Binding, ConstraintKind};
+use super::super::constraints::roots::AtStart;
+use super::super::constraints::{Binding, ConstraintKind, contact, energy, friction, joint};
 use super::super::evaluate::{Increment, Workspace, evaluate, respond};
 use super::super::{Grasp, Preloaded, Settings, TaskDirection};
 
@@ -215,44 +216,6 @@ pub(super) fn linearise(
 // Closed form for a fixed internal force.
 // ---------------------------------------------------------------------------------
 
-/// The largest a >= 0 such that p(x) = qa x^2 + qb x + qc <= 0 on [0, a] (infinite
-/// if p stays <= 0). p(0) within `tol` above zero counts as on the bound; above that
-/// the constraint is violated at 0 and the answer is 0.
-fn quad_limit(qa: f64, qb: f64, qc: f64, tol: f64) -> f64 {
-    if qc > tol {
-        return 0.0;
-    }
-    let qc = qc.min(0.0);
-    let scale = qa.abs().max(qb.abs()).max(qc.abs());
-    if scale == 0.0 {
-        return f64::INFINITY;
-    }
-    let (a, b, c) = (qa / scale, qb / scale, qc / scale);
-    if c == 0.0 {
-        // p(x) = x (a x + b): on the bound at 0.
-        return if b > 0.0 || (b == 0.0 && a > 0.0) {
-            0.0
-        } else if a > 0.0 {
-            -b / a
-        } else {
-            f64::INFINITY
-        };
-    }
-    if a == 0.0 {
-        return if b > 0.0 { -c / b } else { f64::INFINITY };
-    }
-    let disc = b * b - 4.0 * a * c;
-    if disc < 0.0 {
-        return f64::INFINITY;
-    }
-    let qq = -0.5 * (b + b.signum() * disc.sqrt());
-    let r2 = if qq != 0.0 { c / qq } else { f64::INFINITY };
-    [qq / a, r2]
-        .into_iter()
-        .filter(|r| *r > 0.0)
-        .fold(f64::INFINITY, f64::min)
-}
-
 impl Linearised {
     /// alpha_max along direction `j` from contact forces `f0` at alpha = 0 (closed form,
     /// the programme's constraints), capped at alpha_cap, with what limits it.
@@ -264,73 +227,61 @@ impl Linearised {
         let f_scale = f0.norm().max(1e-9);
         let tol_f = AT_BOUND * f_scale;
         let mut found: Vec<(f64, Binding)> = Vec::new();
-        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let within_f = AtStart::Within(tol_f);
         for c in 0..self.n {
             let (r, model) = (self.layout.range(c), self.layout.model(c));
-            // The cone vector of the contact's model (docs/model.md section 11.3).
-            let (t0, _) = model.cone_tangent(&f0.as_slice()[r.clone()]);
-            let (t1, _) = model.cone_tangent(&f1.as_slice()[r.clone()]);
-            let (z0, z1) = (f0[r.start + 2], f1[r.start + 2]);
+            let (c0, c1) = (&f0.as_slice()[r.clone()], &f1.as_slice()[r]);
             let at = |kind| Binding {
                 contact: Some(c),
                 ..Binding::of(kind)
             };
             found.push((
-                quad_limit(0.0, -z1, -z0, tol_f),
+                contact::crossing(c0, c1, within_f),
                 at(ConstraintKind::Contact),
             ));
-            let mu2 = self.mu[c] * self.mu[c];
-            let cone = quad_limit(
-                dot(&t1, &t1) - mu2 * z1 * z1,
-                2.0 * (dot(&t0, &t1) - mu2 * z0 * z1),
-                dot(&t0, &t0) - mu2 * z0 * z0,
-                AT_BOUND * f_scale * f_scale,
-            );
-            // The cone's quadratic also holds on the opposite nappe (f_z < 0).
-            let zero = if self.mu[c] > 0.0 {
-                quad_limit(0.0, -z1, -z0, tol_f)
-            } else {
-                f64::INFINITY
-            };
-            found.push((cone.min(zero), at(ConstraintKind::Friction)));
+            // The cone of the contact's model (docs/model.md section 11.3).
+            found.push((
+                friction::crossing(
+                    model,
+                    self.mu[c],
+                    c0,
+                    c1,
+                    AtStart::Within(AT_BOUND * f_scale * f_scale),
+                    within_f,
+                ),
+                at(ConstraintKind::Friction),
+            ));
         }
         if let Some((c_obj, _)) = &self.energy {
             let cf1 = c_obj * f1;
             let e0 = 0.5 * f0.dot(&(c_obj * f0));
             found.push((
-                quad_limit(
-                    0.5 * f1.dot(&cf1),
+                energy::crossing(
+                    e0,
                     f0.dot(&cf1),
-                    e0 - self.e_max,
-                    AT_BOUND * self.e_max,
+                    f1.dot(&cf1),
+                    self.e_max,
+                    AtStart::Within(AT_BOUND * self.e_max),
                 ),
                 Binding::of(ConstraintKind::Energy),
             ));
         }
         for &(k, lo, hi) in &self.limits {
-            let (q, d) = (self.q[k], self.dq[j][k]);
             let b = Binding {
                 joint: Some(k),
                 ..Binding::of(ConstraintKind::JointLimit)
             };
-            let up = if hi.is_finite() {
-                quad_limit(0.0, d, q - hi, 0.0)
-            } else {
-                f64::INFINITY
-            };
-            let down = if lo.is_finite() {
-                quad_limit(0.0, -d, lo - q, 0.0)
-            } else {
-                f64::INFINITY
-            };
-            found.push((up.min(down), b));
+            let at0 = AtStart::Within(0.0);
+            found.push((
+                joint::limit_crossing(self.q[k], self.dq[j][k], lo, hi, at0),
+                b,
+            ));
         }
         for &(k, e) in &self.efforts {
             let col = self.j.column(k);
             let (t0, t1) = (col.dot(f0), col.dot(f1));
-            let tol = AT_BOUND * e;
             found.push((
-                quad_limit(0.0, t1, t0 - e, tol).min(quad_limit(0.0, -t1, -t0 - e, tol)),
+                joint::effort_crossing(t0, t1, e, AtStart::Within(AT_BOUND * e)),
                 Binding {
                     joint: Some(k),
                     ..Binding::of(ConstraintKind::Effort)
@@ -426,24 +377,4 @@ pub(super) fn embed_object_compliance(
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::quad_limit;
-
-    #[test]
-    fn quadratic_limits() {
-        // (x - 2)(x + 1): negative at 0, limit 2.
-        assert!((quad_limit(1.0, -1.0, -2.0, 0.0) - 2.0).abs() < 1e-15);
-        // Violated at 0.
-        assert_eq!(quad_limit(1.0, 0.0, 1.0, 0.0), 0.0);
-        // On the bound at 0 and leaving it: 0; entering it: the other root.
-        assert_eq!(quad_limit(1.0, 1.0, 0.0, 0.0), 0.0);
-        assert!((quad_limit(1.0, -3.0, 0.0, 0.0) - 3.0).abs() < 1e-15);
-        // Never reached.
-        assert!(quad_limit(-1.0, 0.0, -1.0, 0.0).is_infinite());
-        // Linear 2x - 4.
-        assert!((quad_limit(0.0, 2.0, -4.0, 0.0) - 2.0).abs() < 1e-15);
-    }
 }

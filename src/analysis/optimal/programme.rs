@@ -8,6 +8,7 @@ use clarabel::solver::{
 };
 use nalgebra::DVector;
 
+use super::super::constraints::{energy, friction};
 use super::linearised::Linearised;
 
 use crate::error::{Error, Result};
@@ -222,10 +223,17 @@ impl Problem<'_> {
         // (mu_i f_z,i, f_x,i, f_y,i, m_n,i / e_i), exact (docs/model.md section 11.3).
         for i in 0..n {
             let o = lay.offset(i);
-            let mut cone = vec![f[o + 2].scaled(lin.mu[i]), f[o].clone(), f[o + 1].clone()];
-            if lay.model(i).is_soft() {
-                cone.push(f[o + 3].scaled(1.0 / lay.model(i).friction_length()));
-            }
+            let (parts, count) = friction::cone_rows(lay.model(i), lin.mu[i]);
+            let cone: Vec<Aff> = parts[..count]
+                .iter()
+                .map(|&(k, s)| {
+                    if s == 1.0 {
+                        f[o + k].clone()
+                    } else {
+                        f[o + k].scaled(s)
+                    }
+                })
+                .collect();
             rows.soc(&cone, hom);
         }
         // Energy: (sqrt(2 E_max), F f) in the second-order cone (sqrt(J)).
@@ -234,7 +242,7 @@ impl Problem<'_> {
         {
             let nx = self.nx();
             let mut cone = vec![Aff {
-                c: (2.0 * lin.e_max).sqrt(),
+                c: energy::cone_head(lin.e_max),
                 a: Vec::new(),
             }];
             for r in 0..fac.nrows() {

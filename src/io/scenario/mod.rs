@@ -179,6 +179,9 @@ struct ContactEntry {
     elevation: Option<f64>,
     mu: Option<f64>,
     kp: Option<Vec<f64>>,
+    contact: Option<String>,
+    torsional_compliance: Option<f64>,
+    friction_length: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -342,7 +345,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
     let hand_path = path.parent().unwrap_or(Path::new(".")).join(&file.hand);
     // A hand file that cannot be read is this file's `hand` field's fault; errors inside
     // a hand file that exists name that file.
-    let hand = load_hand(&hand_path).map_err(|e| match e {
+    let mut hand = load_hand(&hand_path).map_err(|e| match e {
         Error::Io { file, message } if file == hand_path => Error::input(
             src.clone(),
             "hand",
@@ -350,6 +353,28 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         ),
         other => other,
     })?;
+    // A contact's own contact model (`contact`, `torsional_compliance`,
+    // `friction_length`) overrides its finger's: each finger touches one contact, so
+    // the scenario's copy of the finger takes it (an unknown or repeated finger is
+    // reported with the contacts below).
+    let mut overridden = vec![false; file.contacts.len()];
+    for (i, c) in file.contacts.iter().enumerate() {
+        let Some(k) = hand.model.finger_index(&c.finger) else {
+            continue;
+        };
+        if let Some(m) = crate::hand::description::contact_override(
+            &hand.model.fingers[k],
+            c.contact.as_deref(),
+            c.torsional_compliance,
+            c.friction_length,
+            &format!("contact[{i}]"),
+        )
+        .map_err(|(f, m)| bad(&f, m))?
+        {
+            hand.model.fingers[k].contact = m;
+            overridden[i] = c.contact.is_some();
+        }
+    }
     let model = &hand.model;
 
     // Object pose.
@@ -504,10 +529,15 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         // Soft-finger contacts need an object whose frames do not turn with the
         // forces (docs/model.md section 11.3): the beam and the FE rod refuse them.
         if kind == "beam" && model.fingers[k].contact.is_soft() {
+            let (name, whence) = if overridden[i] {
+                ("contact", "contact = \"soft\" in this contact")
+            } else {
+                ("finger", "contact = \"soft\" in its hand file")
+            };
             return Err(bad(
-                &field("finger"),
+                &field(name),
                 format!(
-                    "finger '{}' has a soft-finger contact (contact = \"soft\" in its hand file), which the beam models (the paper's and the FE rod) do not support: use contact = \"point\" for it, or a rigid or matrix object",
+                    "finger '{}' has a soft-finger contact ({whence}), which the beam models (the paper's and the FE rod) do not support: use contact = \"point\" for it, or a rigid or matrix object",
                     c.finger
                 ),
             ));

@@ -1,6 +1,21 @@
 //! The constraints of docs/model.md section 5 as margins: each is >= 0 while it holds, is
 //! dimensionless, and is continuous along the path, so the first crossing of any of
 //! them is the root of their minimum.
+//!
+//! One file per family gives its margin, its first crossing on a linear path (linear
+//! mode and the cone programme's closed form, through the one quadratic-root routine of
+//! [`roots`]), its cone rows where the programme has them, and its label: [`contact`],
+//! [`friction`] (point and soft cones), [`energy`], [`stress`], [`stability`], [`joint`]
+//! (limits and efforts). This file holds the set of constraints of a grasp that the
+//! continuation evaluates, and the labels of results.
+
+pub(crate) mod contact;
+pub(crate) mod energy;
+pub(crate) mod friction;
+pub(crate) mod joint;
+pub(crate) mod roots;
+pub(crate) mod stability;
+pub(crate) mod stress;
 
 use super::Grasp;
 use super::continuation::AlphaMax;
@@ -36,13 +51,13 @@ impl ConstraintKind {
     /// A short human-readable name.
     pub fn describe(self) -> &'static str {
         match self {
-            ConstraintKind::Contact => "contact lost",
-            ConstraintKind::Friction => "friction",
-            ConstraintKind::Energy => "object energy",
-            ConstraintKind::Stress => "object stress",
-            ConstraintKind::Stability => "unstable",
-            ConstraintKind::JointLimit => "joint limit",
-            ConstraintKind::Effort => "joint effort",
+            ConstraintKind::Contact => contact::LABEL,
+            ConstraintKind::Friction => friction::LABEL,
+            ConstraintKind::Energy => energy::LABEL,
+            ConstraintKind::Stress => stress::LABEL,
+            ConstraintKind::Stability => stability::LABEL,
+            ConstraintKind::JointLimit => joint::LIMIT_LABEL,
+            ConstraintKind::Effort => joint::EFFORT_LABEL,
             ConstraintKind::Uncontrollable => "uncontrollable direction",
             ConstraintKind::Cap => "not reached",
         }
@@ -145,30 +160,10 @@ pub(crate) struct Constraints {
     pub margin: Vec<f64>,
     torques: Vec<f64>,
     /// Index in `ids` of the first stress section (stress sections are consecutive).
-    first_stress: usize,
+    pub first_stress: usize,
 }
 
-/// The FE rod of a grasp whose object has a stress limit.
-pub(crate) fn stress_limited<'g>(grasp: &'g Grasp) -> Option<&'g crate::object::FeContacts> {
-    match &grasp.object.kind {
-        crate::object::ObjectKind::Fe(fe) if fe.rod.allowable_stress().is_finite() => Some(fe),
-        _ => None,
-    }
-}
-
-/// Margin 1 - sigma / sigma_allow of stress section `k` at the evaluated state.
-pub(crate) fn stress_margin(grasp: &Grasp, k: usize, ws: &Evaluation) -> f64 {
-    match stress_limited(grasp) {
-        Some(fe) => {
-            let (s, _, _) = fe.stress_at(k, &grasp.object.x0_oc, &ws.frames, ws.f_c.as_slice());
-            1.0 - s / fe.rod.allowable_stress()
-        }
-        None => f64::INFINITY,
-    }
-}
-
-/// Stability margin below which K_O counts as singular.
-const STABILITY_FLOOR: f64 = 1e-10;
+pub(crate) use stress::stress_limited;
 
 impl Constraints {
     pub fn new(grasp: &Grasp) -> Self {
@@ -248,7 +243,8 @@ impl Constraints {
             let m = match id.kind {
                 ConstraintKind::Contact => {
                     let c = id.contact.unwrap_or(0);
-                    ws.f_c[ws.grasp.layout.offset(c) + 2] / f_scale
+                    let f = &ws.f_c.as_slice()[ws.grasp.layout.range(c)];
+                    contact::margin(f, f_scale)
                 }
                 // The contact's own cone: Coulomb's for a point contact, the elliptic
                 // soft-finger cone for a soft one (docs/model.md sections 5, 11.3).
@@ -256,25 +252,20 @@ impl Constraints {
                     let c = id.contact.unwrap_or(0);
                     let lay = &ws.grasp.layout;
                     let f = &ws.f_c.as_slice()[lay.range(c)];
-                    lay.model(c).friction_margin(grasp.mu[c], f) / f_scale
+                    friction::margin(lay.model(c), grasp.mu[c], f, f_scale)
                 }
-                ConstraintKind::Energy => 1.0 - object_energy(grasp, ws) / grasp.object.e_max,
-                ConstraintKind::Stress => stress_margin(grasp, k - self.first_stress, ws),
-                ConstraintKind::Stability => ws.stability - STABILITY_FLOOR,
+                ConstraintKind::Energy => {
+                    energy::margin(object_energy(grasp, ws), grasp.object.e_max)
+                }
+                ConstraintKind::Stress => stress::margin(grasp, k - self.first_stress, ws),
+                ConstraintKind::Stability => stability::margin(ws.stability),
                 ConstraintKind::JointLimit => {
                     let j = id.joint.unwrap_or(0);
-                    let jv = &grasp.hand.joints[j];
-                    let span = if jv.lower.is_finite() && jv.upper.is_finite() {
-                        (jv.upper - jv.lower).max(1e-9)
-                    } else {
-                        1.0
-                    };
-                    ((q[j] - jv.lower).min(jv.upper - q[j])) / span
+                    joint::limit_margin(&grasp.hand.joints[j], q[j])
                 }
                 ConstraintKind::Effort => {
                     let j = id.joint.unwrap_or(0);
-                    let e = grasp.hand.joints[j].effort;
-                    1.0 - self.torques[j].abs() / e
+                    joint::effort_margin(self.torques[j], grasp.hand.joints[j].effort)
                 }
                 ConstraintKind::Uncontrollable | ConstraintKind::Cap => f64::INFINITY,
             };
