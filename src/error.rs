@@ -489,6 +489,12 @@ pub enum FeRodError {
 /// Why an object model cannot be built from its data.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ObjectError {
+    /// Rolling at the contacts (docs/model.md 11.4) cannot be used on this object.
+    #[error("rolling at the contacts: {problem}")]
+    Rolling {
+        /// Why not.
+        problem: String,
+    },
     /// The beam model does not cover the contact layout.
     #[error("{0}")]
     Layout(#[from] LayoutError),

@@ -2,7 +2,8 @@
 //! derivatives and stress margins; docs/model.md section 11.2): the number of heap
 //! allocations of a path does not grow with its number of steps. The same counting
 //! global allocator and check as tests/no_alloc.rs (tests/support/no_alloc.rs), on the
-//! FE scenario with a stress limit that does not bind before alpha = 10 N.
+//! FE scenario with a stress limit that does not bind before alpha = 10 N, with the
+//! contacts at material points and with the pads rolling.
 
 use std::path::Path;
 
@@ -21,5 +22,11 @@ fn fe_rod_paths_allocate_the_same_whatever_their_number_of_steps() {
         1,
     );
     let sc = parse_scenario(&text, &path).unwrap();
+    no_alloc::check_paths_do_not_allocate(&sc);
+    // With the pads rolling on the rod (docs/model.md 11.4): its per-contact buffers are
+    // the workspace's.
+    let rolling = text.replacen("[analysis]", "[analysis]\nrolling = true", 1);
+    let sc = parse_scenario(&rolling, &path).unwrap();
+    assert!(sc.rolling);
     no_alloc::check_paths_do_not_allocate(&sc);
 }

@@ -2,11 +2,18 @@
 //! against closed forms: a sphere rolling on a plane (the contact point moves r theta),
 //! two spheres and a sphere on a cylinder (planar circles rolling: the arc is
 //! theta R r / (R + r)), and the common normal (the frame's turn relative to the
-//! object minus its turn relative to the pad is the relative rotation).
+//! object minus its turn relative to the pad is the relative rotation); the rolled
+//! contact frame of the analysis (`rolled_offset`, `relative_rotation`) against the
+//! exact rolling of a ball around a cylinder's section (first order: its point error
+//! falls as the square of the rotation).
 
-use graspwell::object::rolling::{cylinder, plane, roll, sphere, surface_curvature};
+use graspwell::object::rolling::{
+    check_curvature, cylinder, plane, relative_rotation, roll, rolled_offset, sphere,
+    surface_curvature,
+};
 use graspwell::shape::{Shape, SurfacePoint};
 use nalgebra::Vector3;
+use nalgebra::{Matrix2, UnitQuaternion};
 
 const TOL: f64 = 1e-14;
 
@@ -90,4 +97,70 @@ fn every_curved_shape_has_its_curvature() {
         surface_curvature(&Shape::Sphere { radius: r }, &ball),
         Some(sphere(r))
     );
+}
+
+#[test]
+fn the_rolled_frame_is_exact_rolling_to_first_order() {
+    // A ball of radius r rolls without sliding around the section of a cylinder of
+    // radius big (axis along the surface frame's x, the axis at (0, 0, big) in the
+    // frame: z points into the object). Turning the ball by theta about x relative to
+    // the cylinder carries its centre around the axis by psi = theta r / (big + r) (the
+    // coin around a coin), so the contact point sits at angle psi on the section:
+    // (0, +-big sin psi, big (1 - cos psi)), with the inward normal towards the axis.
+    let (big, r) = (0.005, 0.008);
+    let k = cylinder(big, 0.0);
+    let mut errors = Vec::new();
+    for theta in [0.02, 0.01, 0.005] {
+        let off = rolled_offset(&k, r, &Vector3::new(theta, 0.0, 0.0)).unwrap();
+        let psi = theta * r / (big + r);
+        let p = off.translation.vector;
+        let sign = p.y.signum();
+        let exact = Vector3::new(0.0, sign * big * psi.sin(), big * (1.0 - psi.cos()));
+        errors.push((p - exact).norm());
+        // The arc: r_eff theta with r_eff = big r / (big + r).
+        assert!((p.y.abs() - big * r / (big + r) * theta).abs() < 1e-15);
+        // The normal turns by exactly psi about the axis (circles: no higher terms).
+        let z = off.rotation * Vector3::z();
+        let z_exact = UnitQuaternion::from_scaled_axis(Vector3::x() * (sign * psi)) * Vector3::z();
+        assert!((z - z_exact).norm() < 1e-15, "{z} {z_exact}");
+        // The point lies on the normal line through the axis, to first order.
+        let axis_to_p = p - Vector3::new(0.0, 0.0, big);
+        assert!(axis_to_p.cross(&z).norm() < 2.0 * big * psi * psi);
+    }
+    // Second order: halving theta quarters the point's error.
+    for w in errors.windows(2) {
+        assert!((w[0] / w[1] - 4.0).abs() < 0.05, "{errors:?}");
+    }
+}
+
+#[test]
+fn the_relative_rotation_is_the_pads_turn_in_the_surface_frame() {
+    let r_ws = UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0);
+    let r_st0 = UnitQuaternion::from_euler_angles(-0.7, 0.2, 0.4);
+    for turn in [
+        Vector3::new(0.01, -0.02, 0.005),
+        Vector3::new(0.0, 0.0, 0.3),
+        Vector3::zeros(),
+    ] {
+        // The pad turned by `turn` about the surface frame's axes since the reference.
+        let r_wt = r_ws * UnitQuaternion::from_scaled_axis(turn) * r_st0;
+        let theta = relative_rotation(&r_ws, &r_wt, &r_st0);
+        assert!((theta - turn).norm() < 1e-14, "{theta} {turn}");
+        // Turning the object and the pad together changes nothing.
+        let common = UnitQuaternion::from_euler_angles(0.5, 0.1, -0.2);
+        let again = relative_rotation(&(common * r_ws), &(common * r_wt), &r_st0);
+        assert!((again - turn).norm() < 1e-14);
+    }
+}
+
+#[test]
+fn curvatures_must_be_convex_and_symmetric() {
+    assert!(check_curvature(&cylinder(0.01, 0.3)).is_none());
+    assert!(check_curvature(&sphere(0.02)).is_none());
+    assert!(check_curvature(&plane()).is_none());
+    assert!(check_curvature(&(-sphere(0.02))).is_some());
+    assert!(check_curvature(&Matrix2::new(1.0, 2.0, 0.0, 1.0)).is_some());
+    assert!(check_curvature(&Matrix2::new(f64::NAN, 0.0, 0.0, 1.0)).is_some());
+    // A saddle (one positive, one negative curvature) is not convex either.
+    assert!(check_curvature(&Matrix2::new(10.0, 0.0, 0.0, -1.0)).is_some());
 }

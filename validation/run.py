@@ -8,6 +8,12 @@ Run by hand, not in CI (minutes of simulation):
     python3 validation/run.py                 # every case, results in validation/results.json
     python3 validation/run.py --cases A,B     # a subset
     python3 validation/run.py --report        # reprint validation/results.md from results.json
+    python3 validation/run.py --reuse-oracle  # graspwell only, the oracle's numbers from results.json
+
+Every case runs graspwell twice: contacts at material points (`rolling = false`, the
+model of docs/model.md section 1.4) and pads rolling on the rod (`rolling = true`,
+section 11.4); a rigid rod is then given as a rigid cylinder shape along W's x, since
+rolling needs the surface's curvature.
 
 For every case below, it designs the hand for the layout with the oracle's own
 design_hand.py (../shared/oracles/mujoco, used from there), runs the oracle (a
@@ -28,7 +34,8 @@ Modelling correspondences and the differences that remain:
   in torsion (G J / h, nu = 0.33); graspwell's rod adds the axial compliance (1e-8 m/N,
   negligible against the hand's 1e-5);
 - the oracle's fingertips roll on the rod; graspwell's contact sticks at one material
-  point of the pad (docs/model.md section 1.4).
+  point of the pad (docs/model.md section 1.4) unless `rolling = true` (section 11.4),
+  the second graspwell column.
 """
 
 import argparse
@@ -139,8 +146,9 @@ def run_oracle(out, scenario, nproc):
         return json.load(fh), cmd
 
 
-def graspwell_files(out, sc, case, elements, model="fe"):
-    """graspwell hand and scenario for one object case of the oracle scenario."""
+def graspwell_files(out, sc, case, elements, model="fe", rolling=False):
+    """graspwell hand and scenario for one object case of the oracle scenario
+    (`rolling`: the pads roll, docs/model.md 11.4)."""
     fingers = sc["hand"]["fingers"]
     hand = [f'name = "{sc["name"]}_hand"', f'urdf = "{sc["hand"]["urdf"]}"', ""]
     for f in fingers:
@@ -166,8 +174,16 @@ def graspwell_files(out, sc, case, elements, model="fe"):
         pattern += [0.0, 0.0, c["squeeze_force"] / fmax]
     q0 = [q for f in fingers for q in f["q_contact"]]
     rigid = case["E"] is None
+    # A rigid rod that rolls needs its surface: a cylinder, whose axis is O's z, turned
+    # onto W's x by rpy = (0, pi/2, 0), so that p_O = R_WO^T p_W = (-z, y, x).
+    shaped = rigid and rolling
+    to_o = (lambda v: [-float(v[2]), float(v[1]), float(v[0])]) if shaped else (
+        lambda v: [float(x) for x in v])
     lines = ['hand = "hand.toml"', "", "[object]"]
-    if rigid:
+    if shaped:
+        lines += ['kind = "rigid"', 'shape = "cylinder"', f"radius = {ob['diameter'] / 2}",
+                  f"height = {ob['length']}", f"rpy = [0.0, {math.pi / 2}, 0.0]"]
+    elif rigid:
         lines += ['kind = "rigid"']
     else:
         lines += [
@@ -183,18 +199,19 @@ def graspwell_files(out, sc, case, elements, model="fe"):
     for c in contacts:
         lines += ["", "[[contact]]", f'finger = "{c["finger"]}"']
         if rigid:
-            lines += [f"point = {c['point']}", f"normal = {[float(v) for v in c['normal']]}"]
+            lines += [f"point = {to_o(c['point'])}", f"normal = {to_o(c['normal'])}"]
         else:
             side = "+y" if c["point"][1] > 0 else "-y"
             lines += [f"x = {c['point'][0]}", f'side = "{side}"']
     lines += ["", "[squeeze]", f"lambda = {fmax}", f"pattern = {pattern}", "steps = 20",
               "", "[analysis]", 'mode = "continuation"', "alpha_cap = 1000.0",
-              "alpha_tolerance = 1e-7", f"q_start = {q0}"]
+              "alpha_tolerance = 1e-7", f"q_start = {q0}", f"rolling = {str(rolling).lower()}"]
     dist = sc["disturbance"]
     for d, label in zip(dist["directions"], dist["direction_labels"]):
         n = math.sqrt(sum(v * v for v in d))
         lines += ["", "[[direction]]", f'name = "{label}"', f"force = {[v / n for v in d]}"]
-    tag = case["label"].replace("=", "_") + ("_paper" if model == "paper" else "")
+    tag = (case["label"].replace("=", "_") + ("_paper" if model == "paper" else "")
+           + ("_rolling" if rolling else ""))
     path = os.path.join(out, f"graspwell_{tag}.toml")
     with open(path, "w") as fh:
         fh.write("\n".join(lines) + "\n")
@@ -215,6 +232,8 @@ def main():
     ap.add_argument("--nproc", type=int, default=2)
     ap.add_argument("--elements", type=int, default=16)
     ap.add_argument("--report", action="store_true", help="only rewrite results.md")
+    ap.add_argument("--reuse-oracle", action="store_true",
+                    help="take the oracle's numbers from results.json instead of simulating")
     a = ap.parse_args()
     res_path = os.path.join(HERE, "results.json")
     if a.report:
@@ -231,17 +250,27 @@ def main():
         out, scenario = design(name, spec)
         with open(scenario) as fh:
             sc = json.load(fh)
-        oracle, ocmd = run_oracle(out, scenario, a.nproc)
+        if a.reuse_oracle:
+            # The simulation is deterministic: its numbers of the last full run.
+            by = {f"{r['object']} | {r['direction']}": {
+                "alpha_max": r["oracle_alpha_max"], "mode": r["oracle_mode"],
+                "failing_contact": r["oracle_failing_contact"],
+                "N_at_failure": r["oracle_N_at_failure"]}
+                for r in results["rows"] if r["case"] == name}
+        else:
+            oracle, ocmd = run_oracle(out, scenario, a.nproc)
+            results["cases"][name] = {
+                "spec": spec,
+                "oracle_command": "python3 " + " ".join(
+                    os.path.relpath(c, ROOT) if os.path.isabs(c) else c for c in ocmd[1:]),
+            }
+            by = {t["label"]: t for t in oracle["table"]}
         results["rows"] = [r for r in results["rows"] if r["case"] != name]
-        results["cases"][name] = {
-            "spec": spec,
-            "oracle_command": "python3 " + " ".join(
-                os.path.relpath(c, ROOT) if os.path.isabs(c) else c for c in ocmd[1:]),
-        }
-        by = {t["label"]: t for t in oracle["table"]}
         for case in sc["object"]["cases"]:
             gpath = graspwell_files(out, sc, case, a.elements)
             cells, gcmd = run_graspwell(gpath)
+            rolled, rcmd = run_graspwell(
+                graspwell_files(out, sc, case, a.elements, rolling=True))
             # The paper's beam model (section 3.3) on the same grasp, where its layout
             # rule (three contacts, two against one) holds.
             paper = None
@@ -262,24 +291,32 @@ def main():
                     "graspwell_command": " ".join(os.path.relpath(c, ROOT) if os.path.isabs(c)
                                                   else c for c in gcmd),
                 }
+                rg = rolled[k]
+                row["graspwell_rolling_alpha_max"] = rg["alpha_max"]
+                row["graspwell_rolling_binding"] = rg["binding_label"]
+                row["graspwell_rolling_command"] = " ".join(
+                    os.path.relpath(c, ROOT) if os.path.isabs(c) else c for c in rcmd)
                 if t:
                     row["diff_percent"] = 100.0 * (g["alpha_max"] - t["alpha_max"]) / t["alpha_max"]
+                    row["rolling_diff_percent"] = (
+                        100.0 * (rg["alpha_max"] - t["alpha_max"]) / t["alpha_max"])
                 if paper and t:
                     row["paper_model_alpha_max"] = paper[k]["alpha_max"]
                     row["paper_model_diff_percent"] = (
                         100.0 * (paper[k]["alpha_max"] - t["alpha_max"]) / t["alpha_max"])
                 results["rows"].append(row)
                 print(f"  {case['label']:9} {label:10} oracle {row['oracle_alpha_max']:.4f}  "
-                      f"graspwell {g['alpha_max']:.4f}  {row.get('diff_percent', float('nan')):+.2f} %",
-                      flush=True)
+                      f"graspwell {g['alpha_max']:.4f}  {row.get('diff_percent', float('nan')):+.2f} %"
+                      f"  rolling {rg['alpha_max']:.4f}  "
+                      f"{row.get('rolling_diff_percent', float('nan')):+.2f} %", flush=True)
         with open(res_path, "w") as fh:
             json.dump(results, fh, indent=1)
     write_report(results)
 
 
 def write_report(results):
-    lines = ["| case | object | direction | oracle alpha_max (N) | oracle fails at | graspwell FE (N) | graspwell binding | FE difference | paper model (N) | paper difference |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| case | object | direction | oracle alpha_max (N) | oracle fails at | graspwell FE (N) | graspwell binding | FE difference | FE rolling (N) | rolling difference | paper model (N) | paper difference |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in results["rows"]:
         pm = r.get("paper_model_alpha_max")
         pm = (f"{pm:.4f} | {r['paper_model_diff_percent']:+.2f} %" if pm is not None
@@ -287,7 +324,9 @@ def write_report(results):
         lines.append(
             f"| {r['case']} | {r['object']} | {r['direction']} | {r['oracle_alpha_max']:.4f} | "
             f"{r['oracle_failing_contact']} ({r['oracle_mode']}) | {r['graspwell_alpha_max']:.4f} | "
-            f"{r['graspwell_binding']} | {r.get('diff_percent', float('nan')):+.2f} % | {pm} |")
+            f"{r['graspwell_binding']} | {r.get('diff_percent', float('nan')):+.2f} % | "
+            f"{r.get('graspwell_rolling_alpha_max', float('nan')):.4f} | "
+            f"{r.get('rolling_diff_percent', float('nan')):+.2f} % | {pm} |")
     with open(os.path.join(HERE, "results_table.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -191,6 +191,9 @@ pub struct Evaluation {
     frames_tmp: Vec<Isometry3<f64>>,
     dp_tmp: Vec<Vector3<f64>>,
     basis_inc: Increment,
+    /// Rolling at the contacts (docs/model.md 11.4), `None` when the object does not
+    /// roll.
+    rolling: Option<super::rolling::RollingContacts>,
 }
 
 impl Workspace {
@@ -227,6 +230,7 @@ impl Workspace {
             frames_tmp: grasp.object.x0_oc.clone(),
             dp_tmp: vec![Vector3::zeros(); n],
             basis_inc: Increment::new(lay, nq),
+            rolling: super::rolling::RollingContacts::new(grasp),
         };
         Workspace {
             eval,
@@ -282,9 +286,25 @@ pub(crate) fn evaluate(
     ws.w_o = ws.a_o * s.alpha;
     let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
     grasp.object.contact_frames(&s.f_o, &w_f, &mut ws.frames);
-    contact_components(&ws.grasp.layout, &ws.frames, s, &mut ws.f_c);
     let _ = n;
     forward_kinematics(grasp.hand, &mut ws.hand, &s.q);
+    // --- rolling (docs/model.md 11.4, src/analysis/rolling.rs): begin ---
+    let p_tc = match ws.rolling.as_mut() {
+        Some(r) => {
+            r.roll(
+                grasp,
+                &ws.hand,
+                &s.x_wo,
+                !ws.evaluated_once,
+                p_tc,
+                &mut ws.frames,
+            );
+            &r.p_tc[..]
+        }
+        None => p_tc,
+    };
+    // --- rolling: end ---
+    contact_components(&ws.grasp.layout, &ws.frames, s, &mut ws.f_c);
     compute_grasp(
         grasp.hand,
         &ws.hand,
@@ -408,6 +428,10 @@ pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vect
         grasp
             .object
             .contact_frames(&s.f_o, &w_f, &mut ws.frames_tmp);
+        // --- rolling (docs/model.md 11.4): the last evaluation's offsets ---
+        if let Some(r) = &ws.rolling {
+            r.reapply(&mut ws.frames_tmp);
+        }
     }
     Vector6::new(w_f.x, w_f.y, w_f.z, w_m.x, w_m.y, w_m.z)
         + contact_wrench(&ws.grasp.layout, &ws.frames_tmp, s)

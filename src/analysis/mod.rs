@@ -14,6 +14,7 @@ mod evaluate;
 mod linear;
 mod optimal;
 mod preload;
+mod rolling;
 pub mod validate;
 
 pub use constraints::{

@@ -57,6 +57,10 @@ pub struct ObjectModel {
     pub c_obj: Option<DMatrix<f64>>,
     /// Largest elastic energy the object may store, E_max (J); infinite if unlimited.
     pub e_max: f64,
+    /// Per contact, the curvature of the surface there (1/m, in the undeformed contact
+    /// frame's tangent axes) when the pads roll (docs/model.md 11.4), `None`: each
+    /// contact stays at one material point (section 1.4).
+    rolling: Option<Vec<rolling::Curvature>>,
 }
 
 impl ObjectModel {
@@ -67,6 +71,7 @@ impl ObjectModel {
             x0_oc,
             c_obj: None,
             e_max: f64::INFINITY,
+            rolling: None,
         }
     }
 
@@ -100,6 +105,7 @@ impl ObjectModel {
             x0_oc,
             c_obj: Some(c_obj),
             e_max: f64::INFINITY,
+            rolling: None,
         })
     }
 
@@ -187,6 +193,7 @@ impl ObjectModel {
             x0_oc,
             c_obj: Some(c),
             e_max: f64::INFINITY,
+            rolling: None,
         })
     }
 
@@ -203,7 +210,46 @@ impl ObjectModel {
             x0_oc,
             c_obj: Some(c),
             e_max: f64::INFINITY,
+            rolling: None,
         })
+    }
+
+    /// The same object with the pads rolling on its surface (docs/model.md 11.4):
+    /// `curvature[i]` is the surface's curvature form at contact i (1/m, in the tangent
+    /// axes of its undeformed frame; [`rolling::surface_curvature`]). Errors: the
+    /// paper's beam (section 3.3 keeps material points, as the paper does), a count
+    /// other than one per contact, a curvature that is not finite, symmetric and
+    /// positive semi-definite.
+    pub fn with_rolling(mut self, curvature: Vec<rolling::Curvature>) -> Result<Self, ObjectError> {
+        if matches!(self.kind, ObjectKind::Beam(_)) {
+            return Err(ObjectError::Rolling {
+                problem: "the paper's beam model (object.model = \"paper\") keeps each contact at one material point, as the paper does; rolling applies to the FE rod and to objects with a shape".into(),
+            });
+        }
+        if curvature.len() != self.x0_oc.len() {
+            return Err(ObjectError::Rolling {
+                problem: format!(
+                    "{} curvatures for {} contacts",
+                    curvature.len(),
+                    self.x0_oc.len()
+                ),
+            });
+        }
+        for (i, k) in curvature.iter().enumerate() {
+            if let Some(p) = rolling::check_curvature(k) {
+                return Err(ObjectError::Rolling {
+                    problem: format!("the surface curvature at contact {i} {p}"),
+                });
+            }
+        }
+        self.rolling = Some(curvature);
+        Ok(self)
+    }
+
+    /// The surface curvature at each contact when the pads roll (docs/model.md 11.4),
+    /// `None` when contacts stay at material points.
+    pub fn rolling(&self) -> Option<&[rolling::Curvature]> {
+        self.rolling.as_deref()
     }
 
     /// Number of contacts.

@@ -20,10 +20,12 @@
 //! The spin theta . n moves neither point. graspwell's analysis keeps each contact at
 //! one material point of both bodies (docs/model.md section 1.4), i.e. d = 0 and
 //! phi_obj = 0: this module gives what that leaves out, for every shape with a curved
-//! surface ([`surface_curvature`]). It is not wired into the geometry update
-//! (docs/model.md 11.4 says why and what it would change).
+//! surface ([`surface_curvature`]). With `[analysis] rolling = true` the analysis
+//! uses it in every evaluation (src/analysis/rolling.rs, docs/model.md 11.4):
+//! [`relative_rotation`] gives theta from the poses of the pad and of the surface, and
+//! [`rolled_offset`] the contact frame it moves to.
 
-use nalgebra::{Matrix2, Vector2, Vector3};
+use nalgebra::{Isometry3, Matrix2, Translation3, UnitQuaternion, Vector2, Vector3};
 
 use crate::shape::{Shape, SurfacePoint};
 
@@ -100,4 +102,57 @@ pub fn roll(k_object: &Curvature, k_pad: &Curvature, theta: &Vector3<f64>) -> Op
         phi_object,
         phi_pad,
     })
+}
+
+/// The rotation vector theta of the pad relative to the object's surface since a
+/// reference (rad, components in the surface frame S, i.e. the contact frame's axes
+/// before rolling): with R_WS the surface's material frame in W (the object's pose
+/// times its deformed contact frame, docs/model.md 11.2 (F5)), R_WT the pad's tip
+/// link and `r_st0` = R_WS^T R_WT at the reference,
+/// theta = log(R_WS^T R_WT R_ST0^T).
+pub fn relative_rotation(
+    r_ws: &UnitQuaternion<f64>,
+    r_wt: &UnitQuaternion<f64>,
+    r_st0: &UnitQuaternion<f64>,
+) -> Vector3<f64> {
+    (r_ws.inverse() * r_wt * r_st0.inverse()).scaled_axis()
+}
+
+/// The rolled contact frame X_SC in the surface's material frame S (m, rad) for a
+/// spherical pad of radius `rho` (m) turned by `theta` (rad, S components, see
+/// [`relative_rotation`]) on a surface of curvature `k_object`: the origin moved by
+/// the tangential d of (R1) and the axes turned by phi_obj. First order in theta, like
+/// (R1): the point stays in the tangent plane (it leaves a surface of radius R by
+/// |d|^2 / (2 R)). `None` when K_obj + I / rho is singular, which a curvature that is
+/// positive semi-definite ([`check_curvature`]) and rho > 0 rule out.
+pub fn rolled_offset(
+    k_object: &Curvature,
+    rho: f64,
+    theta: &Vector3<f64>,
+) -> Option<Isometry3<f64>> {
+    let r = roll(k_object, &sphere(rho), theta)?;
+    Some(Isometry3::from_parts(
+        Translation3::new(r.d.x, r.d.y, 0.0),
+        UnitQuaternion::from_scaled_axis(r.phi_object),
+    ))
+}
+
+/// What is wrong with a curvature form for rolling, if anything: it must be finite,
+/// symmetric and positive semi-definite (a convex surface: the pad touches it from
+/// outside, so K_obj + K_pad is positive definite for any pad).
+pub fn check_curvature(k: &Curvature) -> Option<&'static str> {
+    if k.iter().any(|v| !v.is_finite()) {
+        return Some("has a non-finite entry");
+    }
+    let scale = k.abs().max().max(f64::MIN_POSITIVE);
+    if (k[(0, 1)] - k[(1, 0)]).abs() > 1e-12 * scale {
+        return Some("is not symmetric");
+    }
+    // A symmetric 2 x 2 matrix is positive semi-definite when its trace and its
+    // determinant are >= 0.
+    let tol = 1e-12 * scale;
+    if k.trace() < -tol || k.determinant() < -tol * scale {
+        return Some("is not positive semi-definite (a concave surface)");
+    }
+    None
 }

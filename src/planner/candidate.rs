@@ -231,7 +231,8 @@ impl Reason {
             Error::PreloadEnergy { .. } => Reason::Energy,
             Error::Object(o) => match o {
                 ObjectError::Layout(_) => Reason::Layout,
-                ObjectError::YoungModulus { .. }
+                ObjectError::Rolling { .. }
+                | ObjectError::YoungModulus { .. }
                 | ObjectError::SecondMoment { .. }
                 | ObjectError::BendingStiffness { .. }
                 | ObjectError::MatrixShape { .. }

@@ -58,6 +58,7 @@ impl Scenario {
             Error::PreloadEnergy { .. } => "object.e_max (or squeeze.lambda)".to_string(),
             Error::Object(o) => match o {
                 ObjectError::Layout(_) => "contact".to_string(),
+                ObjectError::Rolling { .. } => "analysis.rolling".to_string(),
                 ObjectError::YoungModulus { .. } => "object.young_modulus".to_string(),
                 ObjectError::SecondMoment { .. } => "object.j_z".to_string(),
                 ObjectError::BendingStiffness { .. } => {
@@ -107,6 +108,7 @@ impl Scenario {
         let object = self
             .object
             .model(self.x0_oc.clone(), e, self.e_max)
+            .and_then(|o| self.with_rolling(o, &self.surface_points))
             .map_err(|err| self.locate_error(err.into()))?;
         Ok(Grasp {
             hand: &self.hand.model,
@@ -116,6 +118,35 @@ impl Scenario {
             kp: self.kp.clone(),
             mu: self.mu.clone(),
         })
+    }
+
+    /// `object` with the pads rolling when the scenario says so (`analysis.rolling`,
+    /// docs/model.md 11.4): the curvature of the scenario's shape at each contact's
+    /// surface point `points[i]`; `object` unchanged otherwise.
+    pub fn with_rolling(
+        &self,
+        object: ObjectModel,
+        points: &[SurfacePoint],
+    ) -> std::result::Result<ObjectModel, ObjectError> {
+        if !self.rolling {
+            return Ok(object);
+        }
+        let Some(shape) = &self.shape else {
+            return Err(ObjectError::Rolling {
+                problem: "the object has no shape".into(),
+            });
+        };
+        let k = points
+            .iter()
+            .map(|p| {
+                crate::object::rolling::surface_curvature(shape, p).ok_or_else(|| {
+                    ObjectError::Rolling {
+                        problem: format!("no curvature of the shape at {p:?}"),
+                    }
+                })
+            })
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        object.with_rolling(k)
     }
 
     /// The grasp and the squeeze of variant `k` (0 <= k < `variants.len()`), with its

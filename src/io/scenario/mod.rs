@@ -199,6 +199,8 @@ struct AnalysisEntry {
     ik_tolerance: Option<f64>,
     track_tolerance: Option<f64>,
     q_start: Option<Vec<f64>>,
+    /// Pads roll on the object's surface (docs/model.md 11.4).
+    rolling: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -316,6 +318,10 @@ pub struct Scenario {
     pub settings: Settings,
     /// Analyse in linear mode (closed form) instead of the continuation.
     pub linear: bool,
+    /// The pads roll on the object's surface (`analysis.rolling`, docs/model.md 11.4):
+    /// every grasp of the scenario gets the surface curvatures of its contacts
+    /// ([`crate::object::ObjectModel::with_rolling`]). Off for the paper's beam.
+    pub rolling: bool,
     /// Where inverse kinematics starts (rad or m).
     pub q_start: Vec<f64>,
     /// The disturbance directions (table rows).
@@ -822,6 +828,23 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         settings.preload_steps = n;
     }
     let a = &file.analysis;
+    // Rolling needs the surface's curvature at each contact, and is not the paper's
+    // model (docs/model.md 11.4).
+    let rolling = a.rolling.unwrap_or(false);
+    if rolling {
+        if shape.is_none() {
+            return Err(bad(
+                "analysis.rolling",
+                "rolling at the contacts needs the object's surface: give the object a shape (object.shape), or a beam".into(),
+            ));
+        }
+        if matches!(object, ObjectSpec::Beam { fe: None, .. }) {
+            return Err(bad(
+                "analysis.rolling",
+                "the paper's beam model (object.model = \"paper\") keeps each contact at one material point, as the paper does: rolling applies to the FE rod (object.model = \"fe\") and to objects with a shape".into(),
+            ));
+        }
+    }
     let linear = match a.mode.as_deref() {
         None | Some("continuation") => false,
         Some("linear") => true,
@@ -954,6 +977,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario> {
         },
         settings,
         linear,
+        rolling,
         q_start,
         directions,
         search: file.search,
