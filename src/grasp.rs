@@ -201,6 +201,25 @@ pub struct GraspData {
     /// L^-1 G^T (m x 6), with C = L L^T.
     y: DMatrix<f64>,
     chol: DMatrix<f64>,
+    /// The diagonal blocks of C found by the last [`stiffness`] (start, length):
+    /// contiguous runs of components that no entry of C couples to another run. A rigid
+    /// object's C is block-diagonal by finger (J is, and C_tip is per contact), and its
+    /// Cholesky factor is then the blocks' factors: the factorisation and the
+    /// triangular solves skip the zero blocks (capacity m, never reallocated).
+    blocks: Vec<(usize, usize)>,
+    /// The pairs of contacts (i <= j) and joint variables through which J C_q J^T
+    /// couples them, in the order [`contact_compliance`] visits them, for the fingers
+    /// and hand of `couplings_of` (rebuilt only when those change).
+    couplings: Vec<Coupling>,
+    couplings_of: (usize, Vec<usize>),
+}
+
+/// One term of J C_q J^T: contacts `i <= j` share the joint variable `v`.
+#[derive(Debug, Clone, Copy)]
+struct Coupling {
+    i: usize,
+    j: usize,
+    v: usize,
 }
 
 impl GraspData {
@@ -223,6 +242,9 @@ impl GraspData {
             y: DMatrix::zeros(m, 6),
             kgt: DMatrix::zeros(m, 6),
             chol: DMatrix::zeros(m, m),
+            blocks: Vec::with_capacity(m.max(1)),
+            couplings: Vec::new(),
+            couplings_of: (0, Vec::new()),
         }
     }
 }
@@ -311,34 +333,50 @@ pub fn contact_compliance(
         }
     }
     // J is block-sparse: contact i's rows are nonzero only in the variables of finger
-    // i's chain, so only pairs of contacts that share a variable couple.
+    // i's chain, so only pairs of contacts that share a variable couple. Which pairs do
+    // depends on the fingers alone: found once, not at every state of a path.
+    let key = (model as *const HandModel as usize, fingers);
+    if gd.couplings_of.0 != key.0 || gd.couplings_of.1 != key.1 {
+        gd.couplings = couplings(model, fingers);
+        gd.couplings_of = (key.0, fingers.to_vec());
+    }
+    for &Coupling { i, j, v } in &gd.couplings {
+        let inv_kp = 1.0 / kp[v];
+        let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
+        let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
+        for a in 0..di {
+            let ja = gd.j[(oi + a, v)] * inv_kp;
+            for b in 0..dj {
+                let jb = gd.j[(oj + b, v)];
+                gd.c[(oi + a, oj + b)] += ja * jb;
+                if i != j {
+                    gd.c[(oj + b, oi + a)] += ja * jb;
+                }
+            }
+        }
+    }
+}
+
+/// The terms of J C_q J^T (docs/model.md section 1) of contacts on `fingers`: every
+/// pair i <= j and every variable of finger i's chain (once, in chain order; a mimic
+/// may repeat it) that finger j's chain has too.
+fn couplings(model: &HandModel, fingers: &[usize]) -> Vec<Coupling> {
     let n = fingers.len();
+    let mut out = Vec::new();
     for i in 0..n {
         let chain_i = &model.fingers[fingers[i]].joints;
         for j in i..n {
             let chain_j = &model.fingers[fingers[j]].joints;
             for (ci, cj) in chain_i.iter().enumerate() {
                 let v = cj.var;
-                // Each variable once per chain (a mimic may repeat it).
                 if chain_i[..ci].iter().any(|c| c.var == v) || !chain_j.iter().any(|c| c.var == v) {
                     continue;
                 }
-                let inv_kp = 1.0 / kp[v];
-                let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
-                let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
-                for a in 0..di {
-                    let ja = gd.j[(oi + a, v)] * inv_kp;
-                    for b in 0..dj {
-                        let jb = gd.j[(oj + b, v)];
-                        gd.c[(oi + a, oj + b)] += ja * jb;
-                        if i != j {
-                            gd.c[(oj + b, oi + a)] += ja * jb;
-                        }
-                    }
-                }
+                out.push(Coupling { i, j, v });
             }
         }
     }
+    out
 }
 
 /// K_O = G K G^T into `gd.k_o` (and K = C^-1 into `gd.k` if `gd.want_k`).
@@ -356,20 +394,24 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
         y,
         kgt,
         k_o,
+        blocks,
         ..
     } = gd;
+    diagonal_blocks(m, c.as_slice(), blocks);
     let (c, g) = (c.as_slice(), g.as_slice());
     let (l, y, kgt) = (chol.as_mut_slice(), y.as_mut_slice(), kgt.as_mut_slice());
     // The usual contact counts get a copy of the kernel with m a constant: its loops
     // unroll, which on these tiny matrices matters more than the arithmetic (8: two
     // soft contacts, the parallel gripper's).
+    let b = &blocks[..];
     let ok = match m {
-        6 => stiffness_kernel(6, c, g, l, y, kgt, k_o),
-        8 => stiffness_kernel(8, c, g, l, y, kgt, k_o),
-        9 => stiffness_kernel(9, c, g, l, y, kgt, k_o),
-        12 => stiffness_kernel(12, c, g, l, y, kgt, k_o),
-        15 => stiffness_kernel(15, c, g, l, y, kgt, k_o),
-        _ => stiffness_kernel(m, c, g, l, y, kgt, k_o),
+        6 => stiffness_kernel(6, b, c, g, l, y, kgt, k_o),
+        8 => stiffness_kernel(8, b, c, g, l, y, kgt, k_o),
+        9 => stiffness_kernel(9, b, c, g, l, y, kgt, k_o),
+        12 => stiffness_kernel(12, b, c, g, l, y, kgt, k_o),
+        15 => stiffness_kernel(15, b, c, g, l, y, kgt, k_o),
+        16 => stiffness_kernel(16, b, c, g, l, y, kgt, k_o),
+        _ => stiffness_kernel(m, b, c, g, l, y, kgt, k_o),
     };
     if let Err(pivot) = ok {
         let (contact, axis) = layout.locate(pivot);
@@ -381,16 +423,45 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
     Ok(())
 }
 
+/// The diagonal blocks of the m x m column-major `c` (its lower triangle, which is
+/// what the factorisation reads) into `blocks`: a cut at p where no entry below the
+/// diagonal joins a component before p to one at or after it. Without allocation
+/// (`blocks` has capacity m).
+fn diagonal_blocks(m: usize, c: &[f64], blocks: &mut Vec<(usize, usize)>) {
+    blocks.clear();
+    let mut start = 0;
+    let mut reach = 0;
+    for col in 0..m {
+        // The last row of this column's nonzero entries below the diagonal.
+        for r in (col + 1..m).rev() {
+            if c[col * m + r] != 0.0 {
+                reach = reach.max(r);
+                break;
+            }
+        }
+        if reach <= col {
+            blocks.push((start, col + 1 - start));
+            start = col + 1;
+            reach = col + 1;
+        }
+    }
+}
+
 /// The work of [`stiffness`] on column-major slices, m contact wrench components:
 /// the Cholesky factor L of C into `l` (lower triangle; the strict upper triangle keeps
 /// C's entries), Y = L^-1 G^T into `y` (m x 6), K_O = Y^T Y and K G^T = L^-T Y into
-/// `kgt` (m x 6); six triangular solves, no inverse. Returns the index of the failing
+/// `kgt` (m x 6); six triangular solves, no inverse. C is block-diagonal with the
+/// `blocks` of [`diagonal_blocks`], and so is L: every inner product runs over its
+/// block only, which drops terms that are exact zeros (the result is that of the
+/// dense factorisation, to the sign of a zero). Returns the index of the failing
 /// pivot if C is not numerically positive definite (a pivot <= 1e-13 times its largest
 /// diagonal entry, or NaN; a non-finite or all-zero diagonal fails at its first bad
 /// entry).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn stiffness_kernel(
     m: usize,
+    blocks: &[(usize, usize)],
     c: &[f64],
     g: &[f64],
     l: &mut [f64],
@@ -406,33 +477,46 @@ fn stiffness_kernel(
         return Err((0..m).find(|&i| !l[i * m + i].is_finite()).unwrap_or(0));
     }
     let tol = 1e-13 * scale;
-    // L(i, j) is l[j * m + i].
-    for j in 0..m {
-        let mut d = l[j * m + j];
-        for k in 0..j {
-            d -= l[k * m + j] * l[k * m + j];
-        }
-        if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
-            return Err(j);
-        }
-        let d = d.sqrt();
-        l[j * m + j] = d;
-        for i in j + 1..m {
-            let mut s = l[j * m + i];
-            for k in 0..j {
-                s -= l[k * m + i] * l[k * m + j];
+    for &(a, len) in blocks {
+        let e = a + len;
+        // L(i, j) is l[j * m + i].
+        for j in a..e {
+            let mut d = l[j * m + j];
+            for k in a..j {
+                d -= l[k * m + j] * l[k * m + j];
             }
-            l[j * m + i] = s / d;
-        }
-    }
-    // Y = L^-1 G^T: column c of Y from row c of G (G is 6 x m).
-    for col in 0..6 {
-        for r in 0..m {
-            let mut v = g[6 * r + col];
-            for k in 0..r {
-                v -= l[k * m + r] * y[col * m + k];
+            if d.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+                return Err(j);
             }
-            y[col * m + r] = v / l[r * m + r];
+            let d = d.sqrt();
+            l[j * m + j] = d;
+            for i in j + 1..e {
+                let mut s = l[j * m + i];
+                for k in a..j {
+                    s -= l[k * m + i] * l[k * m + j];
+                }
+                l[j * m + i] = s / d;
+            }
+        }
+        // Y = L^-1 G^T: column c of Y from row c of G (G is 6 x m).
+        for col in 0..6 {
+            for r in a..e {
+                let mut v = g[6 * r + col];
+                for k in a..r {
+                    v -= l[k * m + r] * y[col * m + k];
+                }
+                y[col * m + r] = v / l[r * m + r];
+            }
+        }
+        // K G^T = L^-T Y: back substitution, L^T's row r is L's column r.
+        for col in 0..6 {
+            for r in (a..e).rev() {
+                let mut v = y[col * m + r];
+                for k in r + 1..e {
+                    v -= l[r * m + k] * kgt[col * m + k];
+                }
+                kgt[col * m + r] = v / l[r * m + r];
+            }
         }
     }
     for r in 0..6 {
@@ -443,16 +527,6 @@ fn stiffness_kernel(
             }
             k_o[(r, col)] = v;
             k_o[(col, r)] = v;
-        }
-    }
-    // K G^T = L^-T Y: back substitution, L^T's row r is L's column r.
-    for col in 0..6 {
-        for r in (0..m).rev() {
-            let mut v = y[col * m + r];
-            for k in r + 1..m {
-                v -= l[r * m + k] * kgt[col * m + k];
-            }
-            kgt[col * m + r] = v / l[r * m + r];
         }
     }
     Ok(())

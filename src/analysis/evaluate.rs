@@ -333,7 +333,7 @@ pub(crate) fn evaluate(
                     .fold(f64::INFINITY, f64::min)
                     / scale;
             }
-            ws.kinv_p = ch.inverse() * ws.p_range;
+            ws.kinv_p = cholesky_inverse(ch.l_dirty()) * ws.p_range;
             ws.ko_chol = Some(ch);
         }
         None => {
@@ -343,6 +343,53 @@ pub(crate) fn evaluate(
     }
     ws.evaluated_once = true;
     Ok(())
+}
+
+/// One state evaluation (docs/model.md section 2: the load in O, contact frames, forward
+/// kinematics, G, J, C, K_O and its factorisation) at the preloaded state of `pre` with
+/// the load magnitude `alpha` (N or N m) along `dir`, geometry updated; returns the
+/// stability margin (dimensionless). A hook for benches/real_hands.rs, which times the
+/// evaluation alone: the analysis calls the evaluation itself.
+#[doc(hidden)]
+pub fn evaluate_preloaded(
+    grasp: &Grasp,
+    pre: &super::Preloaded,
+    dir: &Direction,
+    alpha: f64,
+    ws: &mut Workspace,
+) -> Result<f64> {
+    ws.eval.start_path(*dir, false);
+    let s = &mut ws.path.y_n;
+    s.copy_from(&pre.state);
+    s.alpha = alpha;
+    evaluate(grasp, &pre.p_tc, pre.g_rank, s, &mut ws.eval)?;
+    Ok(ws.eval.stability)
+}
+
+/// The inverse of L L^T from the Cholesky factor `l` (its lower triangle), with the
+/// operations of nalgebra's `Cholesky::inverse` in the same order (a forward
+/// substitution by columns, then a back substitution by inner products from +0), so the
+/// result is the same to the bit, on fixed-size loops instead of its generic views.
+fn cholesky_inverse(l: &Matrix6<f64>) -> Matrix6<f64> {
+    let mut x: Matrix6<f64> = Matrix6::identity();
+    for c in 0..6 {
+        for i in 0..6 {
+            let coeff = x[(i, c)] / l[(i, i)];
+            x[(i, c)] = coeff;
+            for k in i + 1..6 {
+                // nalgebra: y = a x + y, the same sum (addition commutes exactly).
+                x[(k, c)] += -coeff * l[(k, i)];
+            }
+        }
+        for i in (0..6).rev() {
+            let mut dot: f64 = 0.0;
+            for k in i + 1..6 {
+                dot += l[(k, i)] * x[(k, c)];
+            }
+            x[(i, c)] = (x[(i, c)] - dot) / l[(i, i)];
+        }
+    }
+    x
 }
 
 /// The stacked contact components of state `s` in the contact frames `frames` (the

@@ -20,6 +20,8 @@ pub use constraints::{
     Binding, ConstraintKind, UNCONTROLLABLE_REMEDY, describe_wrench, label, result_label,
 };
 pub use continuation::{AlphaMax, LimitState, Stepping, alpha_max, integrate_to};
+#[doc(hidden)]
+pub use evaluate::evaluate_preloaded;
 pub use evaluate::{State, Workspace};
 pub use linear::alpha_max_linear;
 pub use optimal::{

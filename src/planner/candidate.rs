@@ -625,6 +625,20 @@ pub(crate) fn evaluate_design(
     ws: &mut Workspace,
     prune_at: f64,
 ) -> (Outcome, usize) {
+    let (outcome, n, _) = evaluate_design_traced(scenario, design, directions, ws, prune_at);
+    (outcome, n)
+}
+
+/// [`evaluate_design`], also returning the margins of the directions evaluated, in
+/// order (a failing direction has none): with them, [`reprune`] gives the outcome that
+/// any higher `prune_at` would have given, without evaluating again.
+pub(crate) fn evaluate_design_traced(
+    scenario: &Scenario,
+    design: &Design,
+    directions: &[TaskDirection],
+    ws: &mut Workspace,
+    prune_at: f64,
+) -> (Outcome, usize, Vec<f64>) {
     let prepared = match prepare(scenario, design) {
         Ok(p) => p,
         Err((reason, e)) => {
@@ -634,6 +648,7 @@ pub(crate) fn evaluate_design(
                     message: e.to_string(),
                 }),
                 0,
+                Vec::new(),
             );
         }
     };
@@ -642,9 +657,13 @@ pub(crate) fn evaluate_design(
     for (j, d) in directions.iter().enumerate() {
         let r = match prepared.direction(d, ws) {
             Ok(r) => r,
-            Err(e) => return (Outcome::Infeasible(Infeasible::of(&e)), j + 1),
+            Err(e) => {
+                let margins = results.iter().map(|r: &DirectionResult| r.margin).collect();
+                return (Outcome::Infeasible(Infeasible::of(&e)), j + 1, margins);
+            }
         };
         if r.alpha_max == 0.0 && r.binding.kind == ConstraintKind::Energy {
+            let margins = results.iter().map(|r: &DirectionResult| r.margin).collect();
             return (
                 Outcome::Infeasible(Infeasible {
                     reason: Reason::Energy,
@@ -654,18 +673,47 @@ pub(crate) fn evaluate_design(
                     ),
                 }),
                 j + 1,
+                margins,
             );
         }
         bound = bound.min(r.margin);
         results.push(r);
         if bound <= prune_at && j + 1 < directions.len() {
-            return (Outcome::Pruned { bound }, j + 1);
+            let margins = results.iter().map(|r| r.margin).collect();
+            return (Outcome::Pruned { bound }, j + 1, margins);
         }
     }
+    let margins = results.iter().map(|r| r.margin).collect();
     (
         Outcome::Feasible(prepared.candidate(results)),
         directions.len(),
+        margins,
     )
+}
+
+/// The outcome (and count of alpha_max evaluations) that [`evaluate_design`] with
+/// `prune_at` returns, from a traced evaluation of the same design with any
+/// `prune_at` at or below it (`outcome`, `n_alpha`, `margins`), over `n_directions`.
+/// Each direction's alpha_max does not depend on the threshold (nor on what the
+/// workspace did before), and the lower threshold's run evaluated every direction
+/// that the higher one's does: the higher threshold prunes at the first direction
+/// where the running minimum margin is at or below it, or else ends as the lower one
+/// did.
+pub(crate) fn reprune(
+    outcome: Outcome,
+    n_alpha: usize,
+    margins: &[f64],
+    n_directions: usize,
+    prune_at: f64,
+) -> (Outcome, usize) {
+    let mut bound = f64::INFINITY;
+    for (j, &m) in margins.iter().enumerate() {
+        bound = bound.min(m);
+        if bound <= prune_at && j + 1 < n_directions {
+            return (Outcome::Pruned { bound }, j + 1);
+        }
+    }
+    (outcome, n_alpha)
 }
 
 /// A workspace for evaluating the scenario's candidates (every candidate of a scenario

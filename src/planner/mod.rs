@@ -56,7 +56,9 @@
 //!    over from friction as the binding constraint, alpha_max falls steeply), which an
 //!    axis-aligned compass search cannot follow.
 //!
-//! Candidates are evaluated in parallel with rayon, in batches whose composition does
+//! Candidates are evaluated in parallel with rayon (global batches in groups of up to
+//! eight per parallel call, re-pruned batch by batch on recording, see [`Planner::run`]),
+//! in batches whose composition does
 //! not depend on the thread count (a fixed batch size in the global phase, one
 //! refinement round per batch); every decision (ranking, moves, pruning
 //! thresholds) is taken between batches from results gathered in candidate order, and
@@ -115,7 +117,7 @@ use serde::Serialize;
 use crate::analysis::{TaskDirection, Workspace};
 use crate::error::{Error, Result, Source};
 use crate::io::Scenario;
-use candidate::evaluate_design;
+use candidate::{evaluate_design_traced, reprune};
 use halton::{ScrambledHalton, SplitMix64};
 use space::Resolved;
 
@@ -128,6 +130,9 @@ const STARTS: usize = 4;
 /// The planner ranks at least this many candidates internally (the refinement's starts
 /// come from the global phase's ranking, and pruning must not hide them).
 const START_POOL: usize = 16;
+/// Most global batches evaluated in one parallel call (see the global phase in
+/// [`Planner::run`]).
+const GROUP_MAX: usize = 8;
 /// A start is abandoned once its step (in unit-cube coordinates) is below this.
 const H_MIN: f64 = 1e-3;
 
@@ -361,22 +366,23 @@ impl<'a> Planner<'a> {
         let workspaces: Vec<Mutex<Workspace>> = (0..n_workers.max(1))
             .map(|_| Mutex::new(Workspace::new(&base)))
             .collect();
-        // Evaluate a batch in parallel; results in job order.
-        let evaluate_batch = |jobs: &[Job]| -> Vec<(Outcome, usize)> {
+        // Evaluate a batch in parallel; results (with the margins of the directions
+        // evaluated, for `reprune`) in job order.
+        let evaluate_batch = |jobs: &[Job]| -> Vec<(Outcome, usize, Vec<f64>)> {
             let work = || {
                 jobs.par_iter()
                     .map(|job| {
                         let i = rayon::current_thread_index().unwrap_or(0) % workspaces.len();
                         match workspaces[i].try_lock() {
                             Ok(mut ws) => {
-                                evaluate_design(sc, &job.design, dirs, &mut ws, job.prune_at)
+                                evaluate_design_traced(sc, &job.design, dirs, &mut ws, job.prune_at)
                             }
                             // Taken by this very thread (a nested parallel call inside
                             // the evaluation stole this job) or poisoned: never wait,
                             // use a fresh workspace.
                             Err(_) => {
                                 let mut ws = Workspace::new(&base);
-                                evaluate_design(sc, &job.design, dirs, &mut ws, job.prune_at)
+                                evaluate_design_traced(sc, &job.design, dirs, &mut ws, job.prune_at)
                             }
                         }
                     })
@@ -423,45 +429,77 @@ impl<'a> Planner<'a> {
                 };
                 st.note_batch(1);
                 let out = evaluate_batch(std::slice::from_ref(&job));
-                for o in out {
-                    st.record(job.point.clone(), o, Phase::Global);
+                for (o, n, _) in out {
+                    st.record(job.point.clone(), (o, n), Phase::Global);
                 }
                 stop = Some(failure);
             }
         }
 
-        // 1. Global sampling.
+        // 1. Global sampling. Batches are evaluated in groups of up to GROUP_MAX in one
+        // parallel call, so that the threads wait for the slowest candidate once per
+        // group rather than once per batch (a candidate's cost varies by orders of
+        // magnitude: an unreachable placement costs nothing, a feasible one its
+        // alpha_max). The group's candidates are evaluated with the pruning threshold
+        // known at its start, which is at or below their own batch's (the K-th best
+        // score only rises); each batch is then recorded in order with its own
+        // threshold, re-pruned from the directions evaluated (`reprune`, exact), so
+        // the record, and so the result, is that of one batch at a time. The group's
+        // size does not depend on the thread count.
         let mut next = if stop.is_some() { n_global } else { 0 };
-        while next < n_global {
+        let mut group = 1;
+        'global: while next < n_global {
             if cancelled(&self.cancel) {
                 interrupted = true;
                 break;
             }
-            let end = (next + self.batch).min(n_global);
-            let prune_at = st.threshold();
+            let lag_at = st.threshold();
+            let mut ends = Vec::with_capacity(group);
+            let mut end = next;
+            for _ in 0..group {
+                if end >= n_global {
+                    break;
+                }
+                end = (end + self.batch).min(n_global);
+                ends.push(end);
+            }
+            group = (2 * group).min(GROUP_MAX);
             let jobs: Vec<Job> = (next..end)
                 .map(|i| {
                     let mut u = vec![0.0; dim];
                     halton.point(i as u64, &mut u);
                     Job {
                         design: resolved.design(sc, &u),
-                        prune_at,
+                        prune_at: lag_at,
                         point: u,
                     }
                 })
                 .collect();
             st.note_batch(jobs.len());
             let out = evaluate_batch(&jobs);
-            for (job, o) in jobs.into_iter().zip(out) {
-                st.record(job.point, o, Phase::Global);
+            let mut results = jobs.into_iter().zip(out);
+            for (b, &batch_end) in ends.iter().enumerate() {
+                if b > 0 && cancelled(&self.cancel) {
+                    // As if stopped between batches: the rest of the group is dropped.
+                    interrupted = true;
+                    break 'global;
+                }
+                let prune_at = st.threshold();
+                for _ in next..batch_end {
+                    let Some((job, (o, n, margins))) = results.next() else {
+                        break;
+                    };
+                    let o = reprune(o, n, &margins, dirs.len(), prune_at);
+                    st.record(job.point, o, Phase::Global);
+                }
+                if let Some(f) = &mut self.progress {
+                    f(st.evaluated(), budget, st.ranked.first());
+                }
+                if let Some(f) = &mut self.snapshot {
+                    f(&st.result(&head, self.top, false, false));
+                }
+                next = batch_end;
             }
-            if let Some(f) = &mut self.progress {
-                f(st.evaluated(), budget, st.ranked.first());
-            }
-            if let Some(f) = &mut self.snapshot {
-                f(&st.result(&head, self.top, false, false));
-            }
-            next = end;
         }
 
         // 2. Local refinement: compass search from the best global candidates (the
@@ -551,7 +589,8 @@ impl<'a> Planner<'a> {
             st.note_batch(jobs.len());
             let out = evaluate_batch(&jobs);
             let mut best_move: Vec<Option<(f64, Vec<f64>)>> = vec![None; starts.len()];
-            for ((job, o), &s_idx) in jobs.into_iter().zip(out).zip(&owner) {
+            for ((job, (o, n, _)), &s_idx) in jobs.into_iter().zip(out).zip(&owner) {
+                let o = (o, n);
                 let score = match &o.0 {
                     Outcome::Feasible(c) => Some(c.score),
                     _ => None,
