@@ -346,6 +346,49 @@ fn pruning_changes_neither_the_best_nor_the_ranking() {
     }
 }
 
+/// Global batches evaluated in groups (one parallel call, each batch's candidates with
+/// the threshold of the group's start, re-pruned exactly when recorded) give the plan
+/// of one batch at a time, byte for byte, counts included, on 1 and 2 threads; and
+/// the screening (pruning) changes neither the best candidate nor the ranked list.
+#[test]
+fn grouped_batches_and_screening_change_no_result() {
+    let sc = plan_scenario();
+    let dirs = eq26();
+    let run = |prune: bool, group: usize, threads: usize| {
+        Planner::from_scenario(&sc, &dirs)
+            .unwrap()
+            .budget(400)
+            .seed(3)
+            .batch_size(16)
+            .batch_group(group)
+            .prune(prune)
+            .threads(threads)
+            .run()
+            .unwrap()
+    };
+    let reference = run(true, 1, 1);
+    assert!(reference.counts.pruned > 0, "the screening must act here");
+    let unscreened = run(false, 1, 1);
+    for threads in [1, 2] {
+        for group in [1, 3, 8] {
+            let r = run(true, group, threads);
+            assert_eq!(
+                json(&r),
+                json(&reference),
+                "group {group}, {threads} threads"
+            );
+        }
+        let u = run(false, 8, threads);
+        assert_eq!(
+            json(&u),
+            json(&unscreened),
+            "{threads} threads, no screening"
+        );
+        assert_eq!(json(&u.best), json(&reference.best));
+        assert_eq!(json(&u.top), json(&reference.top));
+    }
+}
+
 #[test]
 fn infeasible_candidates_are_counted_by_reason() {
     // f1 over [-0.06, 0.06] m reaches only the middle (|x| > ~0.04 m is out of reach);

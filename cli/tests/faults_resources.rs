@@ -332,7 +332,8 @@ fn a_plans_retained_state_does_not_grow_with_the_budget() {
         assert_eq!(r.retained.points, pool, "budget {budget}");
         assert_eq!(r.retained.ranked, pool, "budget {budget}");
         assert!(
-            r.retained.batch <= batch.max(4 * (2 * d + 2)),
+            // Global batches are evaluated in groups of up to GROUP_MAX per parallel call.
+            r.retained.batch <= (batch * graspwell::planner::GROUP_MAX).max(4 * (2 * d + 2)),
             "budget {budget}: batch {}",
             r.retained.batch
         );

@@ -130,9 +130,9 @@ const STARTS: usize = 4;
 /// The planner ranks at least this many candidates internally (the refinement's starts
 /// come from the global phase's ranking, and pruning must not hide them).
 const START_POOL: usize = 16;
-/// Most global batches evaluated in one parallel call (see the global phase in
-/// [`Planner::run`]).
-const GROUP_MAX: usize = 8;
+/// Default of [`Planner::batch_group`]: most global batches evaluated in one parallel
+/// call (the group doubles from one batch up to it).
+pub const GROUP_MAX: usize = 8;
 /// A start is abandoned once its step (in unit-cube coordinates) is below this.
 const H_MIN: f64 = 1e-3;
 
@@ -191,6 +191,7 @@ pub struct Planner<'a> {
     threads: Option<usize>,
     top: usize,
     batch: usize,
+    group: usize,
     prune: bool,
     progress: Option<Progress<'a>>,
     snapshot: Option<Snapshot<'a>>,
@@ -214,6 +215,7 @@ impl<'a> Planner<'a> {
             threads: None,
             top: DEFAULT_TOP,
             batch: DEFAULT_BATCH,
+            group: GROUP_MAX,
             prune: true,
             progress: None,
             snapshot: None,
@@ -300,6 +302,15 @@ impl<'a> Planner<'a> {
         self
     }
 
+    /// Evaluate up to `g` (> 0) global batches in one parallel call (default
+    /// [`GROUP_MAX`]): the threads then wait for the slowest candidate once per group
+    /// instead of once per batch. The result does not depend on it (each batch is
+    /// re-pruned with its own threshold when recorded); 1 evaluates batch by batch.
+    pub fn batch_group(mut self, g: usize) -> Self {
+        self.group = g;
+        self
+    }
+
     /// Run the search. Errors: bad directions, a space that does not fit the scenario
     /// (fields named as in `[search]`), budget, threads, top or batch size 0 (named as
     /// the builder methods).
@@ -311,6 +322,7 @@ impl<'a> Planner<'a> {
             ("budget", self.budget),
             ("top", self.top),
             ("batch_size", self.batch),
+            ("batch_group", self.group),
         ] {
             if v == 0 {
                 return Err(Error::input(Source::Api, name, "must be at least 1"));
@@ -447,7 +459,7 @@ impl<'a> Planner<'a> {
         // the record, and so the result, is that of one batch at a time. The group's
         // size does not depend on the thread count.
         let mut next = if stop.is_some() { n_global } else { 0 };
-        let mut group = 1;
+        let mut group = 1.min(self.group);
         'global: while next < n_global {
             if cancelled(&self.cancel) {
                 interrupted = true;
@@ -463,7 +475,7 @@ impl<'a> Planner<'a> {
                 end = (end + self.batch).min(n_global);
                 ends.push(end);
             }
-            group = (2 * group).min(GROUP_MAX);
+            group = (2 * group).min(self.group);
             let jobs: Vec<Job> = (next..end)
                 .map(|i| {
                     let mut u = vec![0.0; dim];
@@ -1053,8 +1065,9 @@ pub struct Retained {
     pub points: usize,
     /// Candidates ranked (at most max(top, 16)).
     pub ranked: usize,
-    /// Candidates of one batch (at most the batch size in the global phase, 4 (2 d + 2)
-    /// in the refinement, d the number of continuous coordinates).
+    /// Candidates of one parallel call (at most [`Planner::batch_group`] times the batch
+    /// size in the global phase, 4 (2 d + 2) in the refinement, d the number of
+    /// continuous coordinates).
     pub batch: usize,
 }
 
