@@ -56,11 +56,11 @@
 //!    over from friction as the binding constraint, alpha_max falls steeply), which an
 //!    axis-aligned compass search cannot follow.
 //!
-//! Candidates are evaluated in parallel with rayon (global batches in groups of up to
-//! eight per parallel call, re-pruned batch by batch on recording, see [`Planner::run`]),
-//! in batches whose composition does
-//! not depend on the thread count (a fixed batch size in the global phase, one
-//! refinement round per batch); every decision (ranking, moves, pruning
+//! Candidates are evaluated in parallel with rayon, in batches whose composition does
+//! not depend on the thread count (a fixed batch size in the global phase, evaluated
+//! in groups of up to [`GROUP_MAX`] batches per parallel call and re-pruned batch by
+//! batch when recorded, see [`Planner::batch_group`]; one refinement round per batch);
+//! every decision (ranking, moves, pruning
 //! thresholds) is taken between batches from results gathered in candidate order, and
 //! ties in score are broken by candidate index. So the result for a given seed is the
 //! same, bit for bit, whatever the number of threads.
