@@ -1,0 +1,118 @@
+//! The accuracy of alpha_max at the default settings against a tight reference, on
+//! every benchmark set of `benches/steps.rs` (issue 15 item 2): the reference is the
+//! same continuation at step tolerance 1e-8 and bracket 1e-10 (`Settings`), and the
+//! worst relative error of the default result over a fixed subset of the benchmark's
+//! directions must be <= 5e-7.
+//!
+//! That the reference is itself converged is checked, not assumed: at step tolerance
+//! 1e-7 (ten times looser, same bracket) the results differ from the reference by far
+//! less than the 5e-7 asserted, and the error of the default falls as the tolerance
+//! shrinks (default -> 1e-6 -> 1e-7), on a smaller subset.
+//!
+//! The Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
+
+#[path = "support/step_sets.rs"]
+mod step_sets;
+
+use graspwell::analysis::{AlphaMax, Direction, Settings};
+use step_sets::{StepSet, bench_directions, run, sets};
+
+/// Relative difference of two alpha_max (0 when both are 0: an uncontrollable
+/// direction or a preload at a limit).
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn tight(set: &StepSet, step_tolerance: f64) -> Settings {
+    Settings {
+        step_tolerance,
+        alpha_tolerance: 1e-10,
+        ..set.scenario.settings
+    }
+}
+
+/// Every `k`-th direction of the benchmark (forces and moments alike).
+fn subset(k: usize) -> Vec<Direction> {
+    bench_directions().into_iter().step_by(k).collect()
+}
+
+/// The worst relative difference of `a` to `b`, and at which direction.
+fn worst(a: &[AlphaMax], b: &[AlphaMax]) -> (f64, usize) {
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(k, (x, y))| (rel(x.alpha_max, y.alpha_max), k))
+        .fold((0.0, 0), |m, e| if e.0 > m.0 { e } else { m })
+}
+
+#[test]
+fn default_settings_are_within_5e_minus_7_of_a_tight_reference_on_every_set() {
+    let dirs = subset(4);
+    let mut bad = Vec::new();
+    for set in sets() {
+        let d = run(&set, &dirs, None);
+        let r = run(&set, &dirs, Some(&tight(&set, 1e-8)));
+        let (w, k) = worst(&d, &r);
+        let (steps_d, steps_r): (usize, usize) = (
+            d.iter().map(|a| a.steps).sum(),
+            r.iter().map(|a| a.steps).sum(),
+        );
+        println!(
+            "{}: {} directions, worst relative error {w:.3e} (direction {k}: {} vs reference {}), steps {steps_d} vs reference {steps_r}",
+            set.name,
+            dirs.len(),
+            d[k].alpha_max,
+            r[k].alpha_max
+        );
+        // Written so that a NaN counts as a failure.
+        if !(w <= 5e-7) {
+            bad.push(format!(
+                "{}: worst relative error {w:.3e} > 5e-7 at direction {:?} ({} vs {})",
+                set.name, dirs[k], d[k].alpha_max, r[k].alpha_max
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn the_tight_reference_is_converged() {
+    let dirs = subset(16);
+    let mut bad = Vec::new();
+    for set in sets() {
+        let r = run(&set, &dirs, Some(&tight(&set, 1e-8)));
+        let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r).0;
+        let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r).0;
+        let def = Settings {
+            alpha_tolerance: 1e-10,
+            ..set.scenario.settings
+        };
+        let e_def = worst(&run(&set, &dirs, Some(&def)), &r).0;
+        println!(
+            "{}: error against the reference at step tolerance {:e} {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}",
+            set.name, def.step_tolerance
+        );
+        // The reference is ten times tighter than 1e-7: if 1e-7 is already within 5e-8
+        // of it, the reference's own error is far below the 5e-7 asserted above.
+        if !(e7 <= 5e-8) {
+            bad.push(format!(
+                "{}: step tolerance 1e-7 differs from 1e-8 by {e7:.3e} > 5e-8",
+                set.name
+            ));
+        }
+        // The error falls as the tolerance shrinks (up to the 1e-10 bracket and
+        // round-off, hence the floor).
+        let floor = 1e-9;
+        if !(e6 <= e_def.max(floor) && e7 <= e6.max(floor)) {
+            bad.push(format!(
+                "{}: the error does not fall with the tolerance: {e_def:.3e}, {e6:.3e}, {e7:.3e}",
+                set.name
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
