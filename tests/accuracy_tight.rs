@@ -6,8 +6,8 @@
 //!
 //! That the reference is itself converged is checked, not assumed: at step tolerance
 //! 1e-7 (ten times looser, same bracket) the results differ from the reference by far
-//! less than the 5e-7 asserted, and the error of the default falls as the tolerance
-//! shrinks (default -> 1e-6 -> 1e-7), on a smaller subset.
+//! less than the 5e-7 asserted, and the error falls as the tolerance
+//! shrinks (1e-5 -> 1e-6, the default -> 1e-7), on a smaller subset.
 //!
 //! The Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
 
@@ -68,8 +68,7 @@ fn default_settings_are_within_5e_minus_7_of_a_tight_reference_on_every_set() {
             d[k].alpha_max,
             r[k].alpha_max
         );
-        // Written so that a NaN counts as a failure.
-        if !(w <= 5e-7) {
+        if w.is_nan() || w > 5e-7 {
             bad.push(format!(
                 "{}: worst relative error {w:.3e} > 5e-7 at direction {:?} ({} vs {})",
                 set.name, dirs[k], d[k].alpha_max, r[k].alpha_max
@@ -87,18 +86,14 @@ fn the_tight_reference_is_converged() {
         let r = run(&set, &dirs, Some(&tight(&set, 1e-8)));
         let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r).0;
         let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r).0;
-        let def = Settings {
-            alpha_tolerance: 1e-10,
-            ..set.scenario.settings
-        };
-        let e_def = worst(&run(&set, &dirs, Some(&def)), &r).0;
+        let e_def = worst(&run(&set, &dirs, Some(&tight(&set, 1e-5))), &r).0;
         println!(
-            "{}: error against the reference at step tolerance {:e} {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}",
-            set.name, def.step_tolerance
+            "{}: error against the reference at step tolerance 1e-5 {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}",
+            set.name
         );
         // The reference is ten times tighter than 1e-7: if 1e-7 is already within 5e-8
         // of it, the reference's own error is far below the 5e-7 asserted above.
-        if !(e7 <= 5e-8) {
+        if e7.is_nan() || e7 > 5e-8 {
             bad.push(format!(
                 "{}: step tolerance 1e-7 differs from 1e-8 by {e7:.3e} > 5e-8",
                 set.name
@@ -107,7 +102,7 @@ fn the_tight_reference_is_converged() {
         // The error falls as the tolerance shrinks (up to the 1e-10 bracket and
         // round-off, hence the floor).
         let floor = 1e-9;
-        if !(e6 <= e_def.max(floor) && e7 <= e6.max(floor)) {
+        if e6.is_nan() || e6 > e_def.max(floor) || e7 > e6.max(floor) {
             bad.push(format!(
                 "{}: the error does not fall with the tolerance: {e_def:.3e}, {e6:.3e}, {e7:.3e}",
                 set.name

@@ -357,17 +357,20 @@ fn alpha_max_converges_as_the_step_tolerance_tightens() {
     }
 }
 
-/// Heun's method is second order: with fixed steps n, 2n, 4n, 8n to the same alpha
-/// (0.9 alpha_max, inside the feasible part of the path), the differences of successive
-/// final contact forces shrink by 4 each time (observed order log2 of the ratio in
-/// [1.8, 2.2]). Explicit Euler would give 1.
+/// The integrator (Kutta's third-order method, docs/model.md section 2.6) is third
+/// order: with fixed steps n, 2n, 4n, 8n (n = 2) to the same alpha (0.9 alpha_max, inside the
+/// feasible part of the path), the differences of successive final contact forces
+/// shrink by 8 each time (observed order log2 of the ratio in [2.8, 3.2]) on every path
+/// curved enough to resolve above round-off (at least the four diagonal directions).
+/// Heun's method would give 2, explicit Euler 1.
 #[test]
-fn the_integrator_is_second_order() {
+fn the_integrator_is_third_order() {
     let sc = paper();
-    let ns = [8usize, 16, 32, 64];
+    let ns = [2usize, 4, 8, 16];
     for e in moduli(&sc) {
         let (g, pre) = preloaded(&sc, e, &sc.settings);
         let mut ws = Workspace::new(&g);
+        let mut measured = 0;
         for d in &sc.directions {
             let target = 0.9
                 * alpha_max(&g, &pre, &d.direction, &sc.settings, &mut ws)
@@ -400,12 +403,14 @@ fn the_integrator_is_second_order() {
                         .sqrt()
                 })
                 .collect();
-            // Far above round-off (~1e-13 N on 20 N), so the ratios are meaningful.
-            assert!(
-                diffs[2] > 1e-11 * max_norm(&pre.state.f_o),
-                "E {e:e}, {}: differences {diffs:?} at round-off",
-                d.name
-            );
+            // Far above round-off (~1e-13 N on 20 N), so the ratios are meaningful. The
+            // axial directions' paths are so nearly straight that a third-order method
+            // resolves them to round-off at 8 steps: those are counted, not measured.
+            if diffs[2] <= 1e-11 * max_norm(&pre.state.f_o) {
+                println!("E {e:e}, {}: differences {diffs:?} at round-off", d.name);
+                continue;
+            }
+            measured += 1;
             let orders: Vec<f64> = diffs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
             println!(
                 "E {e:e}, {}: differences {} N, observed orders {orders:.4?}",
@@ -418,12 +423,18 @@ fn the_integrator_is_second_order() {
             );
             for &order in &orders {
                 assert!(
-                    (1.8..=2.2).contains(&order),
+                    (2.8..=3.2).contains(&order),
                     "E {e:e}, {}: observed order {order:.3} (differences {diffs:?})",
                     d.name
                 );
             }
         }
+        // The four diagonal directions of eq. 26 at least (the curved paths).
+        assert!(
+            measured >= 4,
+            "E {e:e}: only {measured} of {} directions resolved above round-off",
+            sc.directions.len()
+        );
     }
 }
 

@@ -1,8 +1,9 @@
 //! alpha_max by continuation (docs/model.md sections 2 and 5, the paper's Algorithm 2):
 //! the quasi-static path from the preloaded state under a growing world-fixed load,
-//! integrated by Heun's method under step control, with the equilibrium residual fed
-//! back at every step and the first constraint crossing located by safeguarded
-//! regula falsi on the partial step.
+//! integrated by Kutta's third-order method (with the Lie-group correction of the
+//! object's turn) under step control, with the equilibrium residual fed back at every
+//! step and the first constraint crossing located by safeguarded regula falsi on the
+//! partial step.
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
@@ -152,18 +153,25 @@ pub(crate) fn uncontrollable(
     })
 }
 
-/// One Heun step of size `h` from `y_n` into `y_next`, which is left evaluated in
-/// `eval`. `v1` is the tangent at `y_n` and `corr` the response to its equilibrium
-/// residual (both cached by the caller, since retries of the step share them); `step`
-/// receives the total increment. Returns the local error estimate (the difference
-/// between the Heun and Euler force increments) relative to `f_scale`.
-fn heun(
+/// One step of Kutta's third-order method, of size `h`, from `y_n` into `y_next`, which
+/// is left evaluated in `eval` (docs/model.md section 2.6). `v1` is the tangent at
+/// `y_n` and `corr` the response to its equilibrium residual (both cached by the caller,
+/// since retries of the step share them); `step` receives the total increment.
+///
+/// Stages: k1 = v1 at y_n, k2 at y_n + h/2 k1, k3 at y_n - h k1 + 2 h k2 (each stage
+/// point also carries `corr`); y_next = y_n + h/6 (k1 + 4 k2 + k3). The error estimate
+/// is that of the embedded midpoint rule y_n + h k2 (second order, so the estimate is
+/// O(h^3)): |y_next - (y_n + h k2)| = h/6 |k1 - 2 k2 + k3| on the contact forces,
+/// relative to `f_scale`; the path advances with the third-order result (local
+/// extrapolation). Returns that estimate.
+fn kutta3(
     grasp: &Grasp,
     pre: &Preloaded,
     eval: &mut Evaluation,
     p: &mut PathBuffers,
     h: f64,
     f_scale: f64,
+    frozen: bool,
 ) -> Result<f64> {
     let PathBuffers {
         y_n,
@@ -177,35 +185,89 @@ fn heun(
         ..
     } = p;
     let alpha = y_n.alpha + h;
-    step.combine(1.0, corr, h, v1);
-    apply(y_n, step, 1.0, alpha, y_star);
+    // Stage 2 at the midpoint.
+    step.combine(1.0, corr, 0.5 * h, v1);
+    apply(y_n, step, 1.0, y_n.alpha + 0.5 * h, y_star);
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
     rate(grasp, y_star, eval, v2)?;
-    let err = v2.largest_change(&eval.grasp.layout, Some(v1)) * 0.5 * h;
-    step.combine(0.5 * h, v1, 0.5 * h, v2);
+    let r2 = y_star.x_wo.rotation;
+    // Stage 3 at the end, from the extrapolated rate 2 k2 - k1; its tangent k3 is kept
+    // in `c2` until the step is combined.
+    step.combine(-h, v1, 2.0 * h, v2);
     step.add_scaled(1.0, corr);
+    apply(y_n, step, 1.0, alpha, y_star);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
+    rate(grasp, y_star, eval, c2)?;
+    let r3 = y_star.x_wo.rotation;
+    step.combine(1.0, v1, -2.0, v2);
+    step.add_scaled(1.0, c2);
+    let err = step.largest_change(&eval.grasp.layout, None) * h / 6.0;
+    step.combine(h / 6.0, v1, 4.0 * h / 6.0, v2);
+    step.add_scaled(h / 6.0, c2);
+    step.add_scaled(1.0, corr);
+    // The turn is a body-frame rate on SO(3): summed as vectors, the stages' rates lose
+    // their commutators, an O(h^3) local error that would make the rotation (and, on an
+    // object that turns as it is loaded, the forces) second order only. Each stage's
+    // rate is pulled back to y_n's frame by dexp^-1 to first order, w + 1/2 xi x w, xi
+    // the stage point's turn from y_n (Munthe-Kaas' RK on Lie groups).
+    let th = |d: &Increment| nalgebra::Vector3::new(d.dx[3], d.dx[4], d.dx[5]);
+    let xi2 = th(corr) + th(v1) * (0.5 * h);
+    let xi3 = th(corr) + th(v1) * (-h) + th(v2) * (2.0 * h);
+    let dth = (xi2.cross(&th(v2)) * 4.0 + xi3.cross(&th(c2))) * (0.5 * h / 6.0);
+    for k in 0..3 {
+        step.dx[3 + k] += dth[k];
+    }
     apply(y_n, step, 1.0, alpha, y_next);
-    // dp is a body-frame velocity: the second stage's is rotated by the predicted pose
-    // (p' = R_WO v_O), or the position would converge at first order only.
+    // dp is a body-frame velocity: each stage's is rotated by that stage's pose
+    // (p' = R_WO v_O), or the position would lose the method's order.
     let dp = |d: &Increment| nalgebra::Vector3::new(d.dx[0], d.dx[1], d.dx[2]);
     let p = y_n.x_wo.translation.vector
-        + y_n.x_wo.rotation * (dp(corr) + dp(v1) * (0.5 * h))
-        + y_star.x_wo.rotation * (dp(v2) * (0.5 * h));
+        + y_n.x_wo.rotation * (dp(corr) + dp(v1) * (h / 6.0))
+        + r2 * (dp(v2) * (4.0 * h / 6.0))
+        + r3 * (dp(c2) * (h / 6.0));
     y_next.x_wo.translation.vector = p;
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
-    // Put y_next back on the equilibrium manifold (the response with the stage-2
-    // tangent's M and y_next's stiffness) and carry the force change into the
-    // evaluation, so that the margins are those of the corrected state.
+    // Put y_next back on the equilibrium manifold (the response with the last stage's
+    // M and y_next's stiffness) and carry the force change into the evaluation, so that
+    // the margins are those of the corrected state.
     let r = residual(eval, y_next);
     respond_geometric(grasp, eval, &r, c2)?;
     apply(y_next, c2, 1.0, alpha, y_star);
     std::mem::swap(y_star, y_next);
-    eval.f_c += &c2.df_c;
+    sync_contacts(grasp, eval, y_next, frozen);
     step.add_scaled(1.0, c2);
     Ok(err / f_scale)
 }
 
-/// Heun steps from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
+/// The contact frames and stacked contact components of the corrected state `s` into
+/// `eval` (the kinematics and stiffness stay those of the uncorrected end), exactly as
+/// [`evaluate`] would compute them at `s`: the margins checked on a step's end are then
+/// those of the state reported at the limit. A first-order update f_c += df_c would
+/// miss the turn of a deformable object's contact frames with the correction's forces,
+/// which with the bracket closed to 1e-7 leaves a limit state 1e-9 N outside its cone.
+fn sync_contacts(grasp: &Grasp, eval: &mut Evaluation, s: &State, frozen: bool) {
+    if !frozen {
+        let d = &eval.dir.wrench_w;
+        let w_f = s.x_wo.rotation.inverse() * Vector3::new(d[0], d[1], d[2]) * s.alpha;
+        grasp.object.contact_frames(&s.f_o, &w_f, &mut eval.frames);
+    }
+    let lay = &eval.grasp.layout;
+    for (i, x) in eval.frames.iter().enumerate() {
+        let f = x.rotation.inverse() * s.f_o[i];
+        let o = lay.offset(i);
+        eval.f_c[o] = f.x;
+        eval.f_c[o + 1] = f.y;
+        eval.f_c[o + 2] = f.z;
+        if lay.model(i).is_soft() {
+            eval.f_c[o + 3] = s.m_n[i];
+        }
+    }
+}
+
+/// State evaluations per step of [`kutta3`].
+const EVALS_PER_STEP: usize = 3;
+
+/// Steps ([`kutta3`], Kutta's third-order method) from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
 /// is within `tol` (no control when `None`, or once `h` reaches `h_floor`); a step
 /// within round-off of `h_cap` is taken as `h_cap`. Returns the step taken and its
 /// error estimate; `p.y_next` holds its end, evaluated.
@@ -220,6 +282,7 @@ fn controlled_step(
     tol: Option<f64>,
     h_floor: f64,
     f_scale: f64,
+    frozen: bool,
     evaluations: &mut usize,
 ) -> Result<(f64, f64)> {
     loop {
@@ -228,8 +291,8 @@ fn controlled_step(
         } else {
             *h
         };
-        let err = heun(grasp, pre, eval, p, h_eff, f_scale)?;
-        *evaluations += 2;
+        let err = kutta3(grasp, pre, eval, p, h_eff, f_scale, frozen)?;
+        *evaluations += EVALS_PER_STEP;
         match tol {
             Some(tol) if err > tol && h_eff > h_floor => *h = h_eff * step_factor(err, tol),
             _ => return Ok((h_eff, err)),
@@ -237,7 +300,7 @@ fn controlled_step(
     }
 }
 
-/// Accept `y_next` (evaluated in `eval`, already corrected by [`heun`]) as the new
+/// Accept `y_next` (evaluated in `eval`, already corrected by [`kutta3`]) as the new
 /// `y_n`: the tangent there into `v1`, and into `corr` the response to what residual
 /// remains, for the next step. Returns that residual's norm.
 fn settle(
@@ -254,6 +317,13 @@ fn settle(
     y_n.copy_from(y_next);
     Ok(r.norm())
 }
+
+/// The crossing search closes its bracket to this fraction of `alpha_tolerance`: the
+/// bracket's width is what alpha_max may lie below the crossing, and at the default 1e-6
+/// it alone would exceed the 5e-7 accuracy of alpha_max the continuation keeps
+/// (tests/accuracy_tight.rs). Regula falsi converges superlinearly, so the tenfold
+/// margin costs about one trial.
+const BRACKET_SHARPEN: f64 = 0.1;
 
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
@@ -280,36 +350,43 @@ fn stall_guard(at_floor: &mut usize, h: f64, floor: f64, steps: usize, alpha: f6
 }
 
 /// First step: a tenth of the alpha over which the contact forces change by the
-/// preload's size at the initial rate.
+/// preload's size at the initial rate, at the default step tolerance; a tighter
+/// tolerance `tol` shrinks it like every controlled step (h ~ tol^(1/3), the estimate
+/// being O(h^3)), so that it also refines a path that is nearly straight. A looser one
+/// does not enlarge it: the first step is tried before any error estimate exists.
 fn first_step(
     v1: &Increment,
     layout: &crate::contact::ContactLayout,
     f_scale: f64,
+    tol: f64,
     cap: f64,
 ) -> f64 {
     let rate = v1.largest_change(layout, None);
     if rate > 0.0 {
-        (0.1 * f_scale / rate).min(cap)
+        (0.1 * f_scale / rate * (tol / DEFAULT_STEP_TOLERANCE).cbrt().min(1.0)).min(cap)
     } else {
         cap
     }
 }
 
-/// Step-size factor from an error estimate (the Euler-Heun difference is O(h^2), and
-/// reliably so on these smooth paths: a rejected step may shrink twentyfold at once
-/// rather than being retried at a fifth several times).
+/// `Settings::default().step_tolerance`, the tolerance the first step is sized for.
+const DEFAULT_STEP_TOLERANCE: f64 = 1e-6;
+
+/// Step-size factor from an error estimate (the embedded midpoint rule's error is
+/// O(h^3), and reliably so on these smooth paths: a rejected step may shrink twentyfold
+/// at once rather than being retried at a fifth several times).
 fn step_factor(err: f64, tol: f64) -> f64 {
     if err <= 0.0 {
         4.0
     } else {
-        (0.9 * (tol / err).sqrt()).clamp(0.05, 4.0)
+        (0.9 * (tol / err).cbrt()).clamp(0.05, 4.0)
     }
 }
 
 /// alpha_max along `dir` from the preloaded state (docs/model.md section 5).
 ///
 /// Integrates the quasi-static path with geometry updates (unless
-/// `settings.update_geometry` is false) by Heun's method, step size controlled to
+/// `settings.update_geometry` is false) by Kutta's third-order method, step size controlled to
 /// `settings.step_tolerance`; when a step crosses a constraint, the crossing is located
 /// on the partial step from the step's start to `settings.alpha_tolerance` (relative).
 /// The result names the binding constraint and carries the state at the limit.
@@ -347,7 +424,7 @@ pub fn alpha_max(
     let mut at_floor = 0usize;
     loop {
         if h.is_nan() {
-            h = first_step(&path.v1, &eval.grasp.layout, f_scale, cap);
+            h = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
         }
         {
             let h_cap = cap - path.y_n.alpha;
@@ -362,6 +439,7 @@ pub fn alpha_max(
                 Some(tol),
                 floor,
                 f_scale,
+                !settings.update_geometry,
                 &mut evaluations,
             )?;
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
@@ -427,8 +505,9 @@ pub fn alpha_max(
             let mut w_lo = w_n;
             let mut side = 0i8;
             for _ in 0..200 {
-                let width_tol =
-                    settings.alpha_tolerance * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
+                let width_tol = BRACKET_SHARPEN
+                    * settings.alpha_tolerance
+                    * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
                 if hi - lo <= width_tol {
                     break;
                 }
@@ -436,8 +515,20 @@ pub fn alpha_max(
                 if !(s > lo && s < hi) {
                     s = 0.5 * (lo + hi);
                 }
-                heun(grasp, pre, eval, path, s, f_scale)?;
-                evaluations += 2;
+                kutta3(
+                    grasp,
+                    pre,
+                    eval,
+                    path,
+                    s,
+                    f_scale,
+                    !settings.update_geometry,
+                )?;
+                // Judge the trial on its corrected state evaluated exactly (kinematics
+                // included, so the joint torques too): the bracket's feasible end is then
+                // the limit state reported, margin for margin.
+                evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_next, eval)?;
+                evaluations += EVALS_PER_STEP + 1;
                 let m = cons.evaluate(grasp, eval, &path.y_next.q, f_scale);
                 if m >= 0.0 {
                     lo = s;
@@ -470,7 +561,7 @@ pub fn alpha_max(
             if lo > 0.0 {
                 work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
-            // The limit was corrected onto the equilibrium manifold by `heun`.
+            // The limit was corrected onto the equilibrium manifold by `kutta3`.
             evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
             let rn = residual(eval, &path.y_lo).norm();
             max_res = max_res.max(rn);
@@ -604,7 +695,13 @@ pub fn integrate_to(
     let (mut at_floor, mut steps) = (0usize, 0usize);
     while path.y_n.alpha < alpha_target {
         if h.is_nan() {
-            h = first_step(&path.v1, &eval.grasp.layout, f_scale, alpha_target);
+            h = first_step(
+                &path.v1,
+                &eval.grasp.layout,
+                f_scale,
+                settings.step_tolerance,
+                alpha_target,
+            );
         }
         let remaining = alpha_target - path.y_n.alpha;
         let floor = H_MIN_REL * alpha_target;
@@ -620,6 +717,7 @@ pub fn integrate_to(
             tol,
             floor,
             f_scale,
+            !settings.update_geometry,
             &mut evaluations,
         )?;
         if tol.is_some() {

@@ -106,12 +106,12 @@ pub struct Settings {
     /// Relative tolerance on alpha_max (the final bracket's width over alpha).
     pub alpha_tolerance: f64,
     /// Step control: the largest allowed local error of a step, relative to the
-    /// largest contact force. The error estimate is Euler's (the Heun-Euler
-    /// difference) while the path advances with Heun's more accurate result, so the
-    /// resulting error in alpha_max is far below this figure: about 0.02 times it
-    /// (measured on the paper case and on the planner's candidates; README). The
-    /// default 3e-5 keeps that integration error (<= 5e-7 relative) below the
-    /// bracket `alpha_tolerance`.
+    /// largest preload contact force. The estimate is that of the embedded second-order
+    /// (midpoint) result while the path advances with Kutta's third-order one
+    /// (docs/model.md section 2.6), so the error in alpha_max is below this figure:
+    /// 0.015 to 0.25 times it on the benchmark sets of tests/accuracy_tight.rs (the
+    /// larger on hands whose object turns far as it is loaded). The default 1e-6 keeps
+    /// that integration error, with the bracket's, at <= 5e-7 relative on every set.
     pub step_tolerance: f64,
     /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
@@ -205,7 +205,7 @@ impl Default for Settings {
             update_geometry: true,
             alpha_cap: 1.0e4,
             alpha_tolerance: 1.0e-6,
-            step_tolerance: 3.0e-5,
+            step_tolerance: 1.0e-6,
             preload_steps: 10,
             ik: IkSettings::default(),
             ik_tolerance: None,

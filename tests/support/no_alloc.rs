@@ -74,9 +74,11 @@ pub fn check_paths_do_not_allocate(sc: &Scenario) {
     );
 
     // alpha_max with a loose and a tight step tolerance: many more steps, same count.
+    // The steps grow as tol^(-1/3) (third-order integrator), so the tolerances lie five
+    // decades apart for a tenfold count.
     let mut steps = Vec::new();
     let mut counts = Vec::new();
-    for tol in [1e-4, 1e-8] {
+    for tol in [1e-4, 1e-9] {
         let s = Settings {
             step_tolerance: tol,
             ..sc.settings
