@@ -1,5 +1,5 @@
 //! The evaluator on the paper case (examples/paper_table1.toml, robots/paper_hand):
-//! one Heun step of the continuation (two New_State evaluations: contact frames,
+//! one step of the continuation (three New_State evaluations: contact frames,
 //! forward kinematics, G, J, C, K_O and the geometric tangent), one alpha_max to a
 //! 1e-6 relative tolerance, the full Table 1 (2 preloads, 12 alpha_max) and the
 //! Figure 4 sweep (100 values of E, each a preload and one alpha_max).
@@ -30,7 +30,7 @@ fn analysis(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
 
-    // 100 fixed Heun steps to 10 N along (-s, 0, -s): throughput is per step.
+    // 100 fixed steps to 10 N along (-s, 0, -s): throughput is per step.
     const STEPS: usize = 100;
     g.throughput(Throughput::Elements(STEPS as u64));
     g.bench_function("heun_step", |b| {

@@ -6,7 +6,7 @@
 //! * linear mode (closed form) against the continuation with geometry updates off;
 //! * the rigid-object result and the 1/E asymptotics of a stiff beam;
 //! * the equilibrium residual recomputed here from the returned state;
-//! * the continuation's own convergence (step tolerance, observed order of Heun);
+//! * the continuation's own convergence (step tolerance, observed order of the integrator);
 //! * the exact mirror symmetry of hand and grasp (robots/README.md);
 //! * the energy quadratic solved here with the textbook compliances of eq. 22;
 //! * mu monotonicity (the quasi-static path does not depend on mu);
@@ -185,7 +185,8 @@ fn linear_mode_equals_the_continuation_without_geometry_updates() {
 /// so (alpha(E) - alpha_rigid) E tends to a constant. From 1e13 to 1e15 Pa the relative
 /// difference is 1e-4 .. 1e-6; to see 5 % of it at 1e15 Pa, numerical errors must stay
 /// well below 1e-8 relative. Hence alpha_tolerance 1e-10 (the bracket) and step_tolerance
-/// 1e-8 (Heun's error, about 3e-11 relative on alpha_max at that setting); the default
+/// 1e-8 (the integrator's error, far below 1e-9 relative on alpha_max at that setting,
+/// tests/accuracy_tight.rs); the default
 /// 1e-6 bracket would swamp the effect.
 ///
 /// (-s, 0, -s) is a direction with a clearly nonzero difference (-7 % at 15 GPa; the axial

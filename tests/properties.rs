@@ -870,17 +870,16 @@ fn state_forces(
 /// * Continuation: the limit is the feasible end of the final bracket, so every margin
 ///   is >= 0 up to the solver's accuracy. That accuracy is alpha_tolerance relative on
 ///   alpha, i.e. alpha_tolerance times the force scale on a force margin (a unit
-///   direction changes the contact forces by O(1) N per N), and it is not round-off: the
-///   bracketing judges each point by its forces corrected onto equilibrium to first order
-///   (`heun` adds the correction's force change without recomputing the deformed
-///   frames), while the reported limit is that state evaluated exactly, so on a
-///   deformable object its margins differ by the correction's second-order remainder
-///   (seen: -1.6e-9 N on a 26 N scale, 6e-11 relative, on a 5 GPa beam). Tolerance:
+///   direction changes the contact forces by O(1) N per N). The bracketing judges each
+///   trial on its corrected state evaluated exactly, the state reported at the limit
+///   (docs/model.md 5.2), but the last accepted step's end (the bracket's feasible end
+///   when no trial is feasible) is judged with the kinematics of its uncorrected state,
+///   so the joint torques there may differ by the correction's remainder. Tolerance:
 ///   alpha_tolerance of each margin's scale. The binding constraint must also be crossed
 ///   just beyond the limit. That is checked by integrating
 ///   the path (constraints ignored) to alpha_max (1 + 1e-6): the bracket is 1e-9 wide, and
 ///   with step_tolerance 1e-8 the two integrations' paths agree to ~1e-10 relative
-///   (tests/analysis_paper.rs measures Heun's error at that setting), so 1e-6 leaves a
+///   (tests/accuracy_tight.rs measures the error at that setting), so 1e-6 leaves a
 ///   thousandfold margin over both. Crossings with a tangent contact are excluded
 ///   automatically: the margin there must be <= 0 at the probe, which holds for a genuine
 ///   crossing.
