@@ -318,12 +318,15 @@ fn settle(
     Ok(r.norm())
 }
 
-/// The crossing search closes its bracket to this fraction of `alpha_tolerance`: the
-/// bracket's width is what alpha_max may lie below the crossing, and at the default 1e-6
-/// it alone would exceed the 5e-7 accuracy of alpha_max the continuation keeps
-/// (tests/accuracy_tight.rs). Regula falsi converges superlinearly, so the tenfold
-/// margin costs about one trial.
-const BRACKET_SHARPEN: f64 = 0.1;
+/// Once the crossing's bracket is closed (width <= `alpha_tolerance`), one more trial at
+/// this fraction of the width below the crossing estimated by the secant of the followed
+/// margin. The feasible end may otherwise lie anywhere in the bracket, depending on the
+/// side the trials happened to fall: alpha_max would jump by up to the width for a tiny
+/// change of the grasp, and at the default 1e-6 the width alone would exceed the 5e-7
+/// accuracy kept on alpha_max (tests/accuracy_tight.rs). On a bracket this narrow the
+/// secant's error is far below the offset, so the trial is feasible and alpha_max lies
+/// within about 1e-3 alpha_tolerance of the crossing.
+const POLISH: f64 = 1e-3;
 
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
@@ -504,17 +507,26 @@ pub fn alpha_max(
             let mut dx_lo = nalgebra::Vector6::zeros();
             let mut w_lo = w_n;
             let mut side = 0i8;
+            let mut polished = false;
             for _ in 0..200 {
-                let width_tol = BRACKET_SHARPEN
-                    * settings.alpha_tolerance
-                    * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
-                if hi - lo <= width_tol {
-                    break;
-                }
-                let mut s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
-                if !(s > lo && s < hi) {
-                    s = 0.5 * (lo + hi);
-                }
+                let width_tol =
+                    settings.alpha_tolerance * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
+                let s = if hi - lo <= width_tol {
+                    // Closed: one trial just below the secant's crossing (POLISH).
+                    let (ml, mh) = (margin_lo[kb], margin_hi[kb]);
+                    if polished || !(ml > 0.0 && mh < 0.0) {
+                        break;
+                    }
+                    polished = true;
+                    let s = lo + (hi - lo) * ml / (ml - mh) - POLISH * width_tol;
+                    if !(s > lo && s < hi) {
+                        break;
+                    }
+                    s
+                } else {
+                    let s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+                    if s > lo && s < hi { s } else { 0.5 * (lo + hi) }
+                };
                 kutta3(
                     grasp,
                     pre,
