@@ -358,9 +358,12 @@ fn names_that_look_like_markup_are_shown_as_text_in_headless_chromium() {
     std::fs::write(&scen, text).unwrap();
     let page = dir.0.join("markup.html");
     let svg = dir.0.join("markup.svg");
+    // The named direction is shown by request: it ties with its mirror image (s, 0, s)
+    // as the weakest, and which of two equal alpha_max comes first is round-off.
     let o = Command::new(env!("CARGO_BIN_EXE_graspwell"))
         .arg("show")
         .arg(&scen)
+        .args(["--direction", "4"])
         .arg("--out")
         .arg(&page)
         .arg("--svg")

@@ -202,7 +202,7 @@ pub struct Evaluation {
     basis_inc: Increment,
     /// Rolling at the contacts (docs/model.md 11.4), `None` when the object does not
     /// roll.
-    rolling: Option<super::rolling::RollingContacts>,
+    pub(crate) rolling: Option<super::rolling::RollingContacts>,
 }
 
 impl Workspace {
