@@ -1,0 +1,157 @@
+//! Loss of stability on a curved load path (docs/model.md section 5.1 item 4): the
+//! Allegro Hand pinching the 12.8 mm pen of `examples/allegro_pen.toml`, with the
+//! contacts, gains and squeeze of a design the planner met (the 20th global candidate of
+//! that file's plan, seed 1), loaded upwards (+z of W). The pen turns in the hand as the
+//! load grows (about 0.6 rad at 7 N) until, at alpha*, det M = det K_T / det K_O reaches
+//! 0: the tangent stiffness under the dead load is singular there, the load path
+//! branches, and past it the path the integrator follows depends on its step sizes
+//! (Heun's method crept on for 100,000 steps and gave up, "stalls", and the planner
+//! counted such designs as "other" failures after seconds each; without the det M
+//! margin Kutta's method returns 7.65 N at step tolerance 1e-8 and 13.2 N at 1e-7).
+//!
+//! Checked, the second independently of det M and of the constraints: alpha_max stops
+//! at alpha* with stability binding and agrees with a reference at step tolerance 1e-8
+//! and bracket 1e-10 to 5e-7; and the equilibrium path followed by `integrate_to` alone
+//! converges as the step tolerance tightens just below alpha* (tenfold per decade) but
+//! not just above it, where the tighter runs move further apart: the path is not
+//! unique beyond the point where alpha_max stopped. Skipped, with a message, where
+//! `../shared/robots` is absent.
+
+use std::path::PathBuf;
+
+use graspwell::analysis::{self, ConstraintKind, Direction, Settings, Stepping, Workspace};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scenario_text() -> String {
+    let hand = root().join("examples/hands/allegro.toml");
+    format!(
+        r#"hand = "{}"
+
+[object]
+kind = "rigid"
+shape = "cylinder"
+radius = 0.0064
+height = 0.12
+position = [0.1005, 0.02, 0.0072]
+rpy = [-1.5707963267948966, 0.0, 0.0]
+
+[[contact]]
+finger = "thumb"
+angle = 1.7796293972980495
+h = 0.005967007909325391
+kp = [3.290483334609886, 4.387311112813181, 3.290483334609886, 2.1936555564065907]
+
+[[contact]]
+finger = "index"
+angle = -1.813766237041044
+h = 0.02313549948609691
+kp = [4.282287767731488, 5.709717023641985, 4.282287767731488, 2.8548585118209924]
+
+[[contact]]
+finger = "middle"
+angle = -1.7685856121451093
+h = -0.02961753235218722
+kp = [3.882627843718099, 5.176837124957466, 3.882627843718099, 2.588418562478733]
+
+[squeeze]
+lambda = 10.85313730192869
+
+[analysis]
+q_start = [0,0.9,0.8,0.6,0,0.9,0.8,0.6,0,0.9,0.8,0.6,1.2,0.4,0.6,0.6]
+
+[[direction]]
+name = "+z"
+force = [0.0, 0.0, 1.0]
+"#,
+        hand.display()
+    )
+}
+
+#[test]
+fn alpha_max_stops_where_the_load_path_branches() {
+    let urdf = root().join("../shared/robots/allegro_right.urdf");
+    if !urdf.is_file() {
+        eprintln!("skipped: {} is absent", urdf.display());
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("graspwell_curved_path_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("pen.toml");
+    std::fs::write(&path, scenario_text()).unwrap();
+    let sc = graspwell::io::load_scenario(&path).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    let (grasp, squeeze) = sc.variant_grasp(0).unwrap();
+    let pre = analysis::preload(&grasp, &squeeze, &sc.q_start, &sc.settings).unwrap();
+    let d = Direction::force([0.0, 0.0, 1.0]);
+    let mut ws = Workspace::new(&grasp);
+    let with = |step: f64, bracket: f64| Settings {
+        step_tolerance: step,
+        alpha_tolerance: bracket,
+        ..sc.settings.clone()
+    };
+    let r = analysis::alpha_max(&grasp, &pre, &d, &sc.settings, &mut ws)
+        .unwrap_or_else(|e| panic!("alpha_max: {e}"));
+    assert_eq!(r.binding.kind, ConstraintKind::Stability, "{:?}", r.binding);
+    assert!(r.steps < 1000, "{} steps", r.steps);
+    let reference = analysis::alpha_max(&grasp, &pre, &d, &with(1e-8, 1e-10), &mut ws)
+        .unwrap()
+        .alpha_max;
+    // alpha_max converges on the reference as the step tolerance tightens (the limit is
+    // where det M crosses zero, so its error is that of det M along the path over the
+    // slope of det M: 1.2e-6 at the default tolerance here, above the 5e-7 that
+    // tests/accuracy_tight.rs holds on friction-bound paths).
+    let err_at = |tol: f64, ws: &mut Workspace| {
+        let a = analysis::alpha_max(&grasp, &pre, &d, &with(tol, 1e-10), ws).unwrap();
+        assert_eq!(
+            a.binding.kind,
+            ConstraintKind::Stability,
+            "{tol}: {:?}",
+            a.binding
+        );
+        ((a.alpha_max - reference) / reference).abs()
+    };
+    let (e6, e7) = (err_at(1e-6, &mut ws), err_at(1e-7, &mut ws));
+    assert!(
+        e6 < 1e-5 && e7 < e6 / 5.0,
+        "errors {e6:e} at 1e-6, {e7:e} at 1e-7"
+    );
+    let a_star = r.alpha_max;
+
+    // The path alone: the object's turn at f alpha* for step tolerances 1e-6, 1e-7,
+    // 1e-8 against 1e-9 (rad).
+    let spread = |f: f64, ws: &mut Workspace| {
+        let mut turn = |tol: f64| {
+            analysis::integrate_to(
+                &grasp,
+                &pre,
+                &d,
+                f * a_star,
+                &with(tol, sc.settings.alpha_tolerance),
+                Stepping::Adaptive,
+                ws,
+            )
+            .unwrap_or_else(|e| panic!("integrate_to {f} alpha*: {e}"))
+            .0
+            .x_wo
+            .rotation
+        };
+        let base = turn(1e-9);
+        [1e-6, 1e-7, 1e-8].map(|t| turn(t).angle_to(&base))
+    };
+    let below = spread(0.999, &mut ws);
+    let above = spread(1.01, &mut ws);
+    // Below: third-order convergence, tenfold (at least fivefold) per decade.
+    assert!(
+        below[0] < 1e-5 && below[1] < below[0] / 5.0 && below[2] < below[1] / 5.0,
+        "{below:?}"
+    );
+    // Above: no convergence; the runs at 1e-8 and 1e-9 differ by more than a thousand
+    // times what they did below.
+    assert!(
+        above[2] > 1e3 * below[2].max(1e-9) && above[2] > above[0],
+        "{above:?} (below {below:?})"
+    );
+}
