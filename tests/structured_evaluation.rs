@@ -38,32 +38,24 @@ fn check(file: &str) {
 
     // The structured evaluation (the library's).
     let mut gd = GraspData::with_layout(hand, layout.clone());
-    compute_grasp(
-        hand,
-        &data,
-        &grasp.x_wo,
-        &grasp.fingers,
-        &pre.frames,
-        &pre.p_tc,
-        &grasp.kp,
-        grasp.object.c_obj.as_ref(),
-        &mut gd,
-    )
-    .unwrap();
+    let structured = |gd: &mut GraspData| {
+        compute_grasp(
+            hand,
+            &data,
+            &grasp.x_wo,
+            &grasp.fingers,
+            &pre.frames,
+            &pre.p_tc,
+            &grasp.kp,
+            grasp.object.c_obj.as_ref(),
+            gd,
+        )
+        .unwrap()
+    };
+    structured(&mut gd);
     // Twice on the same buffers: the cached couplings and blocks give the same.
     let k_o_first = gd.k_o;
-    compute_grasp(
-        hand,
-        &data,
-        &grasp.x_wo,
-        &grasp.fingers,
-        &pre.frames,
-        &pre.p_tc,
-        &grasp.kp,
-        grasp.object.c_obj.as_ref(),
-        &mut gd,
-    )
-    .unwrap();
+    structured(&mut gd);
     assert_eq!(k_o_first, gd.k_o, "{file}: second evaluation differs");
 
     // The dense one, from the definitions.
