@@ -90,7 +90,7 @@ fn alpha_max_stops_where_the_load_path_branches() {
     let with = |step: f64, bracket: f64| Settings {
         step_tolerance: step,
         alpha_tolerance: bracket,
-        ..sc.settings.clone()
+        ..sc.settings
     };
     let r = analysis::alpha_max(&grasp, &pre, &d, &sc.settings, &mut ws)
         .unwrap_or_else(|e| panic!("alpha_max: {e}"));
