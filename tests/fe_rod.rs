@@ -937,11 +937,13 @@ mod stress {
     }
 }
 
-/// The cone programme does not model the stress limit: a stress-limited rod is refused
-/// with that reason, not optimised as if it had none.
+/// The cone programme models the stress limit (docs/model.md section 6): a
+/// stress-limited rod is optimised, not refused, and its optimal squeeze keeps the
+/// rod's own stress measure within the allowable stress at alpha = 0 (the binding
+/// cases are in tests/optimal_stress.rs).
 #[test]
-fn the_cone_programme_refuses_a_stress_limited_rod() {
-    use graspwell::analysis::{TaskDirection, Workspace, optimal_squeeze, preload};
+fn the_cone_programme_optimises_a_stress_limited_rod() {
+    use graspwell::analysis::{SqueezeStatus, TaskDirection, Workspace, optimal_squeeze, preload};
     let path =
         std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/paper_table1_fe.toml");
     let text = std::fs::read_to_string(&path).unwrap().replacen(
@@ -958,13 +960,14 @@ fn the_cone_programme_refuses_a_stress_limited_rod() {
         direction: sc.directions[0].direction,
         required: 1.0,
     }];
-    match optimal_squeeze(&g, &pre, &dirs, &sc.settings, &mut ws) {
-        Err(graspwell::Error::Input { field, message, .. }) => {
-            assert_eq!(field, "grasp.object");
-            assert!(message.contains("stress"), "{message}");
-        }
-        other => panic!("{other:?}"),
-    }
+    let r = optimal_squeeze(&g, &pre, &dirs, &sc.settings, &mut ws).unwrap();
+    assert_eq!(r.status, SqueezeStatus::Optimal, "{:?}", r.status);
+    assert!(r.margin > 0.0);
+    let graspwell::object::ObjectKind::Fe(fe) = &g.object.kind else {
+        panic!("FE rod expected")
+    };
+    let sigma = fe.max_stress(&g.object.x0_oc, &pre.frames, &r.f_int).stress;
+    assert!(sigma <= 1e8 * (1.0 + 1e-6), "{sigma} Pa");
 }
 
 // ---------------------------------------------------------------------------------

@@ -4,8 +4,10 @@
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
-use super::super::constraints::roots::AtStart;
-use super::super::constraints::{Binding, ConstraintKind, contact, energy, friction, joint};
+use super::super::constraints::roots::{AtStart, convex_root};
+use super::super::constraints::{
+    Binding, ConstraintKind, contact, energy, friction, joint, stress_limited,
+};
 use super::super::evaluate::{Increment, Workspace, evaluate, respond};
 use super::super::{Grasp, Preloaded, Settings, TaskDirection};
 
@@ -54,6 +56,28 @@ pub(super) struct Linearised {
     pub(super) required: Vec<f64>,
     pub(super) names: Vec<String>,
     pub(super) alpha_cap: f64,
+    /// The FE rod's stress limit (docs/model.md sections 6 and 11.2), when it has one.
+    pub(super) stress: Option<StressLimit>,
+}
+
+/// The FE rod's stress limit (F6, docs/model.md section 11.2) on the linearised
+/// grasp: per checked section, its section forces (N, M_y, M_z) as a linear map of
+/// the contact forces at the frames of `pre` (the frames the continuation's linear
+/// mode freezes), so the stress is a norm of affine expressions in (y, alpha).
+pub(super) struct StressLimit {
+    /// The rod (for its (F6) measure, [`crate::object::FeContacts::section_stress`]).
+    pub(super) fe: crate::object::FeContacts,
+    /// Per section with a map: (its contact, `None` for O's; the 3 x m map, rows N
+    /// (N), M_y, M_z (N m), columns the layout's components, contact frames at `pre`).
+    pub(super) sections: Vec<(Option<usize>, DMatrix<f64>)>,
+}
+
+impl StressLimit {
+    /// sigma / sigma_allow of section `k` under contact forces `f` (the layout's m).
+    pub(super) fn ratio(&self, k: usize, f: &DVector<f64>) -> f64 {
+        let l = &self.sections[k].1 * f;
+        self.fe.section_stress(l[0], l[1], l[2]) / self.fe.rod.allowable_stress()
+    }
 }
 
 pub(super) fn bad(field: impl Into<String>, message: impl Into<String>) -> Error {
@@ -191,7 +215,29 @@ pub(super) fn linearise(
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
+    // The stress maps at the frames of `pre`, columns moved to the layout's offsets
+    // (an FE rod takes point contacts only, so they coincide; the move keeps it right).
+    let stress = stress_limited(grasp).map(|fe| {
+        let x0 = &grasp.object.x0_oc;
+        let sections = (0..crate::object::FeContacts::sections(n))
+            .filter_map(|k| {
+                let map = fe.section_map(k, x0, &ev.frames)?;
+                let (_, _, contact) = fe.stress_at(k, x0, x0, &vec![0.0; 3 * n]);
+                let mut m = DMatrix::zeros(3, layout.dim());
+                for i in 0..n {
+                    m.fixed_view_mut::<3, 3>(0, layout.offset(i))
+                        .copy_from(&map.fixed_view::<3, 3>(0, 3 * i));
+                }
+                Some((contact, m))
+            })
+            .collect();
+        StressLimit {
+            fe: fe.clone(),
+            sections,
+        }
+    });
     Ok(Linearised {
+        stress,
         n,
         layout,
         basis,
@@ -265,6 +311,32 @@ impl Linearised {
                 ),
                 Binding::of(ConstraintKind::Energy),
             ));
+        }
+        // The stress (F6): convex along the ramp, so one crossing, by bisection on
+        // sigma / sigma_allow; a start within AT_BOUND above the bound counts as on it.
+        if let Some(st) = &self.stress {
+            let mut fa = f0.clone();
+            for (k, (c, _)) in st.sections.iter().enumerate() {
+                let r0 = st.ratio(k, f0);
+                let alpha = if r0 > 1.0 + AT_BOUND {
+                    0.0
+                } else {
+                    let bound = r0.max(1.0);
+                    let mut excess = |a: f64| {
+                        fa.copy_from(f0);
+                        fa.axpy(a, f1, 1.0);
+                        st.ratio(k, &fa) - bound
+                    };
+                    convex_root(&mut excess, self.alpha_cap)
+                };
+                found.push((
+                    alpha,
+                    Binding {
+                        contact: *c,
+                        ..Binding::of(ConstraintKind::Stress)
+                    },
+                ));
+            }
         }
         for &(k, lo, hi) in &self.limits {
             let b = Binding {

@@ -26,6 +26,14 @@
 //!   written as the cone ||F f|| <= sqrt(2 E_max) (sqrt(J)) with C_obj = F^T F from the
 //!   eigen-decomposition of the positive semi-definite C_obj (m/N); only when E_max is
 //!   finite and C_obj is not zero;
+//! * FE rod stress (docs/model.md section 11.2, (F6)), when the rod has an allowable
+//!   stress sigma_allow: at every checked section the section forces (N, M_y, M_z) are
+//!   a linear map of the contact forces at the frames of `pre`
+//!   ([`crate::object::FeContacts::section_map`]), and |N| / A + ||(M_y, M_z)|| c / I <=
+//!   sigma_allow (round section) is exactly the two cones
+//!   (1 - N / (A sigma_allow), M c / (I sigma_allow)) and (1 + N / (A sigma_allow), ...)
+//!   of dimension 3; any other section's |N| / A + |M_y| c_z / I_y + |M_z| c_y / I_z <=
+//!   sigma_allow is exactly eight linear rows (dimensionless). Torsion is not in (F6);
 //! * joint effort (section 5, item 5): |(J^T f)_k| <= effort_k (N m or N), two linear
 //!   rows per joint variable of the fingers in contact with a finite URDF effort;
 //! * joint limits (section 5, item 5): q_k + alpha_j dq_1,j,k within the URDF limits
@@ -53,9 +61,9 @@
 //!   beyond the ceiling ([`SqueezeStatus::Capped`]); a third picks, among the squeezes
 //!   that reach the ceiling, the one of least total normal force, so the reported
 //!   f_int is bounded and meaningful.
-//! * No feasible internal force (the floor `min_push` against the energy or effort
+//! * No feasible internal force (the floor `min_push` against the energy, effort or stress
 //!   limits, or the friction cones): [`Infeasibility::NoSqueeze`], the reason found by
-//!   re-solving with the energy and effort limits dropped in turn.
+//!   re-solving with the energy, effort and stress limits dropped in turn.
 //! * t = 0 at the optimum: no internal force resists some direction (for instance a
 //!   tangential load on frictionless contacts): [`Infeasibility::NoMargin`], naming the
 //!   directions whose own programme (that direction alone) has a zero margin.
@@ -102,7 +110,7 @@ pub struct DirectionRef {
 #[serde(rename_all = "snake_case")]
 pub enum Infeasibility {
     /// No internal force satisfies the constraints at alpha = 0 (the floor `min_push`,
-    /// the ceiling, the friction cones, the energy or effort limits); `reason` says
+    /// the ceiling, the friction cones, the energy, effort or stress limits); `reason` says
     /// which limits conflict.
     NoSqueeze {
         /// Which limits conflict.
@@ -316,15 +324,6 @@ pub fn optimal_squeeze_with(
             ),
         ));
     }
-    // The FE rod's stress limit (docs/model.md section 11.2) is not a constraint of
-    // the programme yet: refuse rather than return a squeeze that may overstress.
-    if super::constraints::stress_limited(grasp).is_some() {
-        return Err(bad(
-            "grasp.object",
-            "the cone programme does not model the FE rod's stress limit (allowable_stress) yet: \
-             remove it to optimise the squeeze, then check the result with alpha_max",
-        ));
-    }
     let lin = linearise(grasp, pre, directions, settings, ws)?;
     let fixed = match &options.fixed_internal {
         Some(f) => Some(fixed_force(&lin, f)?),
@@ -380,6 +379,7 @@ pub fn optimal_squeeze_with(
         goal: Goal::Margin,
         energy: true,
         effort: true,
+        stress: true,
     };
     let main = prob.solve(all)?;
     let mut report = SolverReport {
@@ -504,17 +504,19 @@ pub fn optimal_squeeze_with(
 }
 
 /// Why no internal force satisfies the constraints at alpha = 0: re-solve the
-/// alpha = 0 constraints with the energy and effort limits dropped in turn.
+/// alpha = 0 constraints with the energy, effort and stress limits dropped in turn
+/// (each alone), then all together.
 fn diagnose(
     prob: &Problem,
     report: &mut SolverReport,
     extra: &mut dyn FnMut(&Solved, &mut SolverReport),
 ) -> Result<String> {
-    let mut feasible = |energy: bool, effort: bool| -> Result<bool> {
+    let mut feasible = |keep: [bool; 3]| -> Result<bool> {
         let s = prob.solve(Config {
             goal: Goal::Squeeze,
-            energy,
-            effort,
+            energy: keep[0],
+            effort: keep[1],
+            stress: keep[2],
         })?;
         extra(&s, report);
         Ok(solved(s.status))
@@ -532,27 +534,61 @@ fn diagnose(
             w
         }
     };
-    let has_energy = prob.lin.energy.is_some();
-    let has_effort = !prob.lin.efforts.is_empty();
-    let no_energy = has_energy && feasible(false, true)?;
-    let no_effort = has_effort && feasible(true, false)?;
-    let neither = (has_energy || has_effort) && !no_energy && !no_effort && feasible(false, false)?;
-    let limit = if no_energy && !no_effort {
-        format!("the energy limit E_max = {:.6e} J", prob.lin.e_max)
-    } else if no_effort && !no_energy {
-        "the joint effort limits".to_string()
-    } else if no_energy && no_effort {
-        format!(
-            "the energy limit E_max = {:.6e} J or the joint effort limits (either alone)",
-            prob.lin.e_max
-        )
-    } else if neither {
-        format!(
-            "the energy limit E_max = {:.6e} J and the joint effort limits together",
-            prob.lin.e_max
-        )
+    let lin = prob.lin;
+    let names = [
+        format!("the energy limit E_max = {:.6e} J", lin.e_max),
+        "the joint effort limits".to_string(),
+        match &lin.stress {
+            Some(st) => format!(
+                "the FE rod's allowable stress {:.6e} Pa",
+                st.fe.rod.allowable_stress()
+            ),
+            None => String::new(),
+        },
+    ];
+    let present = [
+        lin.energy.is_some(),
+        !lin.efforts.is_empty(),
+        lin.stress.is_some(),
+    ];
+    // Which limits, dropped alone, leave a feasible squeeze.
+    let mut alone = Vec::new();
+    for k in 0..3 {
+        if present[k] {
+            let mut keep = [true; 3];
+            keep[k] = false;
+            if feasible(keep)? {
+                alone.push(k);
+            }
+        }
+    }
+    let list = |ks: &[usize], word: &str| {
+        let parts: Vec<&str> = ks.iter().map(|&k| names[k].as_str()).collect();
+        match parts.len() {
+            1 => parts[0].to_string(),
+            2 => format!("{} {word} {}", parts[0], parts[1]),
+            _ => format!(
+                "{}, {word} {}",
+                parts[..parts.len() - 1].join(", "),
+                parts[parts.len() - 1]
+            ),
+        }
+    };
+    let limit = if alone.len() == 1 {
+        names[alone[0]].clone()
+    } else if alone.len() > 1 {
+        format!("{} (any one alone)", list(&alone, "or"))
     } else {
-        "the friction cones".to_string()
+        let all: Vec<usize> = (0..3).filter(|&k| present[k]).collect();
+        if !all.is_empty() && feasible([false; 3])? {
+            if all.len() == 1 {
+                names[all[0]].clone()
+            } else {
+                format!("{} together", list(&all, "and"))
+            }
+        } else {
+            "the friction cones".to_string()
+        }
     };
     Ok(match &prob.fixed {
         Some(_) => format!("{what} {limit} at alpha = 0"),

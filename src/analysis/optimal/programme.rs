@@ -138,6 +138,8 @@ pub(super) struct Config {
     pub(super) goal: Goal,
     pub(super) energy: bool,
     pub(super) effort: bool,
+    /// The FE rod's stress limit (when the rod has one).
+    pub(super) stress: bool,
 }
 
 pub(super) struct Problem<'a> {
@@ -255,6 +257,60 @@ impl Problem<'_> {
                 cone.push(e);
             }
             rows.soc(&cone, hom);
+        }
+        // Stress (F6, docs/model.md sections 6 and 11.2), divided through by
+        // sigma_allow so the rows are dimensionless: with n = N / (A sigma_allow),
+        // b_y = M_y c_z / (I_y sigma_allow), b_z = M_z c_y / (I_z sigma_allow) (each
+        // linear in f through the section's map), a round section (I_y = I_z) has
+        // |n| + ||(b_y, b_z)|| <= 1, i.e. the two cones (1 - n, b_y, b_z) and
+        // (1 + n, b_y, b_z); any other section the corner's |n| + |b_y| + |b_z| <= 1,
+        // eight linear rows 1 -/+ n -/+ b_y -/+ b_z >= 0. Both are exactly (F6).
+        if cfg.stress
+            && let Some(st) = &lin.stress
+        {
+            let allow = st.fe.rod.allowable_stress();
+            let (inv_a, k_y, k_z) = st.fe.stress_coefficients();
+            let round = st.fe.round_section();
+            // A round section's bending is ||M|| c_y / I_z (section_stress), I_y = I_z.
+            let scale = [
+                inv_a / allow,
+                if round { k_z } else { k_y } / allow,
+                k_z / allow,
+            ];
+            let nx = self.nx();
+            let mut corner = Vec::new();
+            for (_, map) in &st.sections {
+                let terms: Vec<Aff> = (0..3)
+                    .map(|r| {
+                        let mut e = Aff::zero(nx);
+                        for (col, fc) in f.iter().enumerate() {
+                            let v = map[(r, col)];
+                            if v != 0.0 {
+                                e.axpy(scale[r] * v, fc);
+                            }
+                        }
+                        e
+                    })
+                    .collect();
+                if round {
+                    for sign in [-1.0, 1.0] {
+                        let mut head = terms[0].scaled(sign);
+                        head.c += 1.0;
+                        rows.soc(&[head, terms[1].clone(), terms[2].clone()], hom);
+                    }
+                } else {
+                    for k in 0..8 {
+                        let mut e = Aff::zero(nx);
+                        e.c = 1.0;
+                        for (r, t) in terms.iter().enumerate() {
+                            let sign = if (k >> r) & 1 == 0 { -1.0 } else { 1.0 };
+                            e.axpy(sign, t);
+                        }
+                        corner.push(e);
+                    }
+                }
+            }
+            rows.nonneg(&corner, hom);
         }
         // Effort: effort_k -/+ (J^T f)_k >= 0 (N m or N).
         if cfg.effort {

@@ -97,22 +97,14 @@ impl FeContacts {
         frames: &[Isometry3<f64>],
         f_c: &[f64],
     ) -> (f64, f64, Option<usize>) {
-        let n = x0_oc.len();
-        let (s, side, contact) = match k {
-            k if k < n => {
-                let x = x0_oc[k].translation.vector.x;
-                (x, x.signum(), Some(k))
-            }
-            k if k == n => (0.0, 1.0, None),
-            _ => (0.0, -1.0, None),
-        };
+        let (s, side, contact) = Self::section_site(k, x0_oc);
         if contact.is_some() && s == 0.0 {
             return (0.0, s, contact);
         }
         let (mut nf, mut m) = (Vector3::zeros(), Vector3::zeros());
-        for j in 0..n {
-            let p = x0_oc[j].translation.vector;
-            if p.x * side > 0.0 && p.x * side >= s * side {
+        for (j, x0) in x0_oc.iter().enumerate() {
+            let p = x0.translation.vector;
+            if Self::beyond(p.x, s, side) {
                 let f =
                     frames[j].rotation * Vector3::new(f_c[3 * j], f_c[3 * j + 1], f_c[3 * j + 2]);
                 nf += f;
@@ -122,14 +114,81 @@ impl FeContacts {
         (self.section_stress(nf.x, m.y, m.z), s, contact)
     }
 
+    /// Axial position (m), side of O (+1 or -1) and contact of stress section `k`.
+    fn section_site(k: usize, x0_oc: &[Isometry3<f64>]) -> (f64, f64, Option<usize>) {
+        let n = x0_oc.len();
+        match k {
+            k if k < n => {
+                let x = x0_oc[k].translation.vector.x;
+                (x, x.signum(), Some(k))
+            }
+            k if k == n => (0.0, 1.0, None),
+            _ => (0.0, -1.0, None),
+        }
+    }
+
+    /// Whether a load at axial position `x` acts on section `s` (side `side` of O):
+    /// it is on that side and at the section or beyond it.
+    fn beyond(x: f64, s: f64, side: f64) -> bool {
+        x * side > 0.0 && x * side >= s * side
+    }
+
+    /// The section forces (N, M_y, M_z) of stress section `k` (N, N m, O components, as
+    /// in [`FeContacts::stress_at`]) as a linear map of the contact forces: a 3 x 3n
+    /// matrix whose columns 3 j .. 3 j + 3 take contact j's components in its frame
+    /// `frames[j]` (N). Row 0 is e_x^T R_OCj, rows 1 and 2 the y and z rows of
+    /// [p_j - s e_x]_x R_OCj for the contacts at the section and beyond it, zero for
+    /// the others. `None` for a contact at O (no section of its own, stress 0).
+    /// The cone programme (docs/model.md section 6) builds its stress rows from it.
+    pub fn section_map(
+        &self,
+        k: usize,
+        x0_oc: &[Isometry3<f64>],
+        frames: &[Isometry3<f64>],
+    ) -> Option<nalgebra::DMatrix<f64>> {
+        let (s, side, contact) = Self::section_site(k, x0_oc);
+        if contact.is_some() && s == 0.0 {
+            return None;
+        }
+        let n = x0_oc.len();
+        let mut map = nalgebra::DMatrix::zeros(3, 3 * n);
+        for (j, x0) in x0_oc.iter().enumerate() {
+            let p = x0.translation.vector;
+            if Self::beyond(p.x, s, side) {
+                let r = frames[j].rotation.to_rotation_matrix();
+                let arm = (p - Vector3::new(s, 0.0, 0.0)).cross_matrix() * r.matrix();
+                for c in 0..3 {
+                    map[(0, 3 * j + c)] = r[(0, c)];
+                    map[(1, 3 * j + c)] = arm[(1, c)];
+                    map[(2, 3 * j + c)] = arm[(2, c)];
+                }
+            }
+        }
+        Some(map)
+    }
+
+    /// Whether the bending stress is the round sections' |M| c / I (circle, tube) rather
+    /// than the corner's |M_y| c_z / I_y + |M_z| c_y / I_z.
+    pub fn round_section(&self) -> bool {
+        matches!(
+            self.rod.shape,
+            SectionShape::Circle { .. } | SectionShape::Tube { .. }
+        )
+    }
+
+    /// The coefficients of (F6) (docs/model.md section 11.2): (1 / A (1/m^2),
+    /// c_z / I_y, c_y / I_z (1/m^3)), so that sigma = |N| / A + |M_y| c_z / I_y +
+    /// |M_z| c_y / I_z, or |N| / A + ||(M_y, M_z)|| c_y / I_z for a round section
+    /// ([`FeContacts::round_section`], I_y = I_z, c_y = c_z).
+    pub fn stress_coefficients(&self) -> (f64, f64, f64) {
+        let s = &self.rod.section;
+        (1.0 / s.area, s.c_z / s.i_y, s.c_y / s.i_z)
+    }
+
     /// |N| / A plus the bending stress of moments `m_y`, `m_z` (N m) (Pa).
     pub fn section_stress(&self, n: f64, m_y: f64, m_z: f64) -> f64 {
         let s = &self.rod.section;
-        let round = matches!(
-            self.rod.shape,
-            SectionShape::Circle { .. } | SectionShape::Tube { .. }
-        );
-        let bending = if round {
+        let bending = if self.round_section() {
             m_y.hypot(m_z) * s.c_y / s.i_z
         } else {
             m_y.abs() * s.c_z / s.i_y + m_z.abs() * s.c_y / s.i_z
