@@ -196,8 +196,8 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// The force constraints of one state (docs/model.md section 5 items 1, 2, 3, 5) into
-    /// `rows`; `floor` (N) on the normal forces.
+    /// The force constraints of one state (docs/model.md section 5 items 1, 2, 3, 5, and
+    /// the FE rod's stress, section 11.2) into `rows`; `floor` (N) on the normal forces.
     pub(super) fn force_rows(
         &self,
         f: &[Aff],
