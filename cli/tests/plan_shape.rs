@@ -390,7 +390,8 @@ fn the_bundled_shape_examples_plan_a_feasible_grasp() {
 
 /// The shape examples with public hands of `../shared/robots` (Allegro and LEAP each
 /// holding a sphere between thumb, index and middle fingertips; the Allegro pinching a
-/// box, a cylinder and the same cylinder as a mesh in mm): each loads, its own grasp is
+/// box, a pen and the same pen as a mesh in mm; the LEAP holding a box, a can and the
+/// same can as the pen's mesh stretched per axis): each loads, its own grasp is
 /// feasible (reach and collision checked) and holds the task's required loads, and a
 /// small plan finds a feasible grasp. Skipped, with a message, where `../shared/robots`
 /// is absent.
@@ -413,6 +414,9 @@ fn the_shared_robot_examples_plan_a_feasible_grasp_where_present() {
         ("allegro_box.toml", "allegro_right.urdf"),
         ("allegro_pen.toml", "allegro_right.urdf"),
         ("allegro_pen_mesh.toml", "allegro_right.urdf"),
+        ("leap_box.toml", "leap_right.urdf"),
+        ("leap_can.toml", "leap_right.urdf"),
+        ("leap_can_mesh.toml", "leap_right.urdf"),
     ] {
         if !shared.join(urdf).is_file() {
             eprintln!("skipped {name}: {urdf} is not in {}", shared.display());
