@@ -137,46 +137,9 @@ fn stress_alpha(
     lo
 }
 
-/// Refined grid search (as in tests/optimal_squeeze.rs): `pts` points per axis over
-/// the box |y_k| <= half_width, then `levels` times around the best point with a tenth
-/// of the spacing. The margin is concave in y, so refinement finds its maximum.
-fn grid_max(
-    dim: usize,
-    half_width: f64,
-    pts: usize,
-    levels: usize,
-    margin: &mut dyn FnMut(&[f64]) -> f64,
-) -> (f64, Vec<f64>) {
-    let mut centre = vec![0.0; dim];
-    let mut h = 2.0 * half_width / (pts - 1) as f64;
-    let mut best = (f64::NEG_INFINITY, centre.clone());
-    for level in 0..=levels {
-        let half = (pts - 1) / 2;
-        for idx in 0..pts.pow(dim as u32) {
-            let mut y = vec![0.0; dim];
-            let mut r = idx;
-            for (k, yk) in y.iter_mut().enumerate() {
-                *yk = centre[k] + (r % pts) as f64 * h - half as f64 * h;
-                r /= pts;
-            }
-            let m = margin(&y);
-            if m > best.0 {
-                best = (m, y);
-            }
-        }
-        if level == 0 {
-            for k in 0..dim {
-                assert!(
-                    best.1[k].abs() < half_width - 1.5 * h,
-                    "grid optimum on the box boundary: widen the box"
-                );
-            }
-        }
-        centre = best.1.clone();
-        h /= 10.0;
-    }
-    best
-}
+#[path = "support/grid.rs"]
+mod grid;
+use grid::grid_max;
 
 #[test]
 fn with_a_binding_stress_limit_the_optimum_matches_a_brute_force_grid() {
