@@ -7,8 +7,9 @@
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
-    Evaluation, Increment, PathBuffers, State, Workspace, apply, build_geometric, evaluate,
-    object_energy, rate, residual, residual_at, respond_geometric,
+    Evaluation, Increment, PathBuffers, State, Workspace, apply, build_geometric,
+    contact_components, corrected_frames, evaluate, object_energy, rate, residual, residual_at,
+    respond_geometric,
 };
 use super::{Direction, Grasp, Preloaded, Settings};
 use crate::error::{Error, Result};
@@ -249,24 +250,9 @@ fn sync_contacts(grasp: &Grasp, eval: &mut Evaluation, s: &State, frozen: bool) 
     if !frozen {
         let d = &eval.dir.wrench_w;
         let w_f = s.x_wo.rotation.inverse() * Vector3::new(d[0], d[1], d[2]) * s.alpha;
-        grasp.object.contact_frames(&s.f_o, &w_f, &mut eval.frames);
-        // Rolling pads (docs/model.md 11.4): the evaluated state's rolled offsets, as
-        // the residual takes them (the correction changes the rolling at second order).
-        if let Some(r) = &eval.rolling {
-            r.reapply(&mut eval.frames);
-        }
+        corrected_frames(grasp, eval.rolling.as_ref(), s, &w_f, &mut eval.frames);
     }
-    let lay = &eval.grasp.layout;
-    for (i, x) in eval.frames.iter().enumerate() {
-        let f = x.rotation.inverse() * s.f_o[i];
-        let o = lay.offset(i);
-        eval.f_c[o] = f.x;
-        eval.f_c[o + 1] = f.y;
-        eval.f_c[o + 2] = f.z;
-        if lay.model(i).is_soft() {
-            eval.f_c[o + 3] = s.m_n[i];
-        }
-    }
+    contact_components(&eval.grasp.layout, &eval.frames, s, &mut eval.f_c);
 }
 
 /// State evaluations per step of [`kutta3`].

@@ -422,7 +422,7 @@ fn cholesky_inverse(l: &Matrix6<f64>) -> Matrix6<f64> {
 
 /// The stacked contact components of state `s` in the contact frames `frames` (the
 /// layout's order): f_i = R_OCi^T F_i, then m_n at a soft contact.
-fn contact_components(
+pub(crate) fn contact_components(
     layout: &ContactLayout,
     frames: &[Isometry3<f64>],
     s: &State,
@@ -461,6 +461,23 @@ pub(crate) fn residual(ws: &Evaluation, s: &State) -> Vector6<f64> {
 /// Equilibrium residual at a state `s` that differs from the evaluated one only by a
 /// small correction: recomputes the load in O and the contact points (not the
 /// kinematics or the stiffness). Uses scratch frames, so `eval` stays as it was.
+/// The contact frames X_OC of a state `s` that differs from the evaluated one by an
+/// equilibrium correction, into `out`: the object's frames at `s`'s forces and the load
+/// `w_f` (N, in O), then a rolling pad's offsets of the last evaluation (docs/model.md
+/// 11.4; the correction changes the rolling at second order only).
+pub(crate) fn corrected_frames(
+    grasp: &Grasp,
+    rolling: Option<&super::rolling::RollingContacts>,
+    s: &State,
+    w_f: &Vector3<f64>,
+    out: &mut [Isometry3<f64>],
+) {
+    grasp.object.contact_frames(&s.f_o, w_f, out);
+    if let Some(r) = rolling {
+        r.reapply(out);
+    }
+}
+
 pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vector6<f64> {
     let r_ow = s.x_wo.rotation.inverse();
     let d = &ws.dir.wrench_w;
@@ -480,13 +497,7 @@ pub(crate) fn residual_at(grasp: &Grasp, ws: &mut Evaluation, s: &State) -> Vect
     if ws.frozen {
         ws.frames_tmp.copy_from_slice(&ws.frames);
     } else {
-        grasp
-            .object
-            .contact_frames(&s.f_o, &w_f, &mut ws.frames_tmp);
-        // --- rolling (docs/model.md 11.4): the last evaluation's offsets ---
-        if let Some(r) = &ws.rolling {
-            r.reapply(&mut ws.frames_tmp);
-        }
+        corrected_frames(grasp, ws.rolling.as_ref(), s, &w_f, &mut ws.frames_tmp);
     }
     Vector6::new(w_f.x, w_f.y, w_f.z, w_m.x, w_m.y, w_m.z)
         + contact_wrench(&ws.grasp.layout, &ws.frames_tmp, s)
