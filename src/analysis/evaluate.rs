@@ -542,7 +542,33 @@ pub(crate) fn rate(
     out: &mut Increment,
 ) -> Result<()> {
     build_geometric(grasp, s, ws)?;
-    let a = ws.a_o;
+    let mut a = ws.a_o;
+    if !ws.frozen && grasp.object.points_follow_load() {
+        // The contact points move with the load itself on such an object (the paper's
+        // beam: its frames turn with the external force), at fixed contact forces:
+        // dG f of dw_O = a_O dalpha, the part of (M7)'s right-hand side that the
+        // object's turn ([w_f]x dtheta, in Gamma) does not cover. Without it the
+        // tangent leaves (M5) at first order in the step and only the feedback holds
+        // the path, with a first-order error in the internal forces.
+        let a_f = Vector3::new(a[0], a[1], a[2]);
+        let w_f = Vector3::new(ws.w_o[0], ws.w_o[1], ws.w_o[2]);
+        ws.basis_inc.df_o.fill(Vector3::zeros());
+        grasp.object.contact_points_jvp(
+            &ws.frames,
+            &s.f_o,
+            &w_f,
+            &ws.basis_inc.df_o,
+            &a_f,
+            &mut ws.dp_tmp,
+        );
+        let mut mom = Vector3::zeros();
+        for (dp, f) in ws.dp_tmp.iter().zip(&s.f_o) {
+            mom += dp.cross(f);
+        }
+        a[3] += mom.x;
+        a[4] += mom.y;
+        a[5] += mom.z;
+    }
     respond_geometric(grasp, ws, &a, out)
 }
 

@@ -287,6 +287,12 @@ impl ObjectModel {
         }
     }
 
+    /// Whether the contact points move with the external force itself at fixed contact
+    /// forces (the paper's beam, whose frames turn with the load: docs/model.md 2.4).
+    pub fn points_follow_load(&self) -> bool {
+        matches!(self.kind, ObjectKind::Beam(_))
+    }
+
     /// Directional derivative of the deformed contact points (m, in O) for a change
     /// `df_o` of the contact forces (vectors in O, N) and `dw_f` of the external force
     /// (in O, N), at the forces `f_o`, `w_f_o` whose frames are `frames` (from
