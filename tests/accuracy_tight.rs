@@ -5,9 +5,9 @@
 //! directions must be <= 5e-7.
 //!
 //! That the reference is itself converged is checked, not assumed: at step tolerance
-//! 1e-7 (ten times looser, same bracket) the results differ from the reference by far
-//! less than the 5e-7 asserted, and the error falls as the tolerance
-//! shrinks (1e-5 -> 1e-6, the default -> 1e-7), on a smaller subset.
+//! 1e-10 (the tightest allowed, same bracket) the results differ from the reference by
+//! far less than the 5e-7 asserted, and the error falls as the tolerance shrinks
+//! (1e-5 -> 1e-6 -> 1e-7, the default), on a smaller subset.
 //!
 //! The Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
 
@@ -84,18 +84,19 @@ fn the_tight_reference_is_converged() {
     let mut bad = Vec::new();
     for set in sets() {
         let r = run(&set, &dirs, Some(&tight(&set, 1e-8)));
+        let e_ref = worst(&run(&set, &dirs, Some(&tight(&set, 1e-10))), &r).0;
         let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r).0;
         let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r).0;
         let e_def = worst(&run(&set, &dirs, Some(&tight(&set, 1e-5))), &r).0;
         println!(
-            "{}: error against the reference at step tolerance 1e-5 {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}",
+            "{}: error against the reference at step tolerance 1e-5 {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}; 1e-10 against the reference {e_ref:.3e}",
             set.name
         );
-        // The reference is ten times tighter than 1e-7: if 1e-7 is already within 5e-8
-        // of it, the reference's own error is far below the 5e-7 asserted above.
-        if e7.is_nan() || e7 > 5e-8 {
+        // The reference is a hundred times looser than 1e-10: if the two are within
+        // 5e-8, the reference's own error is far below the 5e-7 asserted above.
+        if e_ref.is_nan() || e_ref > 5e-8 {
             bad.push(format!(
-                "{}: step tolerance 1e-7 differs from 1e-8 by {e7:.3e} > 5e-8",
+                "{}: step tolerance 1e-10 differs from 1e-8 by {e_ref:.3e} > 5e-8",
                 set.name
             ));
         }

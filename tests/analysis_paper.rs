@@ -352,22 +352,32 @@ fn alpha_max_converges_as_the_step_tolerance_tightens() {
                 rel(a.alpha_max, b.alpha_max)
             );
             assert_eq!(a.binding, b.binding, "E {e:e}, {}", d.name);
-            // The finer tolerance did take smaller steps (the comparison means something).
-            assert!(b.steps > a.steps, "E {e:e}, {}", d.name);
+            // The finer tolerance took other steps (the comparison means something): at
+            // fifth order both may take a single step, of different sizes, so the
+            // results differ, if only by the 3e-10 measured.
+            assert!(
+                b.evaluations > a.evaluations || b.alpha_max != a.alpha_max,
+                "E {e:e}, {}",
+                d.name
+            );
         }
     }
 }
 
-/// The integrator (Kutta's third-order method, docs/model.md section 2.6) is third
-/// order: with fixed steps n, 2n, 4n, 8n (n = 2) to the same alpha (0.9 alpha_max, inside the
-/// feasible part of the path), the differences of successive final contact forces
-/// shrink by 8 each time (observed order log2 of the ratio in [2.8, 3.2]) on every path
-/// curved enough to resolve above round-off (at least the four diagonal directions).
-/// Heun's method would give 2, explicit Euler 1.
+/// The integrator (the Dormand-Prince 5(4) pair, docs/model.md section 2.6) is fifth
+/// order: with fixed steps n = 1, 2, 4 to the same alpha (0.9 alpha_max, inside the
+/// feasible part of the path), the difference of successive final contact forces
+/// shrinks by 32 (observed order log2 of the ratio in [4.5, 5.5]) on every path curved
+/// enough to resolve above round-off (at least the two diagonal directions that turn
+/// the object most, at every modulus; all four at 15 GPa). Kutta's
+/// third-order method would give 3, Heun's 2. The paper's paths are so nearly straight
+/// that one step already lands within 4e-11 N of two, so only the coarsest pair is
+/// measured.
 #[test]
-fn the_integrator_is_third_order() {
+fn the_integrator_is_fifth_order() {
     let sc = paper();
-    let ns = [2usize, 4, 8, 16];
+    let mut total = 0;
+    let ns = [1usize, 2, 4];
     for e in moduli(&sc) {
         let (g, pre) = preloaded(&sc, e, &sc.settings);
         let mut ws = Workspace::new(&g);
@@ -404,10 +414,10 @@ fn the_integrator_is_third_order() {
                         .sqrt()
                 })
                 .collect();
-            // Far above round-off (~1e-13 N on 20 N), so the ratios are meaningful. The
-            // axial directions' paths are so nearly straight that a third-order method
-            // resolves them to round-off at 8 steps: those are counted, not measured.
-            if diffs[2] <= 1e-11 * max_norm(&pre.state.f_o) {
+            // Above round-off (~1e-14 N on 20 N) by ten times, so the ratio is
+            // meaningful. The axial directions' paths are straight to round-off at one
+            // step: those are counted, not measured.
+            if diffs[1] <= 5e-15 * max_norm(&pre.state.f_o) {
                 println!("E {e:e}, {}: differences {diffs:?} at round-off", d.name);
                 continue;
             }
@@ -424,19 +434,21 @@ fn the_integrator_is_third_order() {
             );
             for &order in &orders {
                 assert!(
-                    (2.8..=3.2).contains(&order),
+                    (4.5..=5.5).contains(&order),
                     "E {e:e}, {}: observed order {order:.3} (differences {diffs:?})",
                     d.name
                 );
             }
         }
-        // The four diagonal directions of eq. 26 at least (the curved paths).
+        // The diagonal directions of eq. 26 that turn the object most at least.
         assert!(
-            measured >= 4,
+            measured >= 2,
             "E {e:e}: only {measured} of {} directions resolved above round-off",
             sc.directions.len()
         );
+        total += measured;
     }
+    assert!(total >= 6, "only {total} paths resolved above round-off");
 }
 
 // ---------------------------------------------------------------------------------

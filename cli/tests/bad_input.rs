@@ -301,19 +301,6 @@ const CASES: &[Case] = &[
     Case { name: "scn_step_tolerance_below_round_off",
         edits: &[Replace(T1, "alpha_cap = 1000.0", "alpha_cap = 1000.0\nstep_tolerance = 1e-300")], args: EVAL,
         code: 2, file: T1, field: "analysis.step_tolerance", also: &["must lie in"] },
-    // Found by the evaluator fuzzer (fuzz/corpus/evaluator/regression-stall-*): a
-    // squeeze and a pad compliance of 2e-308, a stiff section and two limp joints, on
-    // which step control never met its tolerance and the path crept on for ever.
-    Case { name: "scn_stalled_continuation",
-        edits: &[Replace(T1, "lambda = 20.0 ", "lambda = 2.2250738585072014e-308 "),
-                 Replace(T1, "diameter = 0.01 ", "diameter = 0.01\nj_z = 0.03917484482719132 "),
-                 Replace(T1, "finger = \"f1\"\nx = 0.0\nside = \"+y\"",
-                     "finger = \"f1\"\nx = 0.0\nside = \"+y\"\nkp = [148.828125, 186.328125, 2.7939677238464355e-07]"),
-                 Replace(T1, "finger = \"f2\"\nx = -0.1\nside = \"-y\"",
-                     "finger = \"f2\"\nx = -0.1\nside = \"-y\"\nkp = [2.7939677238464355e-07, 150.0, 150.0]\nmu = 0.49609375"),
-                 Replace(T1, "finger = \"f3\"\nx = 0.1\nside = \"-y\"", "finger = \"f3\"\nx = 0.1\nside = \"-y\"\nmu = 0.49609375"),
-                 Replace(HAND, "normal = 1.0e-5", "normal = 2.2250738585072014e-308")],
-        args: EVAL, code: 2, file: T1, field: "analysis.step_tolerance", also: &["stalls", "100000 steps"] },
     Case { name: "scn_preload_steps_zero", edits: &[Replace(T1, "lambda = 20.0", "lambda = 20.0\nsteps = 0")],
         args: EVAL, code: 2, file: T1, field: "squeeze.steps", also: &["must lie in [1,"] },
     Case { name: "scn_preload_steps_huge",

@@ -807,57 +807,6 @@ fn planner_reasons_of_real_candidates() {
 }
 
 // ---------------------------------------------------------------------------------
-// A stalled continuation, typed, and blamed on the scenario's step tolerance.
-// ---------------------------------------------------------------------------------
-
-#[test]
-fn a_stalled_continuation_is_typed() {
-    // tests/bad_input.rs's scn_stalled_continuation (a fuzzer's find), through the library.
-    let s = Scratch::new("stalled");
-    s.edit(T1, "lambda = 20.0 ", "lambda = 2.2250738585072014e-308 ")
-        .edit(T1, "diameter = 0.01 ", "diameter = 0.01\nj_z = 0.03917484482719132 ")
-        .edit(
-            T1,
-            "finger = \"f1\"\nx = 0.0\nside = \"+y\"",
-            "finger = \"f1\"\nx = 0.0\nside = \"+y\"\nkp = [148.828125, 186.328125, 2.7939677238464355e-07]",
-        )
-        .edit(
-            T1,
-            "finger = \"f2\"\nx = -0.1\nside = \"-y\"",
-            "finger = \"f2\"\nx = -0.1\nside = \"-y\"\nkp = [2.7939677238464355e-07, 150.0, 150.0]\nmu = 0.49609375",
-        )
-        .edit(
-            T1,
-            "finger = \"f3\"\nx = 0.1\nside = \"-y\"",
-            "finger = \"f3\"\nx = 0.1\nside = \"-y\"\nmu = 0.49609375",
-        )
-        .edit(HAND, "normal = 1.0e-5", "normal = 2.2250738585072014e-308");
-    let sc = s.load(T1).unwrap();
-    let g = sc.grasp(None).unwrap();
-    let pre = preload(&g, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
-    let mut ws = workspace(&sc).unwrap();
-    let e = sc
-        .directions
-        .iter()
-        .find_map(|d| {
-            graspwell::analysis::alpha_max(&g, &pre, &d.direction, &sc.settings, &mut ws).err()
-        })
-        .expect("a direction that stalls");
-    assert!(
-        matches!(e, Error::Stalled { steps, .. } if steps == 100_000),
-        "{e:?}"
-    );
-    let located = sc.locate_error(e);
-    assert_eq!(
-        input_field(&located),
-        (
-            "analysis.step_tolerance (or squeeze.lambda)",
-            &Source::File(s.path(T1))
-        )
-    );
-}
-
-// ---------------------------------------------------------------------------------
 // A grasp built in code whose object lacks the data its kind reads.
 // ---------------------------------------------------------------------------------
 

@@ -1,9 +1,9 @@
 //! alpha_max by continuation (docs/model.md sections 2 and 5, the paper's Algorithm 2):
 //! the quasi-static path from the preloaded state under a growing world-fixed load,
-//! integrated by Kutta's third-order method (with the Lie-group correction of the
-//! object's turn) under step control, with the equilibrium residual fed back at every
-//! step and the first constraint crossing located by safeguarded regula falsi on the
-//! partial step.
+//! integrated by the Dormand-Prince 5(4) pair (the object's turn on the rotation
+//! group) under step control, with the equilibrium residual fed back at every step, the
+//! steps capped where the margins predict a crossing, and the first crossing located
+//! by safeguarded regula falsi on the step's continuous extension.
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::evaluate::{
@@ -154,18 +154,192 @@ pub(crate) fn uncontrollable(
     })
 }
 
-/// One step of Kutta's third-order method, of size `h`, from `y_n` into `y_next`, which
-/// is left evaluated in `eval` (docs/model.md section 2.6). `v1` is the tangent at
-/// `y_n` and `corr` the response to its equilibrium residual (both cached by the caller,
-/// since retries of the step share them); `step` receives the total increment.
-///
-/// Stages: k1 = v1 at y_n, k2 at y_n + h/2 k1, k3 at y_n - h k1 + 2 h k2 (each stage
-/// point also carries `corr`); y_next = y_n + h/6 (k1 + 4 k2 + k3). The error estimate
-/// is that of the embedded midpoint rule y_n + h k2 (second order, so the estimate is
-/// O(h^3)): |y_next - (y_n + h k2)| = h/6 |k1 - 2 k2 + k3| on the contact forces,
-/// relative to `f_scale`; the path advances with the third-order result (local
-/// extrapolation). Returns that estimate.
-fn kutta3(
+/// The Dormand-Prince 5(4) pair (Dormand and Prince 1980; Hairer, Norsett and Wanner,
+/// Solving ODEs I, section II.5): nodes, stage coefficients (row i: a_i,j, j < i), the
+/// fifth-order weights (the seventh stage, at the step's end, is the next step's first:
+/// FSAL), the weights' difference to the embedded fourth-order solution, and the
+/// coefficients of the fourth-order continuous extension (Hairer's DOPRI5 `contd5`).
+mod dp5 {
+    pub const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+    pub const A: [[f64; 6]; 7] = [
+        [0.0; 6],
+        [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+            0.0,
+            0.0,
+        ],
+        [
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+            0.0,
+        ],
+        [
+            35.0 / 384.0,
+            0.0,
+            500.0 / 1113.0,
+            125.0 / 192.0,
+            -2187.0 / 6784.0,
+            11.0 / 84.0,
+        ],
+    ];
+    /// b - b* (the seventh entry multiplies the end's tangent).
+    pub const E: [f64; 7] = [
+        71.0 / 57600.0,
+        0.0,
+        -71.0 / 16695.0,
+        71.0 / 1920.0,
+        -17253.0 / 339200.0,
+        22.0 / 525.0,
+        -1.0 / 40.0,
+    ];
+    pub const D: [f64; 7] = [
+        -12715105075.0 / 11282082432.0,
+        0.0,
+        87487479700.0 / 32700410799.0,
+        -10690763975.0 / 1880347072.0,
+        701980252875.0 / 199316789632.0,
+        -1453857185.0 / 822651844.0,
+        69997945.0 / 29380423.0,
+    ];
+}
+
+/// J_r^-1(xi) w: the rate of the rotation vector xi of R = R_0 exp(xi) whose body-frame
+/// angular rate is w (the inverse of SO(3)'s right Jacobian; w + 1/2 xi x w to first
+/// order). Exact, so the pull-back of the stages' turn rates keeps the method's order
+/// however far the object turns within a step (Munthe-Kaas' RK on Lie groups).
+fn dexp_inv(xi: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+    let t2 = xi.norm_squared();
+    let c = if t2 < 1e-2 {
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+    } else {
+        let t = t2.sqrt();
+        1.0 / t2 - (1.0 + t.cos()) / (2.0 * t * t.sin())
+    };
+    let xw = xi.cross(w);
+    w + xw * 0.5 + xi.cross(&xw) * c
+}
+
+/// The stage tangents of a step: k_1 = `v1`, k_2..k_6 = `stages`, k_7 = `v_end`.
+fn tangents<'a>(
+    v1: &'a Increment,
+    stages: &'a [Increment],
+    v_end: &'a Increment,
+) -> [&'a Increment; 7] {
+    [
+        v1, &stages[0], &stages[1], &stages[2], &stages[3], &stages[4], v_end,
+    ]
+}
+
+/// The stage data of a step, borrowed from [`PathBuffers`]: its start `y_n` with the
+/// correction `corr`, the stage tangents, and each stage's turn rate pulled back to
+/// y_n's frame (`pull`, rad) and velocity in W (`vel`, m), per unit alpha.
+struct Stages<'a> {
+    y_n: &'a State,
+    corr: &'a Increment,
+    k: [&'a Increment; 7],
+    pull: &'a [Vector3<f64>; 7],
+    vel: &'a [Vector3<f64>; 7],
+}
+
+impl Stages<'_> {
+    /// The state y_n (+) (corr + h sum_j w_j k_j) into `out` at load `alpha`: q, the
+    /// forces and m_n as vectors; the turn as the rotation vector from y_n's frame, from
+    /// the stages' pulled-back rates; the position in W, from the stages' velocities.
+    /// With `chord` = (a, y_1), a (y_1 - y_0) is added too, y_0 = y_n (+) corr (the
+    /// dense output's chord term).
+    fn state(
+        &self,
+        w: &[f64; 7],
+        h: f64,
+        alpha: f64,
+        chord: Option<(f64, &State)>,
+        out: &mut State,
+    ) {
+        let (y_n, corr) = (self.y_n, self.corr);
+        let r_n = y_n.x_wo.rotation;
+        let mut xi = Vector3::new(corr.dx[3], corr.dx[4], corr.dx[5]);
+        let mut pos =
+            y_n.x_wo.translation.vector + r_n * Vector3::new(corr.dx[0], corr.dx[1], corr.dx[2]);
+        for j in 0..y_n.q.len() {
+            out.q[j] = y_n.q[j] + corr.dq[j];
+        }
+        for i in 0..y_n.f_o.len() {
+            out.f_o[i] = y_n.f_o[i] + corr.df_o[i];
+            out.m_n[i] = y_n.m_n[i] + corr.dm_n[i];
+        }
+        if let Some((a, y1)) = chord {
+            for j in 0..y_n.q.len() {
+                out.q[j] += a * (y1.q[j] - out.q[j]);
+            }
+            for i in 0..y_n.f_o.len() {
+                let d = (y1.f_o[i] - out.f_o[i]) * a;
+                out.f_o[i] += d;
+                out.m_n[i] += a * (y1.m_n[i] - out.m_n[i]);
+            }
+            let xi1 = (r_n.inverse() * y1.x_wo.rotation).scaled_axis();
+            xi += (xi1 - xi) * a;
+            pos += (y1.x_wo.translation.vector - pos) * a;
+        }
+        for (j, &wj) in w.iter().enumerate() {
+            if wj == 0.0 {
+                continue;
+            }
+            let c = h * wj;
+            let k = self.k[j];
+            for (q, dq) in out.q.iter_mut().zip(&k.dq) {
+                *q += c * dq;
+            }
+            for i in 0..out.f_o.len() {
+                out.f_o[i] += k.df_o[i] * c;
+                out.m_n[i] += k.dm_n[i] * c;
+            }
+            xi += self.pull[j] * c;
+            pos += self.vel[j] * c;
+        }
+        out.x_wo = nalgebra::Isometry3::from_parts(
+            pos.into(),
+            r_n * nalgebra::UnitQuaternion::from_scaled_axis(xi),
+        );
+        out.alpha = alpha;
+    }
+}
+
+/// A stage's turn rate pulled back to the frame `r_n` of y_n, and its velocity in W,
+/// from its tangent `k` (body frame of the stage) and the stage's pose `x_wo`.
+fn pull_back(
+    r_n: &nalgebra::UnitQuaternion<f64>,
+    k: &Increment,
+    x_wo: &nalgebra::Isometry3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let w = Vector3::new(k.dx[3], k.dx[4], k.dx[5]);
+    let v = Vector3::new(k.dx[0], k.dx[1], k.dx[2]);
+    let xi = (r_n.inverse() * x_wo.rotation).scaled_axis();
+    (dexp_inv(&xi, &w), x_wo.rotation * v)
+}
+
+/// One Dormand-Prince 5(4) step of size `h` from `y_n` into `y_next` (docs/model.md
+/// section 2.6), left evaluated in `eval` and corrected onto the equilibrium manifold,
+/// with its tangent in `v_end`. `v1` is the tangent at `y_n` and `corr` the response to
+/// its equilibrium residual (cached by the caller: retries of the step share them);
+/// every stage point carries `corr`. The object's turn is integrated as a rotation
+/// vector from y_n's frame with each stage's body rate pulled back by the exact
+/// dexp^-1 ([`dexp_inv`]), its position in W with each stage's velocity R_WO v_O: summed
+/// as body-frame vectors, the rates would lose their commutators and the method would
+/// be second order in the turn. The path advances with the fifth-order result; the
+/// error estimate is its difference to the embedded fourth-order one on the contact
+/// forces, h |sum_j e_j k_j| (and |.| / e on a soft contact's moment), O(h^5), relative
+/// to `f_scale`, which is returned. `step.dx` receives the step's twist from y_n (body
+/// frame of y_n).
+fn dp5_step(
     grasp: &Grasp,
     pre: &Preloaded,
     eval: &mut Evaluation,
@@ -179,65 +353,67 @@ fn kutta3(
         y_star,
         y_next,
         v1,
-        v2,
         step,
         corr,
         c2,
+        v_end,
+        stages,
+        stage_pull,
+        stage_vel,
         ..
     } = p;
-    let alpha = y_n.alpha + h;
-    // Stage 2 at the midpoint.
-    step.combine(1.0, corr, 0.5 * h, v1);
-    apply(y_n, step, 1.0, y_n.alpha + 0.5 * h, y_star);
-    evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
-    rate(grasp, y_star, eval, v2)?;
-    let r2 = y_star.x_wo.rotation;
-    // Stage 3 at the end, from the extrapolated rate 2 k2 - k1; its tangent k3 is kept
-    // in `c2` until the step is combined.
-    step.combine(-h, v1, 2.0 * h, v2);
-    step.add_scaled(1.0, corr);
-    apply(y_n, step, 1.0, alpha, y_star);
-    evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
-    rate(grasp, y_star, eval, c2)?;
-    let r3 = y_star.x_wo.rotation;
-    step.combine(1.0, v1, -2.0, v2);
-    step.add_scaled(1.0, c2);
-    let err = step.largest_change(&eval.grasp.layout, None) * h / 6.0;
-    step.combine(h / 6.0, v1, 4.0 * h / 6.0, v2);
-    step.add_scaled(h / 6.0, c2);
-    step.add_scaled(1.0, corr);
-    // The turn is a body-frame rate on SO(3): summed as vectors, the stages' rates lose
-    // their commutators, an O(h^3) local error that would make the rotation (and, on an
-    // object that turns as it is loaded, the forces) second order only. Each stage's
-    // rate is pulled back to y_n's frame by dexp^-1 to first order, w + 1/2 xi x w, xi
-    // the stage point's turn from y_n (Munthe-Kaas' RK on Lie groups).
-    let th = |d: &Increment| nalgebra::Vector3::new(d.dx[3], d.dx[4], d.dx[5]);
-    let xi2 = th(corr) + th(v1) * (0.5 * h);
-    let xi3 = th(corr) + th(v1) * (-h) + th(v2) * (2.0 * h);
-    let dth = (xi2.cross(&th(v2)) * 4.0 + xi3.cross(&th(c2))) * (0.5 * h / 6.0);
-    for k in 0..3 {
-        step.dx[3 + k] += dth[k];
+    let alpha0 = y_n.alpha;
+    let r_n = y_n.x_wo.rotation;
+    (stage_pull[0], stage_vel[0]) = pull_back(&r_n, v1, &y_n.x_wo);
+    for i in 1..7 {
+        let mut w = [0.0; 7];
+        w[..6].copy_from_slice(&dp5::A[i]);
+        let out = if i < 6 { &mut *y_star } else { &mut *y_next };
+        Stages {
+            y_n,
+            corr,
+            k: tangents(v1, stages, v_end),
+            pull: stage_pull,
+            vel: stage_vel,
+        }
+        .state(&w, h, alpha0 + dp5::C[i] * h, None, out);
+        if i == 6 {
+            break;
+        }
+        evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
+        rate(grasp, y_star, eval, &mut stages[i - 1])?;
+        (stage_pull[i], stage_vel[i]) = pull_back(&r_n, &stages[i - 1], &y_star.x_wo);
     }
-    apply(y_n, step, 1.0, alpha, y_next);
-    // dp is a body-frame velocity: each stage's is rotated by that stage's pose
-    // (p' = R_WO v_O), or the position would lose the method's order.
-    let dp = |d: &Increment| nalgebra::Vector3::new(d.dx[0], d.dx[1], d.dx[2]);
-    let p = y_n.x_wo.translation.vector
-        + y_n.x_wo.rotation * (dp(corr) + dp(v1) * (h / 6.0))
-        + r2 * (dp(v2) * (4.0 * h / 6.0))
-        + r3 * (dp(c2) * (h / 6.0));
-    y_next.x_wo.translation.vector = p;
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
     // Put y_next back on the equilibrium manifold (the response with the last stage's
     // M and y_next's stiffness) and carry the force change into the evaluation, so that
     // the margins are those of the corrected state.
     let r = residual(eval, y_next);
     respond_geometric(grasp, eval, &r, c2)?;
-    apply(y_next, c2, 1.0, alpha, y_star);
+    apply(y_next, c2, 1.0, alpha0 + h, y_star);
     std::mem::swap(y_star, y_next);
     sync_contacts(grasp, eval, y_next, frozen);
-    step.add_scaled(1.0, c2);
-    Ok(err / f_scale)
+    rate(grasp, y_next, eval, v_end)?;
+    (stage_pull[6], stage_vel[6]) = pull_back(&r_n, v_end, &y_next.x_wo);
+    let rel = y_n.x_wo.inverse() * y_next.x_wo;
+    let (tr, rv) = (rel.translation.vector, rel.rotation.scaled_axis());
+    step.dx = nalgebra::Vector6::new(tr.x, tr.y, tr.z, rv.x, rv.y, rv.z);
+    let k = tangents(v1, stages, v_end);
+    let lay = &eval.grasp.layout;
+    let mut err: f64 = 0.0;
+    for i in 0..y_n.f_o.len() {
+        let (mut df, mut dm) = (Vector3::zeros(), 0.0);
+        for (kj, &e) in k.iter().zip(&dp5::E) {
+            df += kj.df_o[i] * e;
+            dm += kj.dm_n[i] * e;
+        }
+        err = err.max(df.norm());
+        let fl = lay.model(i).friction_length();
+        if fl > 0.0 {
+            err = err.max(dm.abs() / fl);
+        }
+    }
+    Ok(err * h / f_scale)
 }
 
 /// The contact frames and stacked contact components of the corrected state `s` into
@@ -255,10 +431,75 @@ fn sync_contacts(grasp: &Grasp, eval: &mut Evaluation, s: &State, frozen: bool) 
     contact_components(&eval.grasp.layout, &eval.frames, s, &mut eval.f_c);
 }
 
-/// State evaluations per step of [`kutta3`].
-const EVALS_PER_STEP: usize = 3;
+/// The state at `s` (0 < s < h) into the step of size h from `p.y_n` to `p.y_end`,
+/// left evaluated in `eval` and corrected onto the equilibrium manifold, by the step's
+/// fourth-order continuous extension (docs/model.md section 2.6; Hairer's DOPRI5
+/// `contd5`, (M8a)): with theta = s / h and u = theta (1 - theta),
+///
+/// y(theta) = y_0 + (theta - u + 2 theta u)(y_1 - y_0)
+///            + h (u (1 - theta) k_1 - theta u k_7 + u^2 sum_j d_j k_j),
+///
+/// on the same coordinates as the stages (turn as rotation vector from y_n's frame,
+/// position in W). The trial costs two evaluations
+/// (the interpolated state; its correction, evaluated exactly) where a partial step
+/// would cost seven. `p.y_next` receives the corrected state and `p.step.dx` its twist
+/// from y_n (body frame of y_n, for the work).
+fn dense_trial(
+    grasp: &Grasp,
+    pre: &Preloaded,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    s: f64,
+    h: f64,
+) -> Result<()> {
+    let PathBuffers {
+        y_n,
+        y_star,
+        y_next,
+        y_end,
+        v1,
+        v_end,
+        stages,
+        stage_pull,
+        stage_vel,
+        step,
+        corr,
+        c2,
+        ..
+    } = p;
+    let th = s / h;
+    let u = th * (1.0 - th);
+    let mut w = dp5::D.map(|d| u * u * d);
+    w[0] += u * (1.0 - th);
+    w[6] -= th * u;
+    let alpha = y_n.alpha + s;
+    Stages {
+        y_n,
+        corr,
+        k: tangents(v1, stages, v_end),
+        pull: stage_pull,
+        vel: stage_vel,
+    }
+    .state(&w, h, alpha, Some((th - u + 2.0 * th * u, y_end)), y_star);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
+    // The correction with the last M built (as in `dp5_step`) and this state's stiffness.
+    let r = residual(eval, y_star);
+    respond_geometric(grasp, eval, &r, c2)?;
+    apply(y_star, c2, 1.0, alpha, y_next);
+    evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
+    let rel = y_n.x_wo.inverse() * y_next.x_wo;
+    let (tr, rv) = (rel.translation.vector, rel.rotation.scaled_axis());
+    step.dx = nalgebra::Vector6::new(tr.x, tr.y, tr.z, rv.x, rv.y, rv.z);
+    Ok(())
+}
 
-/// Steps ([`kutta3`], Kutta's third-order method) from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
+/// State evaluations of a [`dense_trial`].
+const EVALS_PER_TRIAL: usize = 2;
+
+/// State evaluations per step of [`dp5_step`]: five inner stages and the end.
+const EVALS_PER_STEP: usize = 6;
+
+/// Steps ([`dp5_step`]) from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
 /// is within `tol` (no control when `None`, or once `h` reaches `h_floor`); a step
 /// within round-off of `h_cap` is taken as `h_cap`. Returns the step taken and its
 /// error estimate; `p.y_next` holds its end, evaluated.
@@ -282,7 +523,7 @@ fn controlled_step(
         } else {
             *h
         };
-        let err = kutta3(grasp, pre, eval, p, h_eff, f_scale, frozen)?;
+        let err = dp5_step(grasp, pre, eval, p, h_eff, f_scale, frozen)?;
         *evaluations += EVALS_PER_STEP;
         match tol {
             Some(tol) if err > tol && h_eff > h_floor => *h = h_eff * step_factor(err, tol),
@@ -303,6 +544,18 @@ fn settle(
     corr: &mut Increment,
 ) -> Result<f64> {
     rate(grasp, y_next, eval, v1)?;
+    settle_with(grasp, eval, y_next, y_n, corr)
+}
+
+/// [`settle`] with the tangent at `y_next` already in `v1` (a step's `v_end`, swapped
+/// in by the caller).
+fn settle_with(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    y_next: &State,
+    y_n: &mut State,
+    corr: &mut Increment,
+) -> Result<f64> {
     let r = residual_at(grasp, eval, y_next);
     respond_geometric(grasp, eval, &r, corr)?;
     y_n.copy_from(y_next);
@@ -334,6 +587,43 @@ fn margins(
 /// secant's error is far below the offset, so the trial is feasible and alpha_max lies
 /// within about 1e-3 alpha_tolerance of the crossing.
 const POLISH: f64 = 1e-3;
+
+/// How far past a predicted crossing a step is allowed to reach, relative to the
+/// distance to it: the crossing then lies in the last tenth of the step, where its
+/// dense output is nearly as accurate as its end.
+const OVERSHOOT: f64 = 0.1;
+
+/// A crossing step no longer than this fraction of the step that its error estimate
+/// allows has a dense output well within the step tolerance (the error scales as h^5:
+/// 0.5^5 of the step's, whose estimate is below the tolerance).
+const DENSE_TRUSTED: f64 = 0.5;
+
+/// A crossing at or past this fraction of its step is located on the step's dense
+/// output whatever the step's size (the output's error vanishes at the step's end,
+/// where it meets the end's exact value and tangent).
+const TRUST_END: f64 = 0.9;
+
+/// The step cap never falls below this fraction of the step that error control
+/// allows (a margin just above zero would otherwise make the steps vanish).
+const CAP_FLOOR: f64 = 1e-3;
+
+/// The step from the last accepted state to just past ([`OVERSHOOT`]) the first
+/// crossing that the secant of each decreasing margin predicts, from the margins one
+/// step back (`prev`) and now (`cur`), `dalpha` apart; `None` when no margin falls.
+/// Capping steps so keeps the step that crosses a constraint short, its crossing near
+/// its end.
+fn crossing_cap(prev: &[f64], cur: &[f64], dalpha: f64) -> Option<f64> {
+    if dalpha.is_nan() || dalpha <= 0.0 {
+        return None;
+    }
+    let mut d = f64::INFINITY;
+    for (p, c) in prev.iter().zip(cur) {
+        if c < p && *c >= 0.0 {
+            d = d.min(c * dalpha / (p - c));
+        }
+    }
+    d.is_finite().then_some(d * (1.0 + OVERSHOOT))
+}
 
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
@@ -373,32 +663,37 @@ fn first_step(
 ) -> f64 {
     let rate = v1.largest_change(layout, None);
     if rate > 0.0 {
-        (0.1 * f_scale / rate * (tol / DEFAULT_STEP_TOLERANCE).cbrt().min(1.0)).min(cap)
+        (FIRST_STEP * f_scale / rate * (tol / DEFAULT_STEP_TOLERANCE).powf(0.2).min(1.0)).min(cap)
     } else {
         cap
     }
 }
 
-/// `Settings::default().step_tolerance`, the tolerance the first step is sized for.
-const DEFAULT_STEP_TOLERANCE: f64 = 1e-6;
+/// The first step, as a fraction of the alpha over which the contact forces change by
+/// the preload's size at the initial rate.
+const FIRST_STEP: f64 = 0.1;
 
-/// Step-size factor from an error estimate (the embedded midpoint rule's error is
-/// O(h^3), and reliably so on these smooth paths: a rejected step may shrink twentyfold
-/// at once rather than being retried at a fifth several times).
+/// `Settings::default().step_tolerance`, the tolerance the first step is sized for.
+const DEFAULT_STEP_TOLERANCE: f64 = 1e-7;
+
+/// Step-size factor from an error estimate (the embedded fourth-order solution's error
+/// is O(h^5), and reliably so on these smooth paths: a rejected step may shrink tenfold
+/// at once rather than being retried at a half several times).
 fn step_factor(err: f64, tol: f64) -> f64 {
     if err <= 0.0 {
-        4.0
+        5.0
     } else {
-        (0.9 * (tol / err).cbrt()).clamp(0.05, 4.0)
+        (0.9 * (tol / err).powf(0.2)).clamp(0.1, 5.0)
     }
 }
 
 /// alpha_max along `dir` from the preloaded state (docs/model.md section 5).
 ///
 /// Integrates the quasi-static path with geometry updates (unless
-/// `settings.update_geometry` is false) by Kutta's third-order method, step size controlled to
-/// `settings.step_tolerance`; when a step crosses a constraint, the crossing is located
-/// on the partial step from the step's start to `settings.alpha_tolerance` (relative).
+/// `settings.update_geometry` is false) by the Dormand-Prince 5(4) pair, step size
+/// controlled to `settings.step_tolerance` and capped where the margins predict a
+/// crossing; when a step crosses a constraint, the crossing is located on the step's
+/// continuous extension to `settings.alpha_tolerance` (relative).
 /// The result names the binding constraint and carries the state at the limit.
 pub fn alpha_max(
     grasp: &Grasp,
@@ -430,6 +725,9 @@ pub fn alpha_max(
     cons.evaluate(grasp, eval, &path.y_n.q, f_scale);
     let mut margin_lo = cons.margin.clone();
     let mut margin_hi = cons.margin.clone();
+    // The margins and alpha one accepted step back, for the step cap (`crossing_cap`).
+    let mut margin_prev = cons.margin.clone();
+    let mut alpha_prev = f64::NAN;
     let mut w_n = eval.w_o;
     let mut at_floor = 0usize;
     loop {
@@ -457,16 +755,11 @@ pub fn alpha_max(
             if min >= 0.0 {
                 work += 0.5 * (w_n + eval.w_o).dot(&path.step.dx);
                 w_n = eval.w_o;
-                let rn = settle(
-                    grasp,
-                    eval,
-                    &path.y_next,
-                    &mut path.y_n,
-                    &mut path.v1,
-                    &mut path.corr,
-                )?;
+                std::mem::swap(&mut path.v1, &mut path.v_end);
+                let rn = settle_with(grasp, eval, &path.y_next, &mut path.y_n, &mut path.corr)?;
                 max_res = max_res.max(rn);
                 max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+                std::mem::swap(&mut margin_prev, &mut margin_lo);
                 margin_lo.copy_from_slice(&cons.margin);
                 steps += 1;
                 if path.y_n.alpha >= cap {
@@ -493,6 +786,11 @@ pub fn alpha_max(
                     });
                 }
                 h = h_eff * step_factor(err, tol);
+                let a_n = path.y_n.alpha;
+                if let Some(c) = crossing_cap(&margin_prev, &margin_lo, a_n - alpha_prev) {
+                    h = h.min(c.max(CAP_FLOOR * h));
+                }
+                alpha_prev = a_n;
                 continue;
             }
             // A constraint was crossed within this step: locate the crossing on the
@@ -508,6 +806,24 @@ pub fn alpha_max(
                 .binding()
                 .unwrap_or(Binding::of(ConstraintKind::Stability));
             let mut kb = argmin(&margin_hi);
+            // A step far past the crossing: its dense output is not trusted there (its
+            // error, O(h^5) like the step's but with a larger constant, is not
+            // controlled), so the step is taken again, to just past the crossing that
+            // the secant of the followed margin predicts; its end is then the
+            // crossing's bracket, or an ordinary step if the crossing lies beyond it.
+            let s_sec = h_eff * margin_lo[kb] / (margin_lo[kb] - margin_hi[kb]);
+            let h_err = if err > 0.0 {
+                h_eff * (tol / err).powf(0.2)
+            } else {
+                f64::INFINITY
+            };
+            let retry = s_sec * (1.0 + OVERSHOOT);
+            if h_eff > DENSE_TRUSTED * h_err && s_sec.is_finite() && retry < TRUST_END * h_eff {
+                h = retry;
+                continue;
+            }
+            // The crossed step's end (its tangent is in `v_end`), for the dense output.
+            path.y_end.copy_from(&path.y_next);
             let (mut lo, mut hi) = (0.0, h_eff);
             let (mut g_lo, mut g_hi) = (margin_lo[kb], margin_hi[kb]);
             path.y_lo.copy_from(&path.y_n);
@@ -534,20 +850,11 @@ pub fn alpha_max(
                     let s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
                     if s > lo && s < hi { s } else { 0.5 * (lo + hi) }
                 };
-                kutta3(
-                    grasp,
-                    pre,
-                    eval,
-                    path,
-                    s,
-                    f_scale,
-                    !settings.update_geometry,
-                )?;
-                // Judge the trial on its corrected state evaluated exactly (kinematics
-                // included, so the joint torques too): the bracket's feasible end is then
-                // the limit state reported, margin for margin.
-                evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_next, eval)?;
-                evaluations += EVALS_PER_STEP + 1;
+                // Judged on its corrected state evaluated exactly (kinematics included,
+                // so the joint torques too): the bracket's feasible end is then the
+                // limit state reported, margin for margin.
+                dense_trial(grasp, pre, eval, path, s, h_eff)?;
+                evaluations += EVALS_PER_TRIAL;
                 let m = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
                 if m >= 0.0 {
                     lo = s;
@@ -745,14 +1052,8 @@ pub fn integrate_to(
         if let Some(tol) = tol {
             h = h_eff * step_factor(err, tol);
         }
-        let rn = settle(
-            grasp,
-            eval,
-            &path.y_next,
-            &mut path.y_n,
-            &mut path.v1,
-            &mut path.corr,
-        )?;
+        std::mem::swap(&mut path.v1, &mut path.v_end);
+        let rn = settle_with(grasp, eval, &path.y_next, &mut path.y_n, &mut path.corr)?;
         max_rel = max_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
         if h_eff == remaining {
             path.y_n.alpha = alpha_target;

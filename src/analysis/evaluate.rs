@@ -80,34 +80,6 @@ impl Increment {
         }
         m
     }
-
-    /// self += a * x.
-    pub fn add_scaled(&mut self, a: f64, x: &Increment) {
-        self.dx += x.dx * a;
-        for i in 0..self.df_o.len() {
-            self.df_o[i] += x.df_o[i] * a;
-            self.dm_n[i] += x.dm_n[i] * a;
-        }
-        self.df_c.axpy(a, &x.df_c, 1.0);
-        for j in 0..self.dq.len() {
-            self.dq[j] += a * x.dq[j];
-        }
-    }
-
-    /// self = a * x + b * y.
-    pub fn combine(&mut self, a: f64, x: &Increment, b: f64, y: &Increment) {
-        self.dx = x.dx * a + y.dx * b;
-        for i in 0..self.df_o.len() {
-            self.df_o[i] = x.df_o[i] * a + y.df_o[i] * b;
-            self.dm_n[i] = x.dm_n[i] * a + y.dm_n[i] * b;
-        }
-        self.df_c.copy_from(&x.df_c);
-        self.df_c *= a;
-        self.df_c.axpy(b, &y.df_c, 1.0);
-        for j in 0..self.dq.len() {
-            self.dq[j] = a * x.dq[j] + b * y.dq[j];
-        }
-    }
 }
 
 /// Apply `scale * inc` to `s` (into `out`): X_WO <- X_WO (dp, exp(dtheta)) (body-frame
@@ -142,20 +114,27 @@ pub struct Workspace {
 
 /// Buffers of the integrator, allocated once: the state at the step's start `y_n`,
 /// the predictor `y_star`, the step's end `y_next`, the feasible end of a crossing's
-/// bracket `y_lo`; the tangents at the stage points `v1`, `v2`, the step's total
-/// increment `step`, and the equilibrium corrections at the start (`corr`) and the end
-/// (`c2`) of a step.
+/// bracket `y_lo`, the end of the last step `y_end`; the tangents at the step's start
+/// `v1`, at its inner stages `stages` (five, Dormand-Prince) and at its end `v_end`,
+/// each stage's turn rate pulled back to `y_n`'s frame `stage_pull` (rad) and its
+/// velocity in W `stage_vel` (m), both per unit alpha; a scratch increment
+/// `step`, and the equilibrium corrections at the start (`corr`) and the end (`c2`) of
+/// a step.
 #[derive(Debug, Clone)]
 pub(crate) struct PathBuffers {
     pub y_n: State,
     pub y_star: State,
     pub y_next: State,
     pub y_lo: State,
+    pub y_end: State,
     pub v1: Increment,
-    pub v2: Increment,
     pub step: Increment,
     pub corr: Increment,
     pub c2: Increment,
+    pub v_end: Increment,
+    pub stages: Vec<Increment>,
+    pub stage_pull: [Vector3<f64>; 7],
+    pub stage_vel: [Vector3<f64>; 7],
 }
 
 /// Everything derived from one state (see [`evaluate`]).
@@ -249,12 +228,16 @@ impl Workspace {
                 y_n: st.clone(),
                 y_star: st.clone(),
                 y_next: st.clone(),
-                y_lo: st,
+                y_lo: st.clone(),
+                y_end: st,
                 v1: Increment::new(lay, nq),
-                v2: Increment::new(lay, nq),
                 step: Increment::new(lay, nq),
                 corr: Increment::new(lay, nq),
                 c2: Increment::new(lay, nq),
+                v_end: Increment::new(lay, nq),
+                stages: vec![Increment::new(lay, nq); 5],
+                stage_pull: [Vector3::zeros(); 7],
+                stage_vel: [Vector3::zeros(); 7],
             },
         }
     }

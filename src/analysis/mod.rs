@@ -109,12 +109,12 @@ pub struct Settings {
     /// Relative tolerance on alpha_max (the final bracket's width over alpha).
     pub alpha_tolerance: f64,
     /// Step control: the largest allowed local error of a step, relative to the
-    /// largest preload contact force. The estimate is that of the embedded second-order
-    /// (midpoint) result while the path advances with Kutta's third-order one
-    /// (docs/model.md section 2.6), so the error in alpha_max is below this figure:
-    /// 0.015 to 0.25 times it on the benchmark sets of tests/accuracy_tight.rs (the
-    /// larger on hands whose object turns far as it is loaded). The default 1e-6 keeps
-    /// that integration error, with the bracket's, at <= 5e-7 relative on every set.
+    /// largest preload contact force (dimensionless). The estimate is that of the
+    /// embedded fourth-order result while the path advances with the fifth-order one
+    /// (the Dormand-Prince pair, docs/model.md sections 2.6 and 2.7). The default 1e-7
+    /// keeps the error in alpha_max, the bracket's included, at <= 5e-7 relative on
+    /// every benchmark set of tests/accuracy_tight.rs (worst 1.2e-7, on a hand whose
+    /// object turns far as it is loaded).
     pub step_tolerance: f64,
     /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
@@ -208,7 +208,7 @@ impl Default for Settings {
             update_geometry: true,
             alpha_cap: 1.0e4,
             alpha_tolerance: 1.0e-6,
-            step_tolerance: 1.0e-6,
+            step_tolerance: 1.0e-7,
             preload_steps: 10,
             ik: IkSettings::default(),
             ik_tolerance: None,

@@ -73,28 +73,47 @@ pub fn check_paths_do_not_allocate(sc: &Scenario) {
         "allocations for 10 and 200 steps: {counts:?}"
     );
 
-    // alpha_max with a loose and a tight step tolerance: many more steps, same count.
-    // The steps grow as tol^(-1/3) (third-order integrator), so the tolerances lie five
-    // decades apart for a tenfold count.
+    // alpha_max with loose and tight step and bracket tolerances: more evaluations, the
+    // same count. The steps grow only as tol^(-1/5) (fifth-order integrator) and these
+    // paths are nearly straight, so the tolerances span the whole allowed range.
+    // On the scenario's direction whose path takes the most evaluations at the tight
+    // tolerance (the most curved one).
+    let tight = Settings {
+        step_tolerance: 1e-10,
+        ..sc.settings
+    };
+    let dir = sc
+        .directions
+        .iter()
+        .map(|d| d.direction)
+        .max_by_key(|d| {
+            alpha_max(&grasp, &pre, d, &tight, &mut ws)
+                .unwrap()
+                .evaluations
+        })
+        .unwrap();
     let mut steps = Vec::new();
     let mut counts = Vec::new();
-    for tol in [1e-4, 1e-9] {
+    for (tol, bracket) in [(1e-2, 1e-2), (1e-10, 1e-10)] {
         let s = Settings {
             step_tolerance: tol,
+            alpha_tolerance: bracket,
             ..sc.settings
         };
         let mut n = 0;
         counts.push(allocations_during(|| {
-            n = alpha_max(&grasp, &pre, &dir, &s, &mut ws).unwrap().steps;
+            n = alpha_max(&grasp, &pre, &dir, &s, &mut ws)
+                .unwrap()
+                .evaluations;
         }));
         steps.push(n);
     }
     assert!(
-        steps[1] > 10 * steps[0],
-        "the tight tolerance should take many more steps: {steps:?}"
+        steps[1] > steps[0] + 10,
+        "the tight tolerances should take more evaluations: {steps:?}"
     );
     assert_eq!(
         counts[0], counts[1],
-        "allocations of alpha_max at {steps:?} steps: {counts:?}"
+        "allocations of alpha_max at {steps:?} evaluations: {counts:?}"
     );
 }
