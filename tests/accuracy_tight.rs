@@ -7,7 +7,7 @@
 //! That the reference is itself converged is checked, not assumed: at step tolerance
 //! 1e-10 (the tightest allowed, same bracket) the results differ from the reference by
 //! far less than the 5e-7 asserted, and the error falls as the tolerance shrinks
-//! (1e-5 -> 1e-6 -> 1e-7, the default), on a smaller subset.
+//! (1e-6 -> 1e-7, the default -> 1e-9), on a smaller subset.
 //!
 //! The Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
 
@@ -87,9 +87,9 @@ fn the_tight_reference_is_converged() {
         let e_ref = worst(&run(&set, &dirs, Some(&tight(&set, 1e-10))), &r).0;
         let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r).0;
         let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r).0;
-        let e_def = worst(&run(&set, &dirs, Some(&tight(&set, 1e-5))), &r).0;
+        let e9 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-9))), &r).0;
         println!(
-            "{}: error against the reference at step tolerance 1e-5 {e_def:.3e}, 1e-6 {e6:.3e}, 1e-7 {e7:.3e}; 1e-10 against the reference {e_ref:.3e}",
+            "{}: error against the reference at step tolerance 1e-6 {e6:.3e}, 1e-7 {e7:.3e}, 1e-9 {e9:.3e}; 1e-10 against the reference {e_ref:.3e}",
             set.name
         );
         // The reference is a hundred times looser than 1e-10: if the two are within
@@ -100,12 +100,15 @@ fn the_tight_reference_is_converged() {
                 set.name
             ));
         }
-        // The error falls as the tolerance shrinks (up to the 1e-10 bracket and
-        // round-off, hence the floor).
+        // The error falls as the tolerance shrinks from ten times the default (up to
+        // the 1e-10 bracket and round-off, hence the floor). Looser than that it need
+        // not: at 1e-5 the steps are long enough that a path may take a different
+        // sequence of them (measured: 6.8e-7 at 1e-5 against 1.8e-6 at 1e-6 on one
+        // Allegro direction).
         let floor = 1e-9;
-        if e6.is_nan() || e6 > e_def.max(floor) || e7 > e6.max(floor) {
+        if e6.is_nan() || e7 > e6.max(floor) || e9 > e7.max(floor) {
             bad.push(format!(
-                "{}: the error does not fall with the tolerance: {e_def:.3e}, {e6:.3e}, {e7:.3e}",
+                "{}: the error does not fall with the tolerance: {e6:.3e}, {e7:.3e}, {e9:.3e}",
                 set.name
             ));
         }

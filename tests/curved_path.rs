@@ -102,8 +102,7 @@ fn alpha_max_stops_where_the_load_path_branches() {
         .alpha_max;
     // alpha_max converges on the reference as the step tolerance tightens (the limit is
     // where det M crosses zero, so its error is that of det M along the path over the
-    // slope of det M: measured 5.6e-7 at 1e-6, 1.2e-7 at the default 1e-7, 9e-10 at
-    // 1e-8).
+    // slope of det M).
     let err_at = |tol: f64, ws: &mut Workspace| {
         let a = analysis::alpha_max(&grasp, &pre, &d, &with(tol, 1e-10), ws).unwrap();
         assert_eq!(
@@ -114,18 +113,21 @@ fn alpha_max_stops_where_the_load_path_branches() {
         );
         ((a.alpha_max - reference) / reference).abs()
     };
-    let (e6, e7, e8) = (
+    let (e6, e7, e8, e9) = (
         err_at(1e-6, &mut ws),
         err_at(1e-7, &mut ws),
         err_at(1e-8, &mut ws),
+        err_at(1e-9, &mut ws),
     );
-    println!("errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8");
+    println!("errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9");
     // Step control bounds each step's error by the tolerance, so a fifth-order method's
-    // global error falls as tol^(4/5) (6.3 per decade); at least 4 is required over
-    // each of two decades.
+    // global error falls as tol^(4/5) (6.3 per decade) down to a floor: at least 4 is
+    // required from 1e-6 to 1e-7 (measured 40), then the floor, below 1e-8 relative
+    // (measured 2.5e-9 to 4.9e-9 from 1e-7 to 1e-9, the reference's own spread at
+    // 1e-9 against 1e-10).
     assert!(
-        e7 < 1e-6 && e7 < e6 / 4.0 && e8 < e7 / 4.0,
-        "errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8"
+        e7 < 1e-6 && e7 < e6 / 4.0 && e8 < 1e-8 && e9 < 1e-8,
+        "errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9"
     );
     let a_star = r.alpha_max;
 

@@ -431,6 +431,149 @@ fn sync_contacts(grasp: &Grasp, eval: &mut Evaluation, s: &State, frozen: bool) 
     contact_components(&eval.grasp.layout, &eval.frames, s, &mut eval.f_c);
 }
 
+/// The continuous extension (M8a) of the step of size `h` from `p.y_n` to `p.y_end` at
+/// `s` (0 < s < h) into `p.y_star`, uncorrected; returns its alpha.
+fn dense_state(p: &mut PathBuffers, s: f64, h: f64) -> f64 {
+    let PathBuffers {
+        y_n,
+        y_star,
+        y_end,
+        v1,
+        v_end,
+        stages,
+        stage_pull,
+        stage_vel,
+        corr,
+        ..
+    } = p;
+    let th = s / h;
+    let u = th * (1.0 - th);
+    let mut w = dp5::D.map(|d| u * u * d);
+    w[0] += u * (1.0 - th);
+    w[6] -= th * u;
+    let alpha = y_n.alpha + s;
+    Stages {
+        y_n,
+        corr,
+        k: tangents(v1, stages, v_end),
+        pull: stage_pull,
+        vel: stage_vel,
+    }
+    .state(&w, h, alpha, Some((th - u + 2.0 * th * u, y_end)), y_star);
+    alpha
+}
+
+/// The constraints' margins (into `cons.margin`) at the state `s` into the crossed step,
+/// from the continuous extension corrected onto (M5) with the last evaluation's
+/// stiffness and M, with the contact frames and components of the corrected state
+/// computed exactly but no new evaluation: exact (to the correction's second order)
+/// for the margins that read only the forces, the frames and q ([`follows_state`]),
+/// stale for the others (the effort's J, the stability's K_O and M). `p.y_next`
+/// receives the corrected state.
+#[allow(clippy::too_many_arguments)]
+fn cheap_trial(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    s: f64,
+    h: f64,
+    f_scale: f64,
+    frozen: bool,
+) -> Result<()> {
+    let alpha = dense_state(p, s, h);
+    let r = residual_at(grasp, eval, &p.y_star);
+    respond_geometric(grasp, eval, &r, &mut p.c2)?;
+    apply(&p.y_star, &p.c2, 1.0, alpha, &mut p.y_next);
+    sync_contacts(grasp, eval, &p.y_next, frozen);
+    cons.evaluate(grasp, eval, &p.y_next.q, f_scale);
+    Ok(())
+}
+
+/// Whether a constraint's margin reads only the contact forces, their frames and q (so
+/// that [`cheap_trial`] gives it exactly).
+fn follows_state(kind: ConstraintKind) -> bool {
+    matches!(
+        kind,
+        ConstraintKind::Contact
+            | ConstraintKind::Friction
+            | ConstraintKind::Energy
+            | ConstraintKind::Stress
+            | ConstraintKind::JointLimit
+    )
+}
+
+/// Trials of [`cheap_bracket`] before it gives up (the exact search then starts from
+/// the whole step).
+const CHEAP_TRIALS: usize = 60;
+
+/// The crossing of the crossed step of size `h` bracketed on [`cheap_trial`]s to `width`
+/// (alpha's units) by Illinois regula falsi, following the margin `kb` (of a kind that
+/// [`follows_state`]) from its values `m_lo` at the step's start and `m_hi` at its end,
+/// switching to another such margin that turns out to cross first. Only the margins
+/// that follow the state judge a trial. Returns the bracket's ends (its feasible end
+/// inside the step) and the margin followed, with the margins at the infeasible end in
+/// `hi_margins` (and at the feasible one in `lo_margins`); `None` when the bracket does
+/// not close (it then leaves no trace but the scratch buffers).
+#[allow(clippy::too_many_arguments)]
+fn cheap_bracket(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    mut kb: usize,
+    h: f64,
+    width: f64,
+    f_scale: f64,
+    frozen: bool,
+    lo_margins: &mut [f64],
+    hi_margins: &mut [f64],
+) -> Result<Option<(f64, f64, usize)>> {
+    let (mut lo, mut hi) = (0.0, h);
+    let (mut g_lo, mut g_hi) = (lo_margins[kb], hi_margins[kb]);
+    let mut side = 0i8;
+    for _ in 0..CHEAP_TRIALS {
+        if hi - lo <= width {
+            return Ok((lo > 0.0).then_some((lo, hi, kb)));
+        }
+        let s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+        let s = if s > lo && s < hi { s } else { 0.5 * (lo + hi) };
+        cheap_trial(grasp, eval, p, cons, s, h, f_scale, frozen)?;
+        let mut worst: Option<(usize, f64)> = None;
+        for (k, (id, &m)) in cons.ids.iter().zip(&cons.margin).enumerate() {
+            if follows_state(id.kind) && worst.is_none_or(|w| m < w.1) {
+                worst = Some((k, m));
+            }
+        }
+        let Some((kw, mw)) = worst else {
+            return Ok(None);
+        };
+        if mw >= 0.0 {
+            lo = s;
+            lo_margins.copy_from_slice(&cons.margin);
+            g_lo = lo_margins[kb];
+            if side == 1 {
+                g_hi *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = s;
+            hi_margins.copy_from_slice(&cons.margin);
+            if hi_margins[kb] >= 0.0 {
+                kb = kw;
+                g_lo = lo_margins[kb];
+                side = 0;
+            } else if side == -1 {
+                g_lo *= 0.5;
+            } else {
+                side = -1;
+            }
+            g_hi = hi_margins[kb];
+        }
+    }
+    Ok(None)
+}
+
 /// The state at `s` (0 < s < h) into the step of size h from `p.y_n` to `p.y_end`,
 /// left evaluated in `eval` and corrected onto the equilibrium manifold, by the step's
 /// fourth-order continuous extension (docs/model.md section 2.6; Hairer's DOPRI5
@@ -452,35 +595,15 @@ fn dense_trial(
     s: f64,
     h: f64,
 ) -> Result<()> {
+    let alpha = dense_state(p, s, h);
     let PathBuffers {
         y_n,
         y_star,
         y_next,
-        y_end,
-        v1,
-        v_end,
-        stages,
-        stage_pull,
-        stage_vel,
         step,
-        corr,
         c2,
         ..
     } = p;
-    let th = s / h;
-    let u = th * (1.0 - th);
-    let mut w = dp5::D.map(|d| u * u * d);
-    w[0] += u * (1.0 - th);
-    w[6] -= th * u;
-    let alpha = y_n.alpha + s;
-    Stages {
-        y_n,
-        corr,
-        k: tangents(v1, stages, v_end),
-        pull: stage_pull,
-        vel: stage_vel,
-    }
-    .state(&w, h, alpha, Some((th - u + 2.0 * th * u, y_end)), y_star);
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
     // The correction with the last M built (as in `dp5_step`) and this state's stiffness.
     let r = residual(eval, y_star);
@@ -625,6 +748,44 @@ fn crossing_cap(prev: &[f64], cur: &[f64], dalpha: f64) -> Option<f64> {
     d.is_finite().then_some(d * (1.0 + OVERSHOOT))
 }
 
+/// The first step of alpha_max, in first steps of [`first_step`] (which sizes the
+/// first step of a path without constraints, `integrate_to`'s): a path whose
+/// constraints the probe of [`probe_cap`] puts within reach is capped there instead.
+const FIRST_REACH: f64 = 5.0;
+
+/// The step cap of [`crossing_cap`] before the first step, from a cheap trial at `s`
+/// along the initial tangent (y_n (+) (corr + s v1), its contact frames and components
+/// computed exactly, no evaluation) against the margins `m0` at y_n: the secant of each
+/// margin predicts its crossing to first order, as the margins of the last accepted
+/// step do later.
+#[allow(clippy::too_many_arguments)]
+fn probe_cap(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    s: f64,
+    f_scale: f64,
+    frozen: bool,
+    m0: &[f64],
+) -> Option<f64> {
+    let r_n = p.y_n.x_wo.rotation;
+    (p.stage_pull[0], p.stage_vel[0]) = pull_back(&r_n, &p.v1, &p.y_n.x_wo);
+    let mut w = [0.0; 7];
+    w[0] = 1.0;
+    Stages {
+        y_n: &p.y_n,
+        corr: &p.corr,
+        k: tangents(&p.v1, &p.stages, &p.v_end),
+        pull: &p.stage_pull,
+        vel: &p.stage_vel,
+    }
+    .state(&w, s, p.y_n.alpha + s, None, &mut p.y_star);
+    sync_contacts(grasp, eval, &p.y_star, frozen);
+    cons.evaluate(grasp, eval, &p.y_star.q, f_scale);
+    crossing_cap(m0, &cons.margin, s)
+}
+
 /// Smallest step allowed before step control gives up, relative to alpha_cap.
 const H_MIN_REL: f64 = 1e-14;
 
@@ -727,12 +888,27 @@ pub fn alpha_max(
     let mut margin_hi = cons.margin.clone();
     // The margins and alpha one accepted step back, for the step cap (`crossing_cap`).
     let mut margin_prev = cons.margin.clone();
-    let mut alpha_prev = f64::NAN;
+    // Scratch margins of the cheap bracket.
+    let (mut cheap_lo, mut cheap_hi_m) = (cons.margin.clone(), cons.margin.clone());
+    let mut alpha_prev = path.y_n.alpha;
     let mut w_n = eval.w_o;
     let mut at_floor = 0usize;
     loop {
         if h.is_nan() {
-            h = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
+            let h0 = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
+            h = (FIRST_REACH * h0).min(cap);
+            if let Some(c) = probe_cap(
+                grasp,
+                eval,
+                path,
+                &mut cons,
+                h0,
+                f_scale,
+                !settings.update_geometry,
+                &margin_lo,
+            ) {
+                h = h.min(c.max(h0));
+            }
         }
         {
             let h_cap = cap - path.y_n.alpha;
@@ -831,10 +1007,44 @@ pub fn alpha_max(
             let mut w_lo = w_n;
             let mut side = 0i8;
             let mut polished = false;
+            // First on cheap trials, to within POLISH of the bracket's width: then one
+            // exact trial at the feasible end usually closes the bracket, polished.
+            let mut seed = None;
+            let mut cheap_hi = false;
+            if follows_state(cons.ids[kb].kind) {
+                cheap_lo.copy_from_slice(&margin_lo);
+                cheap_hi_m.copy_from_slice(&margin_hi);
+                let width =
+                    POLISH * settings.alpha_tolerance * path.y_n.alpha.max(f64::MIN_POSITIVE);
+                if let Some((c_lo, c_hi, c_kb)) = cheap_bracket(
+                    grasp,
+                    eval,
+                    path,
+                    &mut cons,
+                    kb,
+                    h_eff,
+                    width,
+                    f_scale,
+                    !settings.update_geometry,
+                    &mut cheap_lo,
+                    &mut cheap_hi_m,
+                )? {
+                    kb = c_kb;
+                    hi = c_hi;
+                    margin_hi.copy_from_slice(&cheap_hi_m);
+                    g_hi = margin_hi[kb];
+                    g_lo = margin_lo[kb];
+                    bin = cons.ids[kb];
+                    seed = Some(c_lo);
+                    cheap_hi = true;
+                }
+            }
             for _ in 0..200 {
                 let width_tol =
                     settings.alpha_tolerance * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
-                let s = if hi - lo <= width_tol {
+                let s = if let Some(s) = seed.take() {
+                    s
+                } else if hi - lo <= width_tol {
                     // Closed: one trial just below the secant's crossing (POLISH).
                     let (ml, mh) = (margin_lo[kb], margin_hi[kb]);
                     if polished || !(ml > 0.0 && mh < 0.0) {
@@ -869,6 +1079,7 @@ pub fn alpha_max(
                     side = 1;
                 } else {
                     hi = s;
+                    cheap_hi = false;
                     margin_hi.copy_from_slice(&cons.margin);
                     bin = cons.binding().unwrap_or(bin);
                     if margin_hi[kb] >= 0.0 {
@@ -882,6 +1093,16 @@ pub fn alpha_max(
                         side = -1;
                     }
                     g_hi = margin_hi[kb];
+                }
+            }
+            if cheap_hi {
+                // The infeasible end came from a cheap trial, POLISH of the width above
+                // the exact feasible end: the margins it cannot give exactly are taken
+                // from that end for the active set.
+                for (k, id) in cons.ids.iter().enumerate() {
+                    if !follows_state(id.kind) {
+                        margin_hi[k] = margin_lo[k];
+                    }
                 }
             }
             if lo > 0.0 {
