@@ -2,10 +2,9 @@
 //! state, f(alpha) = f_0 + alpha df_1 with df_1 = -K G^T K_O^-1 d_O, and every
 //! constraint a linear or quadratic inequality in alpha.
 
-use super::constraints::roots::AtStart;
-use super::constraints::{
-    Binding, ConstraintKind, Constraints, contact, energy, friction, joint, stress,
-};
+use super::constraints::path::{EnergyPath, LinearPath, StartRule, active, first};
+use super::constraints::stress::Sections;
+use super::constraints::{Binding, Constraints, joint, stress_limited};
 use super::continuation::{AlphaMax, LimitState, forces_of, torsions_of, uncontrollable};
 use super::evaluate::{
     Increment, State, Workspace, evaluate, object_bilinear, object_energy, residual, respond,
@@ -38,89 +37,54 @@ pub fn alpha_max_linear(
     respond(grasp, ws, &a, &mut d1)?;
     let f0 = ws.f_c.clone();
     let q0 = pre.state.q.clone();
-    let j = ws.grasp.j.clone();
-    let tau0: Vec<f64> = (0..nq).map(|k| j.column(k).dot(&f0)).collect();
-    let tau1: Vec<f64> = (0..nq).map(|k| j.column(k).dot(&d1.df_c)).collect();
 
     let min0 = cons.evaluate(grasp, ws, &q0, f_scale);
-    let mut roots = vec![f64::INFINITY; cons.ids.len()];
-    if min0 < 0.0 {
-        for (k, m) in cons.margin.iter().enumerate() {
-            if *m < 0.0 {
-                roots[k] = 0.0;
-            }
-        }
+    let found: Vec<(f64, Binding)> = if min0 < 0.0 {
+        // Violated at alpha = 0: alpha_max = 0, bound by what is violated.
+        cons.ids
+            .iter()
+            .zip(&cons.margin)
+            .map(|(b, m)| (if *m < 0.0 { 0.0 } else { f64::INFINITY }, *b))
+            .collect()
     } else {
-        // Every margin holds at alpha = 0 (checked above): an excess there is round-off.
-        let at0 = AtStart::Checked;
-        for (k, id) in cons.ids.iter().enumerate() {
-            let c = id.contact.unwrap_or(0);
-            let jj = id.joint.unwrap_or(0);
-            roots[k] = match id.kind {
-                ConstraintKind::Contact => {
-                    let r = lay.range(c);
-                    contact::crossing(&f0.as_slice()[r.clone()], &d1.df_c.as_slice()[r], at0)
-                }
-                // The contact model's cone (docs/model.md sections 2.8, 11.3).
-                ConstraintKind::Friction => {
-                    let r = lay.range(c);
-                    friction::crossing(
-                        lay.model(c),
-                        grasp.mu[c],
-                        &f0.as_slice()[r.clone()],
-                        &d1.df_c.as_slice()[r],
-                        at0,
-                        at0,
-                    )
-                }
-                // A rigid object stores no energy: an E_max on it never binds.
-                ConstraintKind::Energy => match grasp.object.c_obj.as_ref() {
-                    None => f64::INFINITY,
-                    Some(_) => energy::crossing(
-                        object_energy(grasp, ws),
-                        object_bilinear(grasp, &lay, &f0, &d1.df_c),
-                        object_bilinear(grasp, &lay, &d1.df_c, &d1.df_c),
-                        grasp.object.e_max,
-                        at0,
-                    ),
-                },
-                ConstraintKind::Stress => stress::crossing(
-                    grasp,
-                    k - cons.first_stress,
-                    &ws.frames,
-                    &f0,
-                    &d1.df_c,
-                    settings.alpha_cap,
-                ),
-                ConstraintKind::Stability => f64::INFINITY,
-                ConstraintKind::JointLimit => {
-                    let jv = &grasp.hand.joints[jj];
-                    joint::limit_crossing(q0[jj], d1.dq[jj], jv.lower, jv.upper, at0)
-                }
-                ConstraintKind::Effort => {
-                    let e = grasp.hand.joints[jj].effort;
-                    joint::effort_crossing(tau0[jj], tau1[jj], e, at0)
-                }
-                ConstraintKind::Uncontrollable | ConstraintKind::Cap => f64::INFINITY,
-            };
-        }
-    }
-    let alpha_min = roots.iter().copied().fold(f64::INFINITY, f64::min);
-    let alpha = alpha_min.min(settings.alpha_cap);
-    let tie = settings.alpha_tolerance * alpha.max(f64::MIN_POSITIVE);
-    let mut active: Vec<Binding> = cons
-        .ids
-        .iter()
-        .zip(&roots)
-        .filter(|(_, r)| **r <= alpha + tie)
-        .map(|(b, _)| *b)
-        .collect();
-    active.sort_by_key(|b| b.kind);
-    let binding = if alpha_min > settings.alpha_cap {
-        Binding::of(ConstraintKind::Cap)
-    } else {
-        active[0]
+        // Every margin holds at alpha = 0 (checked above): an excess there is
+        // round-off. The one closed form, on this path (docs/model.md section 2.8).
+        let (limits, efforts) = joint::constrained(grasp);
+        // A rigid object stores no energy: an E_max on it never binds.
+        let energy = match grasp.object.c_obj.as_ref() {
+            Some(_) if grasp.object.e_max.is_finite() => Some(EnergyPath {
+                e0: object_energy(grasp, ws),
+                e01: object_bilinear(grasp, &lay, &f0, &d1.df_c),
+                e11: object_bilinear(grasp, &lay, &d1.df_c, &d1.df_c),
+                e_max: grasp.object.e_max,
+            }),
+            _ => None,
+        };
+        let path = LinearPath {
+            layout: &lay,
+            mu: &grasp.mu,
+            f0: &f0,
+            df: &d1.df_c,
+            q0: &q0,
+            dq: &d1.dq,
+            j: &ws.grasp.j,
+            limits: &limits,
+            efforts: &efforts,
+            energy,
+            stress: stress_limited(grasp).map(|fe| Sections::AtFrames {
+                fe,
+                x0_oc: &grasp.object.x0_oc,
+                frames: &ws.frames,
+            }),
+            cap: settings.alpha_cap,
+            start: StartRule::Checked,
+        };
+        let mut found = Vec::with_capacity(cons.ids.len());
+        path.crossings(&mut found);
+        found
     };
+    let (alpha, binding) = first(&found, settings.alpha_cap, settings.alpha_tolerance);
+    let active = active(&found, alpha, settings.alpha_tolerance);
 
     // State at the limit, on the linear path.
     let mut st: State = pre.state.clone();

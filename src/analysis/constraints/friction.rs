@@ -5,6 +5,7 @@
 //! its second-order cone for the programme, and the squeeze pattern's check.
 
 use super::roots::{AtStart, first_crossing};
+use super::rows::{Cone, Family, Form, Row};
 use crate::contact::ContactModel;
 
 /// What the constraint is called in reports.
@@ -65,6 +66,21 @@ pub(crate) fn cone_rows(model: &ContactModel, mu: f64) -> ([(usize, f64); 4], us
         ContactModel::Soft {
             friction_length, ..
         } => ([(2, mu), (0, 1.0), (1, 1.0), (3, 1.0 / friction_length)], 4),
+    }
+}
+
+/// The programme's friction cone of the contact at `offset` (docs/model.md sections 6
+/// and 11.3): (mu f_z, f_x, f_y) in the second-order cone (N) for a point contact,
+/// (mu f_z, f_x, f_y, m_n / e) for a soft one (the elliptic soft-finger cone, exact),
+/// from [`cone_rows`].
+pub(crate) fn rows(model: &ContactModel, mu: f64, offset: usize) -> Family {
+    let (parts, count) = cone_rows(model, mu);
+    Family {
+        forms: parts[..count]
+            .iter()
+            .map(|&(k, s)| Form::Component(offset + k, s))
+            .collect(),
+        groups: vec![(Cone::SecondOrder, (0..count).map(Row::form).collect())],
     }
 }
 

@@ -2,18 +2,23 @@
 //! dimensionless, and is continuous along the path, so the first crossing of any of
 //! them is the root of their minimum.
 //!
-//! One file per family gives its margin, its first crossing on a linear path (linear
-//! mode and the cone programme's closed form, through the one quadratic-root routine of
-//! [`roots`]), its cone rows where the programme has them, and its label: [`contact`],
+//! One file per family gives its margin, its first crossing on a linear path (through
+//! the one quadratic-root routine of [`roots`]), its rows of the cone programme where
+//! it has them (as the plain data of [`rows`]), and its label: [`contact`],
 //! [`friction`] (point and soft cones), [`energy`], [`stress`], [`stability`], [`joint`]
-//! (limits and efforts). This file holds the set of constraints of a grasp that the
-//! continuation evaluates, and the labels of results.
+//! (limits and efforts). [`path`] is the one closed form that walks them all on a
+//! linear path, for linear mode and the cone programme's closed-form check alike. This
+//! file holds the set of constraints of a grasp that the continuation evaluates, and
+//! the labels of results. A new cone or limit is a new family file, a kind here, and
+//! a line in [`path::LinearPath::crossings`] and in the programme's assembly.
 
 pub(crate) mod contact;
 pub(crate) mod energy;
 pub(crate) mod friction;
 pub(crate) mod joint;
+pub(crate) mod path;
 pub(crate) mod roots;
+pub(crate) mod rows;
 pub(crate) mod stability;
 pub(crate) mod stress;
 
@@ -199,27 +204,18 @@ impl Constraints {
             }
         }
         ids.push(Binding::of(ConstraintKind::Stability));
-        let mut used = vec![false; grasp.hand.nq()];
-        for &k in &grasp.fingers {
-            for j in &grasp.hand.fingers[k].joints {
-                used[j.var] = true;
-            }
+        let (limits, efforts) = joint::constrained(grasp);
+        for &(j, _, _) in &limits {
+            ids.push(Binding {
+                joint: Some(j),
+                ..Binding::of(ConstraintKind::JointLimit)
+            });
         }
-        for (j, jv) in grasp.hand.joints.iter().enumerate() {
-            if used[j] && (jv.lower.is_finite() || jv.upper.is_finite()) {
-                ids.push(Binding {
-                    joint: Some(j),
-                    ..Binding::of(ConstraintKind::JointLimit)
-                });
-            }
-        }
-        for (j, jv) in grasp.hand.joints.iter().enumerate() {
-            if used[j] && jv.effort.is_finite() {
-                ids.push(Binding {
-                    joint: Some(j),
-                    ..Binding::of(ConstraintKind::Effort)
-                });
-            }
+        for &(j, _) in &efforts {
+            ids.push(Binding {
+                joint: Some(j),
+                ..Binding::of(ConstraintKind::Effort)
+            });
         }
         let n = ids.len();
         let first_stress = ids

@@ -4,10 +4,10 @@
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
-use super::super::constraints::roots::{AtStart, convex_root};
-use super::super::constraints::{
-    Binding, ConstraintKind, contact, energy, friction, joint, stress_limited,
-};
+use super::super::constraints::path::{EnergyPath, LinearPath, StartRule, first};
+use super::super::constraints::roots::AtStart;
+use super::super::constraints::stress::{SectionMaps, Sections};
+use super::super::constraints::{Binding, ConstraintKind, energy, joint, stress_limited};
 use super::super::evaluate::{Increment, Workspace, evaluate, respond};
 use super::super::{Grasp, Preloaded, Settings, TaskDirection};
 
@@ -18,8 +18,6 @@ use super::LinearMargin;
 
 /// Relative size below which a singular value of G counts as zero (as in the preload).
 const RANK_TOL: f64 = 1e-9;
-/// Eigenvalues of C_obj below this fraction of the largest are dropped from its factor.
-const FACTOR_TOL: f64 = 1e-12;
 /// Relative tolerance with which the closed form accepts a constraint at alpha = 0 as
 /// holding (the solver's optimum lies on its bounds to within its own tolerance).
 const AT_BOUND: f64 = 1e-7;
@@ -57,27 +55,7 @@ pub(super) struct Linearised {
     pub(super) names: Vec<String>,
     pub(super) alpha_cap: f64,
     /// The FE rod's stress limit (docs/model.md sections 6 and 11.2), when it has one.
-    pub(super) stress: Option<StressLimit>,
-}
-
-/// The FE rod's stress limit (F6, docs/model.md section 11.2) on the linearised
-/// grasp: per checked section, its section forces (N, M_y, M_z) as a linear map of
-/// the contact forces at the frames of `pre` (the frames the continuation's linear
-/// mode freezes), so the stress is a norm of affine expressions in (y, alpha).
-pub(super) struct StressLimit {
-    /// The rod (for its (F6) measure, [`crate::object::FeContacts::section_stress`]).
-    pub(super) fe: crate::object::FeContacts,
-    /// Per section with a map: (its contact, `None` for O's; the 3 x m map, rows N
-    /// (N), M_y, M_z (N m), columns the layout's components, contact frames at `pre`).
-    pub(super) sections: Vec<(Option<usize>, DMatrix<f64>)>,
-}
-
-impl StressLimit {
-    /// sigma / sigma_allow of section `k` under contact forces `f` (the layout's m).
-    pub(super) fn ratio(&self, k: usize, f: &DVector<f64>) -> f64 {
-        let l = &self.sections[k].1 * f;
-        self.fe.section_stress(l[0], l[1], l[2]) / self.fe.rod.allowable_stress()
-    }
+    pub(super) stress: Option<SectionMaps>,
 }
 
 pub(super) fn bad(field: impl Into<String>, message: impl Into<String>) -> Error {
@@ -154,88 +132,30 @@ pub(super) fn linearise(
         .as_ref()
         .map(|c| embed_object_compliance(&layout, c));
     let energy = match &c_obj {
-        Some(c) if e_max.is_finite() => {
-            let eig = c.clone().symmetric_eigen();
-            let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
-            let keep: Vec<usize> = (0..c.nrows())
-                .filter(|&k| top > 0.0 && eig.eigenvalues[k] > FACTOR_TOL * top)
-                .collect();
-            if keep.is_empty() {
-                None
-            } else {
-                let f = DMatrix::from_fn(keep.len(), c.ncols(), |r, col| {
-                    eig.eigenvalues[keep[r]].sqrt() * eig.eigenvectors[(col, keep[r])]
-                });
-                Some((c.clone(), f))
-            }
-        }
+        Some(c) if e_max.is_finite() => energy::factor(c).map(|f| (c.clone(), f)),
         _ => None,
     };
-    let mut used = vec![false; nq];
-    for &k in &grasp.fingers {
-        for jt in &grasp.hand.fingers[k].joints {
-            used[jt.var] = true;
-        }
-    }
-    let joints = &grasp.hand.joints;
-    let efforts = (0..nq)
-        .filter(|&k| used[k] && joints[k].effort.is_finite())
-        .map(|k| (k, joints[k].effort))
-        .collect();
-    let limits: Vec<(usize, f64, f64)> = (0..nq)
-        .filter(|&k| used[k] && (joints[k].lower.is_finite() || joints[k].upper.is_finite()))
-        .map(|k| (k, joints[k].lower, joints[k].upper))
-        .collect();
-    // A joint's deflection rate dq_1,j,k = -(J^T df_1,j)_k / kp_k at round-off level
-    // (|J_k . df| <= 1e-12 |J_k| |df|: the joint does not carry this load) counts as
-    // zero, so that it bounds neither alpha nor the recession cone.
+    let (limits, efforts) = joint::constrained(grasp);
+    // A joint's deflection at round-off level does not carry the load: it bounds
+    // neither alpha nor the recession cone (joint::carried_rate). A limit already
+    // passed at `pre` allows alpha = 0 only if the joint moves further out.
     let q = &pre.state.q;
     let jm = &ev.grasp.j;
-    let joint_bound = df
+    let joint_bound: Vec<f64> = df
         .iter()
         .zip(&dq)
         .map(|(dfj, dqj)| {
             limits
                 .iter()
                 .map(|&(k, lo, hi)| {
-                    let col = jm.column(k);
-                    let d = if col.dot(dfj).abs() <= 1e-12 * col.norm() * dfj.norm() {
-                        0.0
-                    } else {
-                        dqj[k]
-                    };
-                    if d > 0.0 && hi.is_finite() {
-                        (hi - q[k]).max(0.0) / d
-                    } else if d < 0.0 && lo.is_finite() {
-                        (q[k] - lo).max(0.0) / -d
-                    } else {
-                        f64::INFINITY
-                    }
+                    let d = joint::carried_rate(jm, k, dfj, dqj[k]);
+                    joint::limit_crossing(q[k], d, lo, hi, AtStart::Checked)
                 })
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
-    // The stress maps at the frames of `pre`, columns moved to the layout's offsets
-    // (an FE rod takes point contacts only, so they coincide; the move keeps it right).
-    let stress = stress_limited(grasp).map(|fe| {
-        let x0 = &grasp.object.x0_oc;
-        let sections = (0..crate::object::FeContacts::sections(n))
-            .filter_map(|k| {
-                let map = fe.section_map(k, x0, &ev.frames)?;
-                let (_, _, contact) = fe.stress_at(k, x0, x0, &vec![0.0; 3 * n]);
-                let mut m = DMatrix::zeros(3, layout.dim());
-                for i in 0..n {
-                    m.fixed_view_mut::<3, 3>(0, layout.offset(i))
-                        .copy_from(&map.fixed_view::<3, 3>(0, 3 * i));
-                }
-                Some((contact, m))
-            })
-            .collect();
-        StressLimit {
-            fe: fe.clone(),
-            sections,
-        }
-    });
+    // The stress maps at the frames of `pre`.
+    let stress = stress_limited(grasp).map(|fe| SectionMaps::new(grasp, fe, &layout, &ev.frames));
     Ok(Linearised {
         stress,
         n,
@@ -270,108 +190,33 @@ impl Linearised {
             return (0.0, Binding::of(ConstraintKind::Uncontrollable));
         }
         let f1 = &self.df[j];
-        let f_scale = f0.norm().max(1e-9);
-        let tol_f = AT_BOUND * f_scale;
-        let mut found: Vec<(f64, Binding)> = Vec::new();
-        let within_f = AtStart::Within(tol_f);
-        for c in 0..self.n {
-            let (r, model) = (self.layout.range(c), self.layout.model(c));
-            let (c0, c1) = (&f0.as_slice()[r.clone()], &f1.as_slice()[r]);
-            let at = |kind| Binding {
-                contact: Some(c),
-                ..Binding::of(kind)
-            };
-            found.push((
-                contact::crossing(c0, c1, within_f),
-                at(ConstraintKind::Contact),
-            ));
-            // The cone of the contact's model (docs/model.md section 11.3).
-            found.push((
-                friction::crossing(
-                    model,
-                    self.mu[c],
-                    c0,
-                    c1,
-                    AtStart::Within(AT_BOUND * f_scale * f_scale),
-                    within_f,
-                ),
-                at(ConstraintKind::Friction),
-            ));
-        }
-        if let Some((c_obj, _)) = &self.energy {
+        let energy = self.energy.as_ref().map(|(c_obj, _)| {
             let cf1 = c_obj * f1;
-            let e0 = 0.5 * f0.dot(&(c_obj * f0));
-            found.push((
-                energy::crossing(
-                    e0,
-                    f0.dot(&cf1),
-                    f1.dot(&cf1),
-                    self.e_max,
-                    AtStart::Within(AT_BOUND * self.e_max),
-                ),
-                Binding::of(ConstraintKind::Energy),
-            ));
-        }
-        // The stress (F6): convex along the ramp, so one crossing, by bisection on
-        // sigma / sigma_allow; a start within AT_BOUND above the bound counts as on it.
-        if let Some(st) = &self.stress {
-            let mut fa = f0.clone();
-            for (k, (c, _)) in st.sections.iter().enumerate() {
-                let r0 = st.ratio(k, f0);
-                let alpha = if r0 > 1.0 + AT_BOUND {
-                    0.0
-                } else {
-                    let bound = r0.max(1.0);
-                    let mut excess = |a: f64| {
-                        fa.copy_from(f0);
-                        fa.axpy(a, f1, 1.0);
-                        st.ratio(k, &fa) - bound
-                    };
-                    convex_root(&mut excess, self.alpha_cap)
-                };
-                found.push((
-                    alpha,
-                    Binding {
-                        contact: *c,
-                        ..Binding::of(ConstraintKind::Stress)
-                    },
-                ));
+            EnergyPath {
+                e0: 0.5 * f0.dot(&(c_obj * f0)),
+                e01: f0.dot(&cf1),
+                e11: f1.dot(&cf1),
+                e_max: self.e_max,
             }
-        }
-        for &(k, lo, hi) in &self.limits {
-            let b = Binding {
-                joint: Some(k),
-                ..Binding::of(ConstraintKind::JointLimit)
-            };
-            let at0 = AtStart::Within(0.0);
-            found.push((
-                joint::limit_crossing(self.q[k], self.dq[j][k], lo, hi, at0),
-                b,
-            ));
-        }
-        for &(k, e) in &self.efforts {
-            let col = self.j.column(k);
-            let (t0, t1) = (col.dot(f0), col.dot(f1));
-            found.push((
-                joint::effort_crossing(t0, t1, e, AtStart::Within(AT_BOUND * e)),
-                Binding {
-                    joint: Some(k),
-                    ..Binding::of(ConstraintKind::Effort)
-                },
-            ));
-        }
-        let alpha = found.iter().map(|f| f.0).fold(f64::INFINITY, f64::min);
-        if alpha > self.alpha_cap {
-            return (self.alpha_cap, Binding::of(ConstraintKind::Cap));
-        }
-        let tie = 1e-9 * alpha.max(f64::MIN_POSITIVE);
-        let binding = found
-            .iter()
-            .filter(|f| f.0 <= alpha + tie)
-            .map(|f| f.1)
-            .min_by_key(|b| b.kind)
-            .unwrap_or(Binding::of(ConstraintKind::Cap));
-        (alpha, binding)
+        });
+        let path = LinearPath {
+            layout: &self.layout,
+            mu: &self.mu,
+            f0,
+            df: f1,
+            q0: &self.q,
+            dq: &self.dq[j],
+            j: &self.j,
+            limits: &self.limits,
+            efforts: &self.efforts,
+            energy,
+            stress: self.stress.as_ref().map(Sections::Maps),
+            cap: self.alpha_cap,
+            start: StartRule::Relative(AT_BOUND),
+        };
+        let mut found = Vec::new();
+        path.crossings(&mut found);
+        first(&found, self.alpha_cap, 1e-9)
     }
 
     pub(super) fn margin_closed_form(&self, f0: &DVector<f64>) -> LinearMargin {

@@ -8,7 +8,8 @@ use clarabel::solver::{
 };
 use nalgebra::DVector;
 
-use super::super::constraints::{energy, friction};
+use super::super::constraints::rows::{Cone, Family, Form};
+use super::super::constraints::{contact, energy, friction, joint};
 use super::linearised::Linearised;
 
 use crate::error::{Error, Result};
@@ -198,6 +199,8 @@ impl Problem<'_> {
 
     /// The force constraints of one state (docs/model.md section 5 items 1, 2, 3, 5, and
     /// the FE rod's stress, section 11.2) into `rows`; `floor` (N) on the normal forces.
+    /// Each family's file gives its rows; this only assembles them, in a fixed order:
+    /// contact, friction per contact, energy, stress, effort.
     pub(super) fn force_rows(
         &self,
         f: &[Aff],
@@ -207,130 +210,67 @@ impl Problem<'_> {
         hom: bool,
     ) {
         let lin = self.lin;
-        let n = lin.n;
         let lay = &lin.layout;
-        // Contact: f_z,i - floor >= 0 (N). With mu_i > 0 and no floor the friction cone
-        // implies it (mu_i f_z,i >= ||f_t,i|| >= 0), so the row is left out.
-        let push: Vec<Aff> = (0..n)
-            .filter(|&i| floor > 0.0 || lin.mu[i] <= 0.0)
-            .map(|i| {
-                let mut e = f[lay.offset(i) + 2].clone();
-                e.c -= floor;
-                e
-            })
-            .collect();
-        rows.nonneg(&push, hom);
-        // Friction: (mu_i f_z,i, f_x,i, f_y,i) in the second-order cone (N); a soft
-        // contact's elliptic cone is the 4-D second-order cone
-        // (mu_i f_z,i, f_x,i, f_y,i, m_n,i / e_i), exact (docs/model.md section 11.3).
-        for i in 0..n {
-            let o = lay.offset(i);
-            let (parts, count) = friction::cone_rows(lay.model(i), lin.mu[i]);
-            let cone: Vec<Aff> = parts[..count]
-                .iter()
-                .map(|&(k, s)| {
-                    if s == 1.0 {
-                        f[o + k].clone()
-                    } else {
-                        f[o + k].scaled(s)
-                    }
-                })
-                .collect();
-            rows.soc(&cone, hom);
+        self.assemble(&contact::rows(lay, &lin.mu, floor), f, rows, hom);
+        for i in 0..lin.n {
+            let cone = friction::rows(lay.model(i), lin.mu[i], lay.offset(i));
+            self.assemble(&cone, f, rows, hom);
         }
-        // Energy: (sqrt(2 E_max), F f) in the second-order cone (sqrt(J)).
         if cfg.energy
             && let Some((_, fac)) = &lin.energy
         {
-            let nx = self.nx();
-            let mut cone = vec![Aff {
-                c: energy::cone_head(lin.e_max),
-                a: Vec::new(),
-            }];
-            for r in 0..fac.nrows() {
-                let mut e = Aff::zero(nx);
-                for k in 0..fac.ncols() {
-                    if fac[(r, k)] != 0.0 {
-                        e.axpy(fac[(r, k)], &f[k]);
-                    }
-                }
-                cone.push(e);
-            }
-            rows.soc(&cone, hom);
+            self.assemble(&energy::rows(fac, lin.e_max), f, rows, hom);
         }
-        // Stress (F6, docs/model.md sections 6 and 11.2), divided through by
-        // sigma_allow so the rows are dimensionless: with n = N / (A sigma_allow),
-        // b_y = M_y c_z / (I_y sigma_allow), b_z = M_z c_y / (I_z sigma_allow) (each
-        // linear in f through the section's map), a round section (I_y = I_z) has
-        // |n| + ||(b_y, b_z)|| <= 1, i.e. the two cones (1 - n, b_y, b_z) and
-        // (1 + n, b_y, b_z); any other section the corner's |n| + |b_y| + |b_z| <= 1,
-        // eight linear rows 1 -/+ n -/+ b_y -/+ b_z >= 0. Both are exactly (F6).
         if cfg.stress
             && let Some(st) = &lin.stress
         {
-            let allow = st.fe.rod.allowable_stress();
-            let (inv_a, k_y, k_z) = st.fe.stress_coefficients();
-            let round = st.fe.round_section();
-            // A round section's bending is ||M|| c_y / I_z (section_stress), I_y = I_z.
-            let scale = [
-                inv_a / allow,
-                if round { k_z } else { k_y } / allow,
-                k_z / allow,
-            ];
-            let nx = self.nx();
-            let mut corner = Vec::new();
-            for (_, map) in &st.sections {
-                let terms: Vec<Aff> = (0..3)
-                    .map(|r| {
+            self.assemble(&st.rows(), f, rows, hom);
+        }
+        if cfg.effort {
+            self.assemble(&joint::effort_rows(&lin.j, &lin.efforts), f, rows, hom);
+        }
+    }
+
+    /// A family's rows (plain data over the layout's components) as affine rows over
+    /// the programme's variables, `f` the state's contact forces, into `rows`.
+    fn assemble(&self, family: &Family, f: &[Aff], rows: &mut Rows, hom: bool) {
+        let nx = self.nx();
+        let forms: Vec<Aff> = family
+            .forms
+            .iter()
+            .map(|form| match form {
+                Form::Component(k, s) if *s == 1.0 => f[*k].clone(),
+                Form::Component(k, s) => f[*k].scaled(*s),
+                Form::Sum(terms) => {
+                    let mut e = Aff::zero(nx);
+                    for &(k, s) in terms {
+                        e.axpy(s, &f[k]);
+                    }
+                    e
+                }
+            })
+            .collect();
+        for (cone, group) in &family.groups {
+            let es: Vec<Aff> = group
+                .iter()
+                .map(|row| match (row.constant, row.terms.as_slice()) {
+                    (None, &[(t, 1.0)]) => forms[t].clone(),
+                    (c, terms) => {
                         let mut e = Aff::zero(nx);
-                        for (col, fc) in f.iter().enumerate() {
-                            let v = map[(r, col)];
-                            if v != 0.0 {
-                                e.axpy(scale[r] * v, fc);
-                            }
+                        if let Some(c) = c {
+                            e.c = c;
+                        }
+                        for &(t, s) in terms {
+                            e.axpy(s, &forms[t]);
                         }
                         e
-                    })
-                    .collect();
-                if round {
-                    for sign in [-1.0, 1.0] {
-                        let mut head = terms[0].scaled(sign);
-                        head.c += 1.0;
-                        rows.soc(&[head, terms[1].clone(), terms[2].clone()], hom);
                     }
-                } else {
-                    for k in 0..8 {
-                        let mut e = Aff::zero(nx);
-                        e.c = 1.0;
-                        for (r, t) in terms.iter().enumerate() {
-                            let sign = if (k >> r) & 1 == 0 { -1.0 } else { 1.0 };
-                            e.axpy(sign, t);
-                        }
-                        corner.push(e);
-                    }
-                }
+                })
+                .collect();
+            match cone {
+                Cone::Nonnegative => rows.nonneg(&es, hom),
+                Cone::SecondOrder => rows.soc(&es, hom),
             }
-            rows.nonneg(&corner, hom);
-        }
-        // Effort: effort_k -/+ (J^T f)_k >= 0 (N m or N).
-        if cfg.effort {
-            let mut lim = Vec::with_capacity(2 * lin.efforts.len());
-            for &(k, eff) in &lin.efforts {
-                let mut tau = Aff::zero(self.nx());
-                for (r, fr) in f.iter().enumerate() {
-                    let jv = lin.j[(r, k)];
-                    if jv != 0.0 {
-                        tau.axpy(jv, fr);
-                    }
-                }
-                let mut up = tau.scaled(-1.0);
-                up.c += eff;
-                let mut down = tau;
-                down.c += eff;
-                lim.push(up);
-                lim.push(down);
-            }
-            rows.nonneg(&lim, hom);
         }
     }
 
@@ -348,14 +288,12 @@ impl Problem<'_> {
         let floor = if free { self.min_push } else { 0.0 };
         self.force_rows(&f0, floor, cfg, &mut rows, hom);
         if free && let Some(cap) = self.max_push {
-            let ceil: Vec<Aff> = (0..lin.n)
-                .map(|i| {
-                    let mut e = f0[lin.layout.offset(i) + 2].scaled(-1.0);
-                    e.c += cap;
-                    e
-                })
-                .collect();
-            rows.nonneg(&ceil, hom);
+            self.assemble(
+                &contact::ceiling_rows(&lin.layout, cap),
+                &f0,
+                &mut rows,
+                hom,
+            );
         }
 
         // Linear rows in (alpha, t); the flag keeps the constant on the recession cone.
