@@ -49,17 +49,16 @@ pub(crate) struct SectionMaps {
 }
 
 impl SectionMaps {
-    /// The maps of the rod `fe` of `grasp` at contact frames `frames` (in O), columns
-    /// moved to the layout's offsets (an FE rod takes point contacts only, so they
-    /// coincide; the move keeps it right).
+    /// The maps of the rod `fe` on contacts `x0_oc` (undeformed frames in O) at contact
+    /// frames `frames` (in O), columns moved to the layout's offsets (an FE rod takes
+    /// point contacts only, so they coincide; the move keeps it right).
     pub(crate) fn new(
-        grasp: &Grasp,
         fe: &FeContacts,
+        x0_oc: &[Isometry3<f64>],
         layout: &ContactLayout,
         frames: &[Isometry3<f64>],
     ) -> Self {
-        let n = grasp.n_contacts();
-        let x0 = &grasp.object.x0_oc;
+        let (n, x0) = (x0_oc.len(), x0_oc);
         let sections = (0..FeContacts::sections(n))
             .filter_map(|k| {
                 let map = fe.section_map(k, x0, frames)?;

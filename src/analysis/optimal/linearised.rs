@@ -155,7 +155,8 @@ pub(super) fn linearise(
         })
         .collect();
     // The stress maps at the frames of `pre`.
-    let stress = stress_limited(grasp).map(|fe| SectionMaps::new(grasp, fe, &layout, &ev.frames));
+    let stress = stress_limited(grasp)
+        .map(|fe| SectionMaps::new(fe, &grasp.object.x0_oc, &layout, &ev.frames));
     Ok(Linearised {
         stress,
         n,
