@@ -1,6 +1,8 @@
 //! Linear mode in closed form (docs/model.md section 2): G, J, K frozen at the preloaded
 //! state, f(alpha) = f_0 + alpha df_1 with df_1 = -K G^T K_O^-1 d_O, and every
-//! constraint a linear or quadratic inequality in alpha.
+//! constraint a linear or quadratic inequality in alpha (the stress a convex one). The
+//! roots come from the one closed form, [`super::constraints::path::LinearPath`], which
+//! the cone programme's closed-form check shares.
 
 use super::constraints::path::{EnergyPath, LinearPath, StartRule, active, first};
 use super::constraints::stress::Sections;

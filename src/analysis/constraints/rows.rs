@@ -15,10 +15,10 @@
 /// A linear form of the layout's components f.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Form {
-    /// coefficient f[component] (one component, scaled; the coefficient 1 is the
+    /// coefficient times f_component (one component, scaled; the coefficient 1 is the
     /// component itself).
     Component(usize, f64),
-    /// sum over (component, coefficient) of coefficient f[component], in that order,
+    /// sum over (component, coefficient) of coefficient times f_component, in that order,
     /// added onto zero (the entries a family gives, zero coefficients left out by it).
     Sum(Vec<(usize, f64)>),
 }

@@ -49,7 +49,9 @@ pub(super) struct Linearised {
     pub(super) limits: Vec<(usize, f64, f64)>,
     /// Per direction, the first alpha at which a joint reaches a limit,
     /// q_k + alpha dq_1,j,k = lower_k or upper_k (units of alpha; infinite if none, 0 if
-    /// a limit is already passed at `pre` and the joint moves further out).
+    /// a limit is already passed at `pre` and the joint moves further out): the joint
+    /// family's crossing (`joint::limit_crossing`), a rate at round-off level read as
+    /// zero (`joint::carried_rate`; docs/model.md section 6).
     pub(super) joint_bound: Vec<f64>,
     pub(super) required: Vec<f64>,
     pub(super) names: Vec<String>,
