@@ -1011,7 +1011,9 @@ pub fn alpha_max(
             // exact trial at the feasible end usually closes the bracket, polished.
             let mut seed = None;
             let mut cheap_hi = false;
-            if follows_state(cons.ids[kb].kind) {
+            // (Not on a rolling object: a cheap trial's frames would carry the rolling
+            // of the last evaluation, up to a step away.)
+            if follows_state(cons.ids[kb].kind) && eval.rolling.is_none() {
                 cheap_lo.copy_from_slice(&margin_lo);
                 cheap_hi_m.copy_from_slice(&margin_hi);
                 let width =

@@ -6,7 +6,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use graspwell::analysis::{Settings, Stepping, Workspace, alpha_max, integrate_to, preload};
+use graspwell::analysis::{
+    Direction, Settings, Stepping, Workspace, alpha_max, integrate_to, preload,
+};
 use graspwell::io::Scenario;
 
 struct Counting;
@@ -74,24 +76,30 @@ pub fn check_paths_do_not_allocate(sc: &Scenario) {
     );
 
     // alpha_max with loose and tight step and bracket tolerances: more evaluations, the
-    // same count. The steps grow only as tol^(-1/5) (fifth-order integrator) and these
-    // paths are nearly straight, so the tolerances span the whole allowed range.
-    // On the scenario's direction whose path takes the most evaluations at the tight
-    // tolerance (the most curved one).
+    // same count. The steps grow only as tol^(-1/5) (fifth-order integrator) and most
+    // paths reach their crossing in a step or two, so the tolerances span the whole
+    // allowed range, on the direction (the scenario's, the axes' forces and moments of
+    // 0.02 N m) whose path takes the most evaluations at the tight ones.
     let tight = Settings {
         step_tolerance: 1e-10,
+        alpha_tolerance: 1e-10,
         ..sc.settings
     };
-    let dir = sc
-        .directions
-        .iter()
-        .map(|d| d.direction)
-        .max_by_key(|d| {
-            alpha_max(&grasp, &pre, d, &tight, &mut ws)
-                .unwrap()
-                .evaluations
-        })
-        .unwrap();
+    let mut candidates: Vec<Direction> = sc.directions.iter().map(|d| d.direction).collect();
+    for k in 0..6 {
+        let mut w = [0.0; 6];
+        for sign in [1.0, -1.0] {
+            w[k] = sign * if k < 3 { 1.0 } else { 0.02 };
+            candidates.push(Direction::wrench(w));
+        }
+    }
+    let dir = candidates
+        .into_iter()
+        .filter_map(|d| Some((d, alpha_max(&grasp, &pre, &d, &tight, &mut ws).ok()?)))
+        .filter(|(_, r)| r.alpha_max > 0.0)
+        .max_by_key(|(_, r)| r.evaluations)
+        .unwrap()
+        .0;
     let mut steps = Vec::new();
     let mut counts = Vec::new();
     for (tol, bracket) in [(1e-2, 1e-2), (1e-10, 1e-10)] {
