@@ -191,15 +191,14 @@ pub fn median_max(v: &mut [usize]) -> (f64, usize) {
 }
 
 /// Steps and evaluations per alpha_max over the paths that were integrated (a
-/// direction the grasp cannot resist, or a preload already at a limit, takes no step):
+/// direction the grasp cannot resist, or a preload already at a limit, is decided on
+/// its one evaluation; a path may cross its constraint within its first step, and so
+/// count no accepted step):
 /// (paths, median steps, worst steps, median evaluations, worst evaluations).
 pub fn step_stats(r: &[AlphaMax]) -> (usize, f64, usize, f64, usize) {
-    let mut s: Vec<usize> = r.iter().filter(|a| a.steps > 0).map(|a| a.steps).collect();
-    let mut e: Vec<usize> = r
-        .iter()
-        .filter(|a| a.steps > 0)
-        .map(|a| a.evaluations)
-        .collect();
+    let integrated = |a: &&AlphaMax| a.evaluations > 1;
+    let mut s: Vec<usize> = r.iter().filter(integrated).map(|a| a.steps).collect();
+    let mut e: Vec<usize> = r.iter().filter(integrated).map(|a| a.evaluations).collect();
     let n = s.len();
     let (sm, sw) = median_max(&mut s);
     let (em, ew) = median_max(&mut e);
