@@ -104,14 +104,8 @@ fn hands(c: &mut Criterion) {
         let sc = scenario(case);
         // The force directions: the Franka hand's moment about its contact line is
         // uncontrollable (alpha_max 0 for every candidate).
-        let task: Vec<TaskDirection> = sc.directions[..6]
-            .iter()
-            .map(|d| TaskDirection {
-                name: d.name.clone(),
-                direction: d.direction,
-                required: 1.0,
-            })
-            .collect();
+        let mut task: Vec<TaskDirection> = sc.directions_as_task(1.0);
+        task.truncate(6);
         g.throughput(Throughput::Elements(5000));
         g.bench_function(
             format!("{}/plan_5000", file.trim_end_matches(".toml")),

@@ -24,15 +24,7 @@ fn optimal(c: &mut Criterion) {
     let pre =
         preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).unwrap_or_else(|e| panic!("{e}"));
     let mut ws = Workspace::new(&grasp);
-    let dirs: Vec<TaskDirection> = sc
-        .directions
-        .iter()
-        .map(|d| TaskDirection {
-            name: d.name.clone(),
-            direction: d.direction,
-            required: 1.0,
-        })
-        .collect();
+    let dirs: Vec<TaskDirection> = sc.directions_as_task(1.0);
     assert_eq!(dirs.len(), 6);
     let r = optimal_squeeze(&grasp, &pre, &dirs, &sc.settings, &mut ws).unwrap();
     assert_eq!(r.status, SqueezeStatus::Optimal);

@@ -92,15 +92,7 @@ fn root() -> &'static Path {
 fn task(sc: &Scenario, case: &Case) -> Vec<TaskDirection> {
     match case.task {
         Some(t) => load_task(&root().join(t)).unwrap().directions,
-        None => sc
-            .directions
-            .iter()
-            .map(|d| TaskDirection {
-                name: d.name.clone(),
-                direction: d.direction,
-                required: 1.0,
-            })
-            .collect(),
+        None => sc.directions_as_task(1.0),
     }
 }
 

@@ -43,15 +43,7 @@ fn compare(
     settings: &Settings,
 ) -> Vec<ConstraintKind> {
     let mut ws = Workspace::new(g);
-    let tasks: Vec<TaskDirection> = sc
-        .directions
-        .iter()
-        .map(|d| TaskDirection {
-            name: d.name.clone(),
-            direction: d.direction,
-            required: 1.0,
-        })
-        .collect();
+    let tasks: Vec<TaskDirection> = sc.directions_as_task(1.0);
     let closed: LinearMargin = linear_margin(g, pre, &pre.f_c, &tasks, settings, &mut ws).unwrap();
     let mut kinds = Vec::new();
     let mut ties = Vec::new();

@@ -106,15 +106,7 @@ fn the_scenarios_own_design_reproduces_the_study() {
     let design = Design::from_scenario(&sc);
     assert_eq!(design.contact_frames(&sc).unwrap(), sc.x0_oc);
     assert_eq!(design.placements[1], beam(-0.1, "-y"));
-    let directions: Vec<TaskDirection> = sc
-        .directions
-        .iter()
-        .map(|d| TaskDirection {
-            name: d.name.clone(),
-            direction: d.direction,
-            required: 2.0,
-        })
-        .collect();
+    let directions: Vec<TaskDirection> = sc.directions_as_task(2.0);
     let mut ws = workspace(&sc).unwrap();
     let c = feasible(evaluate_candidate(&sc, &design, &directions, &mut ws).unwrap());
     let table = evaluate_table(&sc).unwrap();

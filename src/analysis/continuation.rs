@@ -503,6 +503,70 @@ fn follows_state(kind: ConstraintKind) -> bool {
     )
 }
 
+/// Illinois regula falsi on the bracket [lo, hi] of a crossing (alpha's units, from the
+/// crossed step's start), following the margin `kb`, whose values at the ends are
+/// `g_lo` > 0 > `g_hi` (halved at an end kept twice in a row, so that the bracket
+/// shrinks from both sides).
+struct Illinois {
+    lo: f64,
+    hi: f64,
+    g_lo: f64,
+    g_hi: f64,
+    side: i8,
+    kb: usize,
+}
+
+impl Illinois {
+    fn new(hi: f64, kb: usize, m_lo: &[f64], m_hi: &[f64]) -> Self {
+        Illinois {
+            lo: 0.0,
+            hi,
+            g_lo: m_lo[kb],
+            g_hi: m_hi[kb],
+            side: 0,
+            kb,
+        }
+    }
+
+    /// The regula falsi point on the followed margin, or the midpoint if that falls
+    /// outside (lo, hi).
+    fn point(&self) -> f64 {
+        let s = self.lo + (self.hi - self.lo) * self.g_lo / (self.g_lo - self.g_hi);
+        if s > self.lo && s < self.hi {
+            s
+        } else {
+            0.5 * (self.lo + self.hi)
+        }
+    }
+
+    /// A feasible trial at `s` with the margins `m`: the new feasible end.
+    fn feasible(&mut self, s: f64, m: &[f64]) {
+        self.lo = s;
+        self.g_lo = m[self.kb];
+        if self.side == 1 {
+            self.g_hi *= 0.5;
+        }
+        self.side = 1;
+    }
+
+    /// An infeasible trial at `s` with the margins `m`, those of the feasible end being
+    /// `m_lo`. If the followed margin holds at `s`, another constraint crossed first:
+    /// the search follows `first` (its index) from then on.
+    fn infeasible(&mut self, s: f64, m: &[f64], m_lo: &[f64], first: usize) {
+        self.hi = s;
+        if m[self.kb] >= 0.0 {
+            self.kb = first;
+            self.g_lo = m_lo[self.kb];
+            self.side = 0;
+        } else if self.side == -1 {
+            self.g_lo *= 0.5;
+        } else {
+            self.side = -1;
+        }
+        self.g_hi = m[self.kb];
+    }
+}
+
 /// Trials of [`cheap_bracket`] before it gives up (the exact search then starts from
 /// the whole step).
 const CHEAP_TRIALS: usize = 60;
@@ -521,7 +585,7 @@ fn cheap_bracket(
     eval: &mut Evaluation,
     p: &mut PathBuffers,
     cons: &mut Constraints,
-    mut kb: usize,
+    kb: usize,
     h: f64,
     width: f64,
     f_scale: f64,
@@ -529,15 +593,12 @@ fn cheap_bracket(
     lo_margins: &mut [f64],
     hi_margins: &mut [f64],
 ) -> Result<Option<(f64, f64, usize)>> {
-    let (mut lo, mut hi) = (0.0, h);
-    let (mut g_lo, mut g_hi) = (lo_margins[kb], hi_margins[kb]);
-    let mut side = 0i8;
+    let mut il = Illinois::new(h, kb, lo_margins, hi_margins);
     for _ in 0..CHEAP_TRIALS {
-        if hi - lo <= width {
-            return Ok((lo > 0.0).then_some((lo, hi, kb)));
+        if il.hi - il.lo <= width {
+            return Ok((il.lo > 0.0).then_some((il.lo, il.hi, il.kb)));
         }
-        let s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
-        let s = if s > lo && s < hi { s } else { 0.5 * (lo + hi) };
+        let s = il.point();
         cheap_trial(grasp, eval, p, cons, s, h, f_scale, frozen)?;
         let mut worst: Option<(usize, f64)> = None;
         for (k, (id, &m)) in cons.ids.iter().zip(&cons.margin).enumerate() {
@@ -549,26 +610,11 @@ fn cheap_bracket(
             return Ok(None);
         };
         if mw >= 0.0 {
-            lo = s;
             lo_margins.copy_from_slice(&cons.margin);
-            g_lo = lo_margins[kb];
-            if side == 1 {
-                g_hi *= 0.5;
-            }
-            side = 1;
+            il.feasible(s, lo_margins);
         } else {
-            hi = s;
             hi_margins.copy_from_slice(&cons.margin);
-            if hi_margins[kb] >= 0.0 {
-                kb = kw;
-                g_lo = lo_margins[kb];
-                side = 0;
-            } else if side == -1 {
-                g_lo *= 0.5;
-            } else {
-                side = -1;
-            }
-            g_hi = hi_margins[kb];
+            il.infeasible(s, hi_margins, lo_margins, kw);
         }
     }
     Ok(None)
@@ -981,7 +1027,7 @@ pub fn alpha_max(
             let mut bin = cons
                 .binding()
                 .unwrap_or(Binding::of(ConstraintKind::Stability));
-            let mut kb = argmin(&margin_hi);
+            let kb = argmin(&margin_hi);
             // A step far past the crossing: its dense output is not trusted there (its
             // error, O(h^5) like the step's but with a larger constant, is not
             // controlled), so the step is taken again, to just past the crossing that
@@ -1000,12 +1046,10 @@ pub fn alpha_max(
             }
             // The crossed step's end (its tangent is in `v_end`), for the dense output.
             path.y_end.copy_from(&path.y_next);
-            let (mut lo, mut hi) = (0.0, h_eff);
-            let (mut g_lo, mut g_hi) = (margin_lo[kb], margin_hi[kb]);
+            let mut il = Illinois::new(h_eff, kb, &margin_lo, &margin_hi);
             path.y_lo.copy_from(&path.y_n);
             let mut dx_lo = nalgebra::Vector6::zeros();
             let mut w_lo = w_n;
-            let mut side = 0i8;
             let mut polished = false;
             // First on cheap trials, to within POLISH of the bracket's width: then one
             // exact trial at the feasible end usually closes the bracket, polished.
@@ -1031,36 +1075,32 @@ pub fn alpha_max(
                     &mut cheap_lo,
                     &mut cheap_hi_m,
                 )? {
-                    kb = c_kb;
-                    hi = c_hi;
                     margin_hi.copy_from_slice(&cheap_hi_m);
-                    g_hi = margin_hi[kb];
-                    g_lo = margin_lo[kb];
-                    bin = cons.ids[kb];
+                    il = Illinois::new(c_hi, c_kb, &margin_lo, &margin_hi);
+                    bin = cons.ids[c_kb];
                     seed = Some(c_lo);
                     cheap_hi = true;
                 }
             }
             for _ in 0..200 {
                 let width_tol =
-                    settings.alpha_tolerance * (path.y_n.alpha + lo).max(f64::MIN_POSITIVE);
+                    settings.alpha_tolerance * (path.y_n.alpha + il.lo).max(f64::MIN_POSITIVE);
                 let s = if let Some(s) = seed.take() {
                     s
-                } else if hi - lo <= width_tol {
+                } else if il.hi - il.lo <= width_tol {
                     // Closed: one trial just below the secant's crossing (POLISH).
-                    let (ml, mh) = (margin_lo[kb], margin_hi[kb]);
+                    let (ml, mh) = (margin_lo[il.kb], margin_hi[il.kb]);
                     if polished || !(ml > 0.0 && mh < 0.0) {
                         break;
                     }
                     polished = true;
-                    let s = lo + (hi - lo) * ml / (ml - mh) - POLISH * width_tol;
-                    if !(s > lo && s < hi) {
+                    let s = il.lo + (il.hi - il.lo) * ml / (ml - mh) - POLISH * width_tol;
+                    if !(s > il.lo && s < il.hi) {
                         break;
                     }
                     s
                 } else {
-                    let s = lo + (hi - lo) * g_lo / (g_lo - g_hi);
-                    if s > lo && s < hi { s } else { 0.5 * (lo + hi) }
+                    il.point()
                 };
                 // Judged on its corrected state evaluated exactly (kinematics included,
                 // so the joint torques too): the bracket's feasible end is then the
@@ -1069,32 +1109,16 @@ pub fn alpha_max(
                 evaluations += EVALS_PER_TRIAL;
                 let m = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
                 if m >= 0.0 {
-                    lo = s;
                     margin_lo.copy_from_slice(&cons.margin);
-                    g_lo = margin_lo[kb];
+                    il.feasible(s, &margin_lo);
                     path.y_lo.copy_from(&path.y_next);
                     dx_lo = path.step.dx;
                     w_lo = eval.w_o;
-                    if side == 1 {
-                        g_hi *= 0.5; // Illinois: halve the end that was kept
-                    }
-                    side = 1;
                 } else {
-                    hi = s;
                     cheap_hi = false;
                     margin_hi.copy_from_slice(&cons.margin);
                     bin = cons.binding().unwrap_or(bin);
-                    if margin_hi[kb] >= 0.0 {
-                        // Another constraint crosses first: follow that one.
-                        kb = argmin(&margin_hi);
-                        g_lo = margin_lo[kb];
-                        side = 0;
-                    } else if side == -1 {
-                        g_lo *= 0.5;
-                    } else {
-                        side = -1;
-                    }
-                    g_hi = margin_hi[kb];
+                    il.infeasible(s, &margin_hi, &margin_lo, argmin(&margin_hi));
                 }
             }
             if cheap_hi {
@@ -1107,10 +1131,10 @@ pub fn alpha_max(
                     }
                 }
             }
-            if lo > 0.0 {
+            if il.lo > 0.0 {
                 work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
-            // The limit was corrected onto the equilibrium manifold by `kutta3`.
+            // The limit was corrected onto the equilibrium manifold by its trial.
             evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
             let rn = residual(eval, &path.y_lo).norm();
             max_res = max_res.max(rn);

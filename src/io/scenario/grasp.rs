@@ -4,6 +4,20 @@
 use super::*;
 
 impl Scenario {
+    /// The scenario's `[[direction]]`s as a task, each required at `required` (units of
+    /// alpha: N for a unit force direction): what `evaluate` reports a margin against
+    /// when no task file is given.
+    pub fn directions_as_task(&self, required: f64) -> Vec<crate::analysis::TaskDirection> {
+        self.directions
+            .iter()
+            .map(|d| crate::analysis::TaskDirection {
+                name: d.name.clone(),
+                direction: d.direction,
+                required,
+            })
+            .collect()
+    }
+
     /// Name the scenario file and the field to blame in an error of the grasp itself
     /// (a contact the hand cannot reach, a singular finger at its contact, a squeeze
     /// that bends the object without bound, ...): errors of the scenario's contact
