@@ -10,6 +10,8 @@
 
 mod constraints;
 mod continuation;
+mod crossing;
+mod dopri;
 mod evaluate;
 mod linear;
 mod optimal;

@@ -1,0 +1,251 @@
+//! Locating the first constraint crossing of the continuation (docs/model.md sections
+//! 2.7 and 5.2): the step cap the margins predict, the probe that sets it before the
+//! first step, the cheap trials that bracket a crossing without new evaluations, and
+//! the Illinois bracket shared with the exact search.
+
+use super::Grasp;
+use super::constraints::{ConstraintKind, Constraints};
+use super::dopri::{Stages, dense_state, pull_back, sync_contacts, tangents};
+use super::evaluate::{Evaluation, PathBuffers, apply, residual_at, respond_geometric};
+use crate::error::Result;
+/// The constraints' margins (into `cons.margin`) at the state `s` into the crossed step,
+/// from the continuous extension corrected onto (M5) with the last evaluation's
+/// stiffness and M, with the contact frames and components of the corrected state
+/// computed exactly but no new evaluation: exact (to the correction's second order)
+/// for the margins that read only the forces, the frames and q ([`follows_state`]),
+/// stale for the others (the effort's J, the stability's K_O and M). `p.y_next`
+/// receives the corrected state.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn cheap_trial(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    s: f64,
+    h: f64,
+    f_scale: f64,
+    frozen: bool,
+) -> Result<()> {
+    let alpha = dense_state(p, s, h);
+    let r = residual_at(grasp, eval, &p.y_star);
+    respond_geometric(grasp, eval, &r, &mut p.c2)?;
+    apply(&p.y_star, &p.c2, 1.0, alpha, &mut p.y_next);
+    sync_contacts(grasp, eval, &p.y_next, frozen);
+    cons.evaluate(grasp, eval, &p.y_next.q, f_scale);
+    Ok(())
+}
+
+/// Whether a constraint's margin reads only the contact forces, their frames and q (so
+/// that [`cheap_trial`] gives it exactly).
+pub(super) fn follows_state(kind: ConstraintKind) -> bool {
+    matches!(
+        kind,
+        ConstraintKind::Contact
+            | ConstraintKind::Friction
+            | ConstraintKind::Energy
+            | ConstraintKind::Stress
+            | ConstraintKind::JointLimit
+    )
+}
+
+/// Illinois regula falsi on the bracket [lo, hi] of a crossing (alpha's units, from the
+/// crossed step's start), following the margin `kb`, whose values at the ends are
+/// `g_lo` > 0 > `g_hi` (halved at an end kept twice in a row, so that the bracket
+/// shrinks from both sides).
+pub(super) struct Illinois {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+    pub(super) g_lo: f64,
+    pub(super) g_hi: f64,
+    pub(super) side: i8,
+    pub(super) kb: usize,
+}
+
+impl Illinois {
+    pub(super) fn new(hi: f64, kb: usize, m_lo: &[f64], m_hi: &[f64]) -> Self {
+        Illinois {
+            lo: 0.0,
+            hi,
+            g_lo: m_lo[kb],
+            g_hi: m_hi[kb],
+            side: 0,
+            kb,
+        }
+    }
+
+    /// The regula falsi point on the followed margin, or the midpoint if that falls
+    /// outside (lo, hi).
+    pub(super) fn point(&self) -> f64 {
+        let s = self.lo + (self.hi - self.lo) * self.g_lo / (self.g_lo - self.g_hi);
+        if s > self.lo && s < self.hi {
+            s
+        } else {
+            0.5 * (self.lo + self.hi)
+        }
+    }
+
+    /// A feasible trial at `s` with the margins `m`: the new feasible end.
+    pub(super) fn feasible(&mut self, s: f64, m: &[f64]) {
+        self.lo = s;
+        self.g_lo = m[self.kb];
+        if self.side == 1 {
+            self.g_hi *= 0.5;
+        }
+        self.side = 1;
+    }
+
+    /// An infeasible trial at `s` with the margins `m`, those of the feasible end being
+    /// `m_lo`. If the followed margin holds at `s`, another constraint crossed first:
+    /// the search follows `first` (its index) from then on.
+    pub(super) fn infeasible(&mut self, s: f64, m: &[f64], m_lo: &[f64], first: usize) {
+        self.hi = s;
+        if m[self.kb] >= 0.0 {
+            self.kb = first;
+            self.g_lo = m_lo[self.kb];
+            self.side = 0;
+        } else if self.side == -1 {
+            self.g_lo *= 0.5;
+        } else {
+            self.side = -1;
+        }
+        self.g_hi = m[self.kb];
+    }
+}
+
+/// Trials of [`cheap_bracket`] before it gives up (the exact search then starts from
+/// the whole step).
+pub(super) const CHEAP_TRIALS: usize = 60;
+
+/// The crossing of the crossed step of size `h` bracketed on [`cheap_trial`]s to `width`
+/// (alpha's units) by Illinois regula falsi, following the margin `kb` (of a kind that
+/// [`follows_state`]) from its values `m_lo` at the step's start and `m_hi` at its end,
+/// switching to another such margin that turns out to cross first. Only the margins
+/// that follow the state judge a trial. Returns the bracket's ends (its feasible end
+/// inside the step) and the margin followed, with the margins at the infeasible end in
+/// `hi_margins` (and at the feasible one in `lo_margins`); `None` when the bracket does
+/// not close (it then leaves no trace but the scratch buffers).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn cheap_bracket(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    kb: usize,
+    h: f64,
+    width: f64,
+    f_scale: f64,
+    frozen: bool,
+    lo_margins: &mut [f64],
+    hi_margins: &mut [f64],
+) -> Result<Option<(f64, f64, usize)>> {
+    let mut il = Illinois::new(h, kb, lo_margins, hi_margins);
+    for _ in 0..CHEAP_TRIALS {
+        if il.hi - il.lo <= width {
+            return Ok((il.lo > 0.0).then_some((il.lo, il.hi, il.kb)));
+        }
+        let s = il.point();
+        cheap_trial(grasp, eval, p, cons, s, h, f_scale, frozen)?;
+        let mut worst: Option<(usize, f64)> = None;
+        for (k, (id, &m)) in cons.ids.iter().zip(&cons.margin).enumerate() {
+            if follows_state(id.kind) && worst.is_none_or(|w| m < w.1) {
+                worst = Some((k, m));
+            }
+        }
+        let Some((kw, mw)) = worst else {
+            return Ok(None);
+        };
+        if mw >= 0.0 {
+            lo_margins.copy_from_slice(&cons.margin);
+            il.feasible(s, lo_margins);
+        } else {
+            hi_margins.copy_from_slice(&cons.margin);
+            il.infeasible(s, hi_margins, lo_margins, kw);
+        }
+    }
+    Ok(None)
+}
+
+/// Once the crossing's bracket is closed (width <= `alpha_tolerance`), one more trial at
+/// this fraction of the width below the crossing estimated by the secant of the followed
+/// margin. The feasible end may otherwise lie anywhere in the bracket, depending on the
+/// side the trials happened to fall: alpha_max would jump by up to the width for a tiny
+/// change of the grasp, and at the default 1e-6 the width alone would exceed the 5e-7
+/// accuracy kept on alpha_max (tests/accuracy_tight.rs). On a bracket this narrow the
+/// secant's error is far below the offset, so the trial is feasible and alpha_max lies
+/// within about 1e-3 alpha_tolerance of the crossing.
+pub(super) const POLISH: f64 = 1e-3;
+
+/// How far past a predicted crossing a step is allowed to reach, relative to the
+/// distance to it: the crossing then lies in the last tenth of the step, where its
+/// dense output is nearly as accurate as its end.
+pub(super) const OVERSHOOT: f64 = 0.1;
+
+/// A crossing step no longer than this fraction of the step that its error estimate
+/// allows has a dense output well within the step tolerance (the error scales as h^5:
+/// 0.5^5 of the step's, whose estimate is below the tolerance).
+pub(super) const DENSE_TRUSTED: f64 = 0.5;
+
+/// A crossing at or past this fraction of its step is located on the step's dense
+/// output whatever the step's size (the output's error vanishes at the step's end,
+/// where it meets the end's exact value and tangent).
+pub(super) const TRUST_END: f64 = 0.9;
+
+/// The step cap never falls below this fraction of the step that error control
+/// allows (a margin just above zero would otherwise make the steps vanish).
+pub(super) const CAP_FLOOR: f64 = 1e-3;
+
+/// The step from the last accepted state to just past ([`OVERSHOOT`]) the first
+/// crossing that the secant of each decreasing margin predicts, from the margins one
+/// step back (`prev`) and now (`cur`), `dalpha` apart; `None` when no margin falls.
+/// Capping steps so keeps the step that crosses a constraint short, its crossing near
+/// its end.
+pub(super) fn crossing_cap(prev: &[f64], cur: &[f64], dalpha: f64) -> Option<f64> {
+    if dalpha.is_nan() || dalpha <= 0.0 {
+        return None;
+    }
+    let mut d = f64::INFINITY;
+    for (p, c) in prev.iter().zip(cur) {
+        if c < p && *c >= 0.0 {
+            d = d.min(c * dalpha / (p - c));
+        }
+    }
+    d.is_finite().then_some(d * (1.0 + OVERSHOOT))
+}
+
+/// The first step of alpha_max, in first steps of `continuation::first_step` (which sizes the
+/// first step of a path without constraints, `integrate_to`'s): a path whose
+/// constraints the probe of [`probe_cap`] puts within reach is capped there instead.
+pub(super) const FIRST_REACH: f64 = 5.0;
+
+/// The step cap of [`crossing_cap`] before the first step, from a cheap trial at `s`
+/// along the initial tangent (y_n (+) (corr + s v1), its contact frames and components
+/// computed exactly, no evaluation) against the margins `m0` at y_n: the secant of each
+/// margin predicts its crossing to first order, as the margins of the last accepted
+/// step do later.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn probe_cap(
+    grasp: &Grasp,
+    eval: &mut Evaluation,
+    p: &mut PathBuffers,
+    cons: &mut Constraints,
+    s: f64,
+    f_scale: f64,
+    frozen: bool,
+    m0: &[f64],
+) -> Option<f64> {
+    let r_n = p.y_n.x_wo.rotation;
+    (p.stage_pull[0], p.stage_vel[0]) = pull_back(&r_n, &p.v1, &p.y_n.x_wo);
+    let mut w = [0.0; 7];
+    w[0] = 1.0;
+    Stages {
+        y_n: &p.y_n,
+        corr: &p.corr,
+        k: tangents(&p.v1, &p.stages, &p.v_end),
+        pull: &p.stage_pull,
+        vel: &p.stage_vel,
+    }
+    .state(&w, s, p.y_n.alpha + s, None, &mut p.y_star);
+    sync_contacts(grasp, eval, &p.y_star, frozen);
+    cons.evaluate(grasp, eval, &p.y_star.q, f_scale);
+    crossing_cap(m0, &cons.margin, s)
+}
