@@ -340,17 +340,23 @@ pub fn contact_compliance(
         gd.couplings = couplings(model, fingers);
         gd.couplings_of = (key.0, fingers.to_vec());
     }
+    // On the column-major slices (C is m x m, J m x n_q): the same sums in the same
+    // order as with the matrices' (row, column) indexing, without its two bounds checks
+    // per entry; this runs at every state evaluation.
+    let m = gd.c.nrows();
+    let c = gd.c.as_mut_slice();
     for &Coupling { i, j, v } in &gd.couplings {
         let inv_kp = 1.0 / kp[v];
         let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
         let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
+        let jv = &gd.j.as_slice()[v * m..(v + 1) * m];
         for a in 0..di {
-            let ja = gd.j[(oi + a, v)] * inv_kp;
+            let ja = jv[oi + a] * inv_kp;
             for b in 0..dj {
-                let jb = gd.j[(oj + b, v)];
-                gd.c[(oi + a, oj + b)] += ja * jb;
+                let jb = jv[oj + b];
+                c[(oj + b) * m + oi + a] += ja * jb;
                 if i != j {
-                    gd.c[(oj + b, oi + a)] += ja * jb;
+                    c[(oi + a) * m + oj + b] += ja * jb;
                 }
             }
         }
