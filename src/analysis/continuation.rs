@@ -273,7 +273,7 @@ fn first_step(
     tol: f64,
     cap: f64,
 ) -> f64 {
-    let rate = v1.largest_change(layout, None);
+    let rate = v1.largest_change(layout);
     if rate > 0.0 {
         (FIRST_STEP * f_scale / rate * (tol / DEFAULT_STEP_TOLERANCE).powf(0.2).min(1.0)).min(cap)
     } else {
@@ -380,7 +380,7 @@ pub fn alpha_max(
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
             let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
             if min >= 0.0 {
-                work += 0.5 * (w_n + eval.w_o).dot(&path.step.dx);
+                work += 0.5 * (w_n + eval.w_o).dot(&path.step_dx);
                 w_n = eval.w_o;
                 std::mem::swap(&mut path.v1, &mut path.v_end);
                 let rn = settle_with(grasp, eval, &path.y_next, &mut path.y_n, &mut path.corr)?;
@@ -517,7 +517,7 @@ pub fn alpha_max(
                     margin_lo.copy_from_slice(&cons.margin);
                     il.feasible(s, &margin_lo);
                     path.y_lo.copy_from(&path.y_next);
-                    dx_lo = path.step.dx;
+                    dx_lo = path.step_dx;
                     w_lo = eval.w_o;
                 } else {
                     cheap_hi = false;

@@ -5,7 +5,7 @@
 
 use super::Grasp;
 use super::constraints::{ConstraintKind, Constraints};
-use super::dopri::{Stages, dense_state, pull_back, sync_contacts, tangents};
+use super::dopri::{Stages, dense_state, pull_back, sync_contacts};
 use super::evaluate::{Evaluation, PathBuffers, apply, residual_at, respond_geometric};
 use crate::error::Result;
 /// The constraints' margins (into `cons.margin`) at the state `s` into the crossed step,
@@ -237,13 +237,15 @@ pub(super) fn probe_cap(
     (p.stage_pull[0], p.stage_vel[0]) = pull_back(&r_n, &p.v1, &p.y_n.x_wo);
     let mut w = [0.0; 7];
     w[0] = 1.0;
-    Stages {
-        y_n: &p.y_n,
-        corr: &p.corr,
-        k: tangents(&p.v1, &p.stages, &p.v_end),
-        pull: &p.stage_pull,
-        vel: &p.stage_vel,
-    }
+    Stages::of(
+        &p.y_n,
+        &p.corr,
+        &p.v1,
+        &p.stages,
+        &p.v_end,
+        &p.stage_pull,
+        &p.stage_vel,
+    )
     .state(&w, s, p.y_n.alpha + s, None, &mut p.y_star);
     sync_contacts(grasp, eval, &p.y_star, frozen);
     cons.evaluate(grasp, eval, &p.y_star.q, f_scale);

@@ -85,17 +85,6 @@ pub(super) fn dexp_inv(xi: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
     w + xw * 0.5 + xi.cross(&xw) * c
 }
 
-/// The stage tangents of a step: k_1 = `v1`, k_2..k_6 = `stages`, k_7 = `v_end`.
-pub(super) fn tangents<'a>(
-    v1: &'a Increment,
-    stages: &'a [Increment],
-    v_end: &'a Increment,
-) -> [&'a Increment; 7] {
-    [
-        v1, &stages[0], &stages[1], &stages[2], &stages[3], &stages[4], v_end,
-    ]
-}
-
 /// The stage data of a step, borrowed from [`PathBuffers`]: its start `y_n` with the
 /// correction `corr`, the stage tangents, and each stage's turn rate pulled back to
 /// y_n's frame (`pull`, rad) and velocity in W (`vel`, m), per unit alpha.
@@ -107,7 +96,30 @@ pub(super) struct Stages<'a> {
     pub(super) vel: &'a [Vector3<f64>; 7],
 }
 
-impl Stages<'_> {
+impl<'a> Stages<'a> {
+    /// The stage data of a step from [`PathBuffers`]' fields, borrowed one by one (a
+    /// stage's state is written into another of them): k_1 = `v1`, k_2..k_6 = `stages`,
+    /// k_7 = `v_end`.
+    pub(super) fn of(
+        y_n: &'a State,
+        corr: &'a Increment,
+        v1: &'a Increment,
+        stages: &'a [Increment],
+        v_end: &'a Increment,
+        pull: &'a [Vector3<f64>; 7],
+        vel: &'a [Vector3<f64>; 7],
+    ) -> Self {
+        Stages {
+            y_n,
+            corr,
+            k: [
+                v1, &stages[0], &stages[1], &stages[2], &stages[3], &stages[4], v_end,
+            ],
+            pull,
+            vel,
+        }
+    }
+
     /// The state y_n (+) (corr + h sum_j w_j k_j) into `out` at load `alpha`: q, the
     /// forces and m_n as vectors; the turn as the rotation vector from y_n's frame, from
     /// the stages' pulled-back rates; the position in W, from the stages' velocities.
@@ -210,7 +222,7 @@ pub(super) fn dp5_step(
         y_star,
         y_next,
         v1,
-        step,
+        step_dx,
         corr,
         c2,
         v_end,
@@ -226,14 +238,13 @@ pub(super) fn dp5_step(
         let mut w = [0.0; 7];
         w[..6].copy_from_slice(&dp5::A[i]);
         let out = if i < 6 { &mut *y_star } else { &mut *y_next };
-        Stages {
-            y_n,
-            corr,
-            k: tangents(v1, stages, v_end),
-            pull: stage_pull,
-            vel: stage_vel,
-        }
-        .state(&w, h, alpha0 + dp5::C[i] * h, None, out);
+        Stages::of(y_n, corr, v1, stages, v_end, stage_pull, stage_vel).state(
+            &w,
+            h,
+            alpha0 + dp5::C[i] * h,
+            None,
+            out,
+        );
         if i == 6 {
             break;
         }
@@ -252,25 +263,18 @@ pub(super) fn dp5_step(
     sync_contacts(grasp, eval, y_next, frozen);
     rate(grasp, y_next, eval, v_end)?;
     (stage_pull[6], stage_vel[6]) = pull_back(&r_n, v_end, &y_next.x_wo);
-    let rel = y_n.x_wo.inverse() * y_next.x_wo;
-    let (tr, rv) = (rel.translation.vector, rel.rotation.scaled_axis());
-    step.dx = nalgebra::Vector6::new(tr.x, tr.y, tr.z, rv.x, rv.y, rv.z);
-    let k = tangents(v1, stages, v_end);
-    let lay = &eval.grasp.layout;
-    let mut err: f64 = 0.0;
-    for i in 0..y_n.f_o.len() {
-        let (mut df, mut dm) = (Vector3::zeros(), 0.0);
-        for (kj, &e) in k.iter().zip(&dp5::E) {
-            df += kj.df_o[i] * e;
-            dm += kj.dm_n[i] * e;
-        }
-        err = err.max(df.norm());
-        let fl = lay.model(i).friction_length();
-        if fl > 0.0 {
-            err = err.max(dm.abs() / fl);
-        }
-    }
+    *step_dx = twist(y_n, y_next);
+    let k = Stages::of(y_n, corr, v1, stages, v_end, stage_pull, stage_vel).k;
+    let err = Increment::largest_combination(&eval.grasp.layout, &k, &dp5::E);
     Ok(err * h / f_scale)
+}
+
+/// The twist of `y`'s object pose from `y_n`'s, (dp; rotation vector) in y_n's body
+/// frame (m; rad): a step's increment of X_WO, for the work of the load.
+fn twist(y_n: &State, y: &State) -> nalgebra::Vector6<f64> {
+    let rel = y_n.x_wo.inverse() * y.x_wo;
+    let (tr, rv) = (rel.translation.vector, rel.rotation.scaled_axis());
+    nalgebra::Vector6::new(tr.x, tr.y, tr.z, rv.x, rv.y, rv.z)
 }
 
 /// The contact frames and stacked contact components of the corrected state `s` into
@@ -309,14 +313,13 @@ pub(super) fn dense_state(p: &mut PathBuffers, s: f64, h: f64) -> f64 {
     w[0] += u * (1.0 - th);
     w[6] -= th * u;
     let alpha = y_n.alpha + s;
-    Stages {
-        y_n,
-        corr,
-        k: tangents(v1, stages, v_end),
-        pull: stage_pull,
-        vel: stage_vel,
-    }
-    .state(&w, h, alpha, Some((th - u + 2.0 * th * u, y_end)), y_star);
+    Stages::of(y_n, corr, v1, stages, v_end, stage_pull, stage_vel).state(
+        &w,
+        h,
+        alpha,
+        Some((th - u + 2.0 * th * u, y_end)),
+        y_star,
+    );
     alpha
 }
 
@@ -346,7 +349,7 @@ pub(super) fn dense_trial(
         y_n,
         y_star,
         y_next,
-        step,
+        step_dx,
         c2,
         ..
     } = p;
@@ -356,9 +359,7 @@ pub(super) fn dense_trial(
     respond_geometric(grasp, eval, &r, c2)?;
     apply(y_star, c2, 1.0, alpha, y_next);
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
-    let rel = y_n.x_wo.inverse() * y_next.x_wo;
-    let (tr, rv) = (rel.translation.vector, rel.rotation.scaled_axis());
-    step.dx = nalgebra::Vector6::new(tr.x, tr.y, tr.z, rv.x, rv.y, rv.z);
+    *step_dx = twist(y_n, y_next);
     Ok(())
 }
 

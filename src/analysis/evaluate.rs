@@ -65,13 +65,20 @@ impl Increment {
 
     /// Largest change of a contact's cone vector (N): |dF_i|, and |dm_n,i| / e_i at a
     /// soft contact (the moment measured as the force it costs in the cone).
-    pub fn largest_change(&self, layout: &ContactLayout, other: Option<&Increment>) -> f64 {
+    pub fn largest_change(&self, layout: &ContactLayout) -> f64 {
+        Self::largest_combination(layout, &[self], &[1.0])
+    }
+
+    /// [`Increment::largest_change`] of the combination sum_j w_j k_j of increments
+    /// `k`, without forming it (a step's error estimate, docs/model.md (M8)).
+    pub fn largest_combination(layout: &ContactLayout, k: &[&Increment], w: &[f64]) -> f64 {
         let mut m: f64 = 0.0;
-        for i in 0..self.df_o.len() {
-            let (df, dm) = match other {
-                Some(o) => (self.df_o[i] - o.df_o[i], self.dm_n[i] - o.dm_n[i]),
-                None => (self.df_o[i], self.dm_n[i]),
-            };
+        for i in 0..layout.n() {
+            let (mut df, mut dm) = (Vector3::zeros(), 0.0);
+            for (kj, &wj) in k.iter().zip(w) {
+                df += kj.df_o[i] * wj;
+                dm += kj.dm_n[i] * wj;
+            }
             m = m.max(df.norm());
             let e = layout.model(i).friction_length();
             if e > 0.0 {
@@ -117,9 +124,9 @@ pub struct Workspace {
 /// bracket `y_lo`, the end of the last step `y_end`; the tangents at the step's start
 /// `v1`, at its inner stages `stages` (five, Dormand-Prince) and at its end `v_end`,
 /// each stage's turn rate pulled back to `y_n`'s frame `stage_pull` (rad) and its
-/// velocity in W `stage_vel` (m), both per unit alpha; a scratch increment
-/// `step`, and the equilibrium corrections at the start (`corr`) and the end (`c2`) of
-/// a step.
+/// velocity in W `stage_vel` (m), both per unit alpha; the last step's (or trial's)
+/// twist from `y_n` `step_dx`, and the equilibrium corrections at the start (`corr`)
+/// and the end (`c2`) of a step.
 #[derive(Debug, Clone)]
 pub(crate) struct PathBuffers {
     pub y_n: State,
@@ -128,7 +135,7 @@ pub(crate) struct PathBuffers {
     pub y_lo: State,
     pub y_end: State,
     pub v1: Increment,
-    pub step: Increment,
+    pub step_dx: Vector6<f64>,
     pub corr: Increment,
     pub c2: Increment,
     pub v_end: Increment,
@@ -231,7 +238,7 @@ impl Workspace {
                 y_lo: st.clone(),
                 y_end: st,
                 v1: Increment::new(lay, nq),
-                step: Increment::new(lay, nq),
+                step_dx: Vector6::zeros(),
                 corr: Increment::new(lay, nq),
                 c2: Increment::new(lay, nq),
                 v_end: Increment::new(lay, nq),
