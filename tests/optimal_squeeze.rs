@@ -232,16 +232,7 @@ fn on_the_paper_case_with_two_directions_the_optimum_matches_a_brute_force_grid(
     );
     // The grid cannot beat the optimum, and its finest spacing (1.5e-4 N) leaves it
     // within 1e-4 of it.
-    assert!(
-        best <= opt.margin * (1.0 + 1e-6),
-        "grid {best} above the optimum {}",
-        opt.margin
-    );
-    assert!(
-        rel(best, opt.margin) <= 1e-4,
-        "grid {best} vs optimum {}",
-        opt.margin
-    );
+    grid::assert_grid_meets(best, opt.margin);
     // The optimal squeeze itself, evaluated in closed form, has the programme's margin.
     let at_opt = linear_margin(&g, &pre, &opt.f_int, &dirs, &settings, &mut ws).unwrap();
     assert!(
@@ -592,16 +583,7 @@ fn on_the_block_the_optimum_matches_a_brute_force_grid_over_the_squeeze() {
         "block: programme t = {:.6} (f_int {:.3?}), grid t = {best:.6} at y = {:.4} ({evals} evaluations)",
         opt.margin, opt.f_int, y_best[0]
     );
-    assert!(
-        best <= opt.margin * (1.0 + 1e-6),
-        "grid {best} above {}",
-        opt.margin
-    );
-    assert!(
-        rel(best, opt.margin) <= 1e-4,
-        "grid {best} vs {}",
-        opt.margin
-    );
+    grid::assert_grid_meets(best, opt.margin);
 }
 
 #[test]

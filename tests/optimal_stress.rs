@@ -238,16 +238,7 @@ fn grid_check(sc: &Scenario, free: &Grasp, g: &Grasp, allow: f64) {
         opt_free.margin,
         opt.binding
     );
-    assert!(
-        best <= opt.margin * (1.0 + 1e-6),
-        "grid {best} above the optimum {}",
-        opt.margin
-    );
-    assert!(
-        rel(best, opt.margin) <= 1e-4,
-        "grid {best} vs optimum {}",
-        opt.margin
-    );
+    grid::assert_grid_meets(best, opt.margin);
     // The optimum respects the limit at alpha = 0 and at each alpha_j (so along the
     // ramps: the stress is convex), on the rod's own measure.
     let f0 = DVector::from_column_slice(&opt.f_int);

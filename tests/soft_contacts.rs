@@ -37,6 +37,11 @@ use graspwell::io::parse_scenario;
 use graspwell::object::ObjectModel;
 use nalgebra::{DMatrix, Isometry3, Point3, Vector3};
 
+// Only its check of a grid search against an optimum (the search here is its own,
+// over two coordinates).
+#[path = "support/grid.rs"]
+#[allow(dead_code)]
+mod grid;
 #[path = "support/hand_scenarios.rs"]
 mod hand_scenarios;
 
@@ -459,16 +464,7 @@ fn the_cone_programme_with_soft_contacts_matches_a_brute_force_grid() {
         "soft block: programme t = {:.6} ({} iterations), grid t = {best:.6} at {at:?}",
         opt.margin, opt.solver.iterations
     );
-    assert!(
-        best <= opt.margin * (1.0 + 1e-6),
-        "grid {best} above {}",
-        opt.margin
-    );
-    assert!(
-        rel(best, opt.margin) <= 1e-4,
-        "grid {best} vs {}",
-        opt.margin
-    );
+    grid::assert_grid_meets(best, opt.margin);
     // The optimum's own closed form, and the closed form of the moment about x: at
     // the full squeeze, a balancing internal torsion gives 2 mu N e.
     let at_opt = linear_margin(&g, &pre, &opt.f_int, &dirs, &settings, &mut ws).unwrap();

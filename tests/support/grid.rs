@@ -1,5 +1,5 @@
 //! A refined brute-force maximisation over a box, for checking the cone programme's
-//! optimum (tests/optimal_squeeze.rs, tests/optimal_stress.rs).
+//! optimum (tests/optimal_squeeze.rs, tests/optimal_stress.rs, tests/soft_contacts.rs).
 
 /// Refined brute-force search over a box of null-space coordinates: a grid of `pts`
 /// points per axis, then around the best point a grid of the same size with a tenth of
@@ -43,4 +43,18 @@ pub fn grid_max(
         h /= 10.0;
     }
     best
+}
+
+/// The brute-force search's best margin `best` against the programme's optimum
+/// `optimum`: the grid cannot beat the optimum (beyond the solver's 1e-6), and its
+/// finest spacing leaves it within 1e-4 of it.
+pub fn assert_grid_meets(best: f64, optimum: f64) {
+    assert!(
+        best <= optimum * (1.0 + 1e-6),
+        "grid {best} above the optimum {optimum}"
+    );
+    assert!(
+        (best - optimum).abs() / optimum.abs() <= 1e-4,
+        "grid {best} vs optimum {optimum}"
+    );
 }
