@@ -6,8 +6,8 @@
 //!
 //! That the reference is itself converged is checked, not assumed: at step tolerance
 //! 1e-10 (the tightest allowed, same bracket) the results differ from the reference by
-//! far less than the 5e-7 asserted, and the error falls as the tolerance shrinks
-//! (1e-6 -> 1e-7, the default -> 1e-9), on a smaller subset.
+//! far less than the 5e-7 asserted, and the error against that 1e-10 run falls as the
+//! tolerance shrinks (1e-6 -> 1e-7, the default -> 1e-9), on a smaller subset.
 //!
 //! The Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
 
@@ -84,12 +84,16 @@ fn the_tight_reference_is_converged() {
     let mut bad = Vec::new();
     for set in sets() {
         let r = run(&set, &dirs, Some(&tight(&set, 1e-8)));
-        let e_ref = worst(&run(&set, &dirs, Some(&tight(&set, 1e-10))), &r).0;
-        let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r).0;
-        let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r).0;
-        let e9 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-9))), &r).0;
+        let r10 = run(&set, &dirs, Some(&tight(&set, 1e-10)));
+        let e_ref = worst(&r10, &r).0;
+        // The convergence below is judged against the tightest run, not the reference:
+        // the reference's own error (e_ref, up to 1e-8) would otherwise hide whether
+        // the default and 1e-9 improve on it.
+        let e7 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-7))), &r10).0;
+        let e6 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-6))), &r10).0;
+        let e9 = worst(&run(&set, &dirs, Some(&tight(&set, 1e-9))), &r10).0;
         println!(
-            "{}: error against the reference at step tolerance 1e-6 {e6:.3e}, 1e-7 {e7:.3e}, 1e-9 {e9:.3e}; 1e-10 against the reference {e_ref:.3e}",
+            "{}: error against step tolerance 1e-10 at 1e-6 {e6:.3e}, 1e-7 {e7:.3e}, 1e-9 {e9:.3e}; the reference (1e-8) {e_ref:.3e}",
             set.name
         );
         // The reference is a hundred times looser than 1e-10: if the two are within

@@ -310,10 +310,10 @@ fn equilibrium_residual_stays_below_1e_minus_9_of_the_load() {
 // 4. Convergence.
 // ---------------------------------------------------------------------------------
 
-/// Tightening the step tolerance tenfold from the default changes alpha_max by < 1e-6
-/// relative. The bracket is set to 1e-10 so that what is measured is the integration
-/// error, not the location tolerance (which at its default 1e-6 would alone move alpha_max
-/// by up to 1e-6).
+/// Tightening the step tolerance from the default to the tightest allowed (1e-10)
+/// changes alpha_max by < 1e-6 relative. The bracket is set to 1e-10 so that what is
+/// measured is the integration error, not the location tolerance (which at its default
+/// 1e-6 would alone move alpha_max by up to 1e-6).
 #[test]
 fn alpha_max_converges_as_the_step_tolerance_tightens() {
     let sc = paper();
@@ -324,22 +324,25 @@ fn alpha_max_converges_as_the_step_tolerance_tightens() {
         ..sc.settings
     };
     let fine = Settings {
-        step_tolerance: default_step / 10.0,
+        step_tolerance: 1e-10,
         ..coarse
     };
     for e in moduli(&sc) {
+        let (mut paths, mut other_steps) = (0, 0);
         let (g, pre) = preloaded(&sc, e, &sc.settings);
         let mut ws = Workspace::new(&g);
         for d in &sc.directions {
             let a = alpha_max(&g, &pre, &d.direction, &coarse, &mut ws).unwrap();
             let b = alpha_max(&g, &pre, &d.direction, &fine, &mut ws).unwrap();
             println!(
-                "E {e:e}, {}: alpha_max {} ({} steps) -> {} ({} steps): {:.2e}",
+                "E {e:e}, {}: alpha_max {} ({} steps, {} evaluations) -> {} ({} steps, {} evaluations): {:.2e}",
                 d.name,
                 a.alpha_max,
                 a.steps,
+                a.evaluations,
                 b.alpha_max,
                 b.steps,
+                b.evaluations,
                 rel(a.alpha_max, b.alpha_max)
             );
             assert!(
@@ -352,15 +355,16 @@ fn alpha_max_converges_as_the_step_tolerance_tightens() {
                 rel(a.alpha_max, b.alpha_max)
             );
             assert_eq!(a.binding, b.binding, "E {e:e}, {}", d.name);
-            // The finer tolerance took other steps (the comparison means something): at
-            // fifth order both may take a single step, of different sizes, so the
-            // results differ, if only by the 3e-10 measured.
-            assert!(
-                b.evaluations > a.evaluations || b.alpha_max != a.alpha_max,
-                "E {e:e}, {}",
-                d.name
-            );
+            paths += 1;
+            other_steps += usize::from(b.steps != a.steps || b.evaluations != a.evaluations);
         }
+        // The comparison means something: the tighter tolerance took other steps on
+        // some paths of each modulus. (Not on all: where the path is nearly straight,
+        // both take the one step to just past the crossing that the probe predicts,
+        // its error estimate below 1e-10; that the estimate can be trusted there is
+        // the fifth-order test below, and tests/accuracy_tight.rs.)
+        println!("E {e:e}: {other_steps} of {paths} paths took other steps at 1e-10");
+        assert!(other_steps >= 2, "E {e:e}: {other_steps} of {paths}");
     }
 }
 

@@ -7,8 +7,8 @@
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::crossing::{
-    CAP_FLOOR, DENSE_TRUSTED, FIRST_REACH, Illinois, OVERSHOOT, POLISH, TRUST_END, cheap_bracket,
-    crossing_cap, follows_state, probe_cap,
+    CAP_FLOOR, DENSE_TRUSTED, FIRST_REACH, Illinois, OVERSHOOT, POLISH, TRUST_END, bracket_floor,
+    cheap_bracket, crossing_cap, follows_state, probe_cap,
 };
 use super::dopri::{EVALS_PER_STEP, EVALS_PER_TRIAL, dense_trial, dp5_step};
 use super::evaluate::{
@@ -357,6 +357,7 @@ pub fn alpha_max(
                 f_scale,
                 !settings.update_geometry,
                 &margin_lo,
+                &mut cheap_lo,
             ) {
                 h = h.min(c.max(h0));
             }
@@ -465,8 +466,10 @@ pub fn alpha_max(
             if follows_state(cons.ids[kb].kind) && eval.rolling.is_none() {
                 cheap_lo.copy_from_slice(&margin_lo);
                 cheap_hi_m.copy_from_slice(&margin_hi);
-                let width =
-                    POLISH * settings.alpha_tolerance * path.y_n.alpha.max(f64::MIN_POSITIVE);
+                // Relative to the crossing's alpha, which the step's end bounds (not to
+                // the step's start: on a first step that is 0).
+                let width = (POLISH * settings.alpha_tolerance * (path.y_n.alpha + h_eff))
+                    .max(bracket_floor(path.y_n.alpha + h_eff));
                 if let Some((c_lo, c_hi, c_kb)) = cheap_bracket(
                     grasp,
                     eval,
@@ -488,8 +491,8 @@ pub fn alpha_max(
                 }
             }
             for _ in 0..200 {
-                let width_tol =
-                    settings.alpha_tolerance * (path.y_n.alpha + il.lo).max(f64::MIN_POSITIVE);
+                let width_tol = (settings.alpha_tolerance * (path.y_n.alpha + il.lo))
+                    .max(bracket_floor(path.y_n.alpha + h_eff));
                 let s = if let Some(s) = seed.take() {
                     s
                 } else if il.hi - il.lo <= width_tol {
@@ -505,7 +508,7 @@ pub fn alpha_max(
                     }
                     s
                 } else {
-                    il.point()
+                    il.point(width_tol)
                 };
                 // Judged on its corrected state evaluated exactly (kinematics included,
                 // so the joint torques too): the bracket's feasible end is then the

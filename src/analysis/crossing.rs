@@ -73,12 +73,18 @@ impl Illinois {
         }
     }
 
-    /// The regula falsi point on the followed margin, or the midpoint if that falls
-    /// outside (lo, hi).
-    pub(super) fn point(&self) -> f64 {
+    /// The regula falsi point on the followed margin; if that falls outside (lo, hi),
+    /// the midpoint, or, when the feasible end's margin is exactly 0 inside the step
+    /// (the crossing is there, and halving would approach it one bit at a time),
+    /// `width / 2` (the bracket's target width) above the feasible end. (At the step's
+    /// start, halving it is: a margin at 0 there may be one that does not fall, and the
+    /// halving finds the one that does.)
+    pub(super) fn point(&self, width: f64) -> f64 {
         let s = self.lo + (self.hi - self.lo) * self.g_lo / (self.g_lo - self.g_hi);
         if s > self.lo && s < self.hi {
             s
+        } else if self.g_lo == 0.0 && self.lo > 0.0 && self.lo + 0.5 * width < self.hi {
+            self.lo + 0.5 * width
         } else {
             0.5 * (self.lo + self.hi)
         }
@@ -143,7 +149,7 @@ pub(super) fn cheap_bracket(
         if il.hi - il.lo <= width {
             return Ok((il.lo > 0.0).then_some((il.lo, il.hi, il.kb)));
         }
-        let s = il.point();
+        let s = il.point(width);
         cheap_trial(grasp, eval, p, cons, s, h, f_scale, frozen)?;
         let mut worst: Option<(usize, f64)> = None;
         for (k, (id, &m)) in cons.ids.iter().zip(&cons.margin).enumerate() {
@@ -174,6 +180,17 @@ pub(super) fn cheap_bracket(
 /// secant's error is far below the offset, so the trial is feasible and alpha_max lies
 /// within about 1e-3 alpha_tolerance of the crossing.
 pub(super) const POLISH: f64 = 1e-3;
+
+/// The narrowest bracket worth closing on a step that ends at `alpha_end`: 1000 ulps
+/// of alpha there (the precedent of `min_ik_tolerance`). The trial states are the
+/// step's start plus increments in s, so below the round-off of the step's own scale
+/// their margins are noise; a crossing near alpha = 0 (a constraint on its bound from
+/// the start, where the relative `alpha_tolerance` asks for nothing) would otherwise be
+/// halved towards it for the whole trial budget and land wherever the noise first
+/// reads feasible.
+pub(super) fn bracket_floor(alpha_end: f64) -> f64 {
+    (1e3 * f64::EPSILON * alpha_end).max(f64::MIN_POSITIVE)
+}
 
 /// How far past a predicted crossing a step is allowed to reach, relative to the
 /// distance to it: the crossing then lies in the last tenth of the step, where its
@@ -212,16 +229,22 @@ pub(super) fn crossing_cap(prev: &[f64], cur: &[f64], dalpha: f64) -> Option<f64
     d.is_finite().then_some(d * (1.0 + OVERSHOOT))
 }
 
-/// The first step of alpha_max, in first steps of `continuation::first_step` (which sizes the
-/// first step of a path without constraints, `integrate_to`'s): a path whose
-/// constraints the probe of [`probe_cap`] puts within reach is capped there instead.
+/// The longest first step of alpha_max, in first steps of `continuation::first_step`
+/// (which sizes the first step of a path without constraints, `integrate_to`'s): a
+/// path whose crossing the probe of [`probe_cap`] puts within reach is capped there
+/// instead. (Not further: the first step is sized without any error estimate, and on
+/// a path that curves, such as the Allegro pen of tests/curved_path.rs, a longer one
+/// is rejected and its retry sized as blindly.)
 pub(super) const FIRST_REACH: f64 = 5.0;
 
-/// The step cap of [`crossing_cap`] before the first step, from a cheap trial at `s`
-/// along the initial tangent (y_n (+) (corr + s v1), its contact frames and components
-/// computed exactly, no evaluation) against the margins `m0` at y_n: the secant of each
-/// margin predicts its crossing to first order, as the margins of the last accepted
-/// step do later.
+/// The step cap before the first step: the first crossing along the initial tangent,
+/// y_n (+) (corr + s v1), found by a secant iteration on cheap trials there (their
+/// contact frames and components computed exactly, no evaluation), from the margins `m0`
+/// at y_n and a first trial at `s`, plus [`OVERSHOOT`]. The margins are not linear in
+/// alpha even where the path nearly is (a friction cone's margin is not linear in the
+/// forces), so one secant from y_n alone falls short of the crossing, by a third on
+/// the paper's grasp, and the path would then take a step it did not need. `scratch`
+/// (as long as `m0`) holds the previous trial's margins. `None` when no margin falls.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn probe_cap(
     grasp: &Grasp,
@@ -232,22 +255,62 @@ pub(super) fn probe_cap(
     f_scale: f64,
     frozen: bool,
     m0: &[f64],
+    scratch: &mut [f64],
 ) -> Option<f64> {
     let r_n = p.y_n.x_wo.rotation;
     (p.stage_pull[0], p.stage_vel[0]) = pull_back(&r_n, &p.v1, &p.y_n.x_wo);
     let mut w = [0.0; 7];
     w[0] = 1.0;
-    Stages::of(
-        &p.y_n,
-        &p.corr,
-        &p.v1,
-        &p.stages,
-        &p.v_end,
-        &p.stage_pull,
-        &p.stage_vel,
-    )
-    .state(&w, s, p.y_n.alpha + s, None, &mut p.y_star);
-    sync_contacts(grasp, eval, &p.y_star, frozen);
-    cons.evaluate(grasp, eval, &p.y_star.q, f_scale);
-    crossing_cap(m0, &cons.margin, s)
+    let mut probe = |s: f64, p: &mut PathBuffers, cons: &mut Constraints| {
+        Stages::of(
+            &p.y_n,
+            &p.corr,
+            &p.v1,
+            &p.stages,
+            &p.v_end,
+            &p.stage_pull,
+            &p.stage_vel,
+        )
+        .state(&w, s, p.y_n.alpha + s, None, &mut p.y_star);
+        sync_contacts(grasp, eval, &p.y_star, frozen);
+        cons.evaluate(grasp, eval, &p.y_star.q, f_scale);
+    };
+    scratch.copy_from_slice(m0);
+    let (mut s_a, mut s_b) = (0.0, s);
+    probe(s_b, p, cons);
+    let mut d = secant_root(s_a, scratch, s_b, &cons.margin)?;
+    for _ in 0..PROBE_ITERATIONS {
+        if (d - s_b).abs() <= PROBE_CONVERGED * d {
+            break;
+        }
+        scratch.copy_from_slice(&cons.margin);
+        (s_a, s_b) = (s_b, d);
+        probe(s_b, p, cons);
+        d = secant_root(s_a, scratch, s_b, &cons.margin)?;
+    }
+    Some(d * (1.0 + OVERSHOOT))
+}
+
+/// Cheap trials of [`probe_cap`] after its first, at most.
+const PROBE_ITERATIONS: usize = 3;
+
+/// [`probe_cap`]'s iteration stops once its prediction moves by less than this
+/// fraction (a step cap needs no more).
+const PROBE_CONVERGED: f64 = 0.02;
+
+/// The first positive zero among the margins' secants through (`s_a`, `m_a`) and
+/// (`s_b`, `m_b`), over the margins that fall from `s_a` to `s_b`; `None` if none does.
+fn secant_root(s_a: f64, m_a: &[f64], s_b: f64, m_b: &[f64]) -> Option<f64> {
+    let ds = s_b - s_a;
+    let mut d = f64::INFINITY;
+    for (a, b) in m_a.iter().zip(m_b) {
+        let slope = (b - a) / ds;
+        if slope < 0.0 {
+            let root = s_b - b / slope;
+            if root > 0.0 {
+                d = d.min(root);
+            }
+        }
+    }
+    d.is_finite().then_some(d)
 }
