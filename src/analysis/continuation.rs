@@ -457,6 +457,9 @@ pub fn alpha_max(
             let mut dx_lo = nalgebra::Vector6::zeros();
             let mut w_lo = w_n;
             let mut polished = false;
+            // Whether `eval` holds the evaluation of `path.y_lo` (the last trial was
+            // feasible): the limit state is then read off it as it is.
+            let mut eval_at_lo = false;
             // First on cheap trials, to within POLISH of the bracket's width: then one
             // exact trial at the feasible end usually closes the bracket, polished.
             let mut seed = None;
@@ -522,7 +525,9 @@ pub fn alpha_max(
                     path.y_lo.copy_from(&path.y_next);
                     dx_lo = path.step_dx;
                     w_lo = eval.w_o;
+                    eval_at_lo = true;
                 } else {
+                    eval_at_lo = false;
                     cheap_hi = false;
                     margin_hi.copy_from_slice(&cons.margin);
                     bin = cons.binding().unwrap_or(bin);
@@ -543,7 +548,9 @@ pub fn alpha_max(
                 work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
             // The limit was corrected onto the equilibrium manifold by its trial.
-            evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
+            if !eval_at_lo {
+                evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
+            }
             let rn = residual(eval, &path.y_lo).norm();
             max_res = max_res.max(rn);
             max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
