@@ -198,8 +198,12 @@ pub struct GraspData {
     /// K G^T = C^-1 G^T (m x 6): the contact force change per unit object twist is
     /// df = -K G^T dX.
     pub kgt: DMatrix<f64>,
-    /// L^-1 G^T (m x 6), with C = L L^T.
-    y: DMatrix<f64>,
+    /// Y^T = (L^-1 G^T)^T (6 x m), with C = L L^T: row-wise, so that the triangular
+    /// solves update all six columns of G^T at once, on contiguous memory.
+    y_t: DMatrix<f64>,
+    /// (K G^T)^T (6 x m), the back substitution's output before it is transposed into
+    /// `kgt`.
+    kgt_t: DMatrix<f64>,
     chol: DMatrix<f64>,
     /// The diagonal blocks of C found by the last [`stiffness`] (start, length):
     /// contiguous runs of components that no entry of C couples to another run. A rigid
@@ -239,8 +243,9 @@ impl GraspData {
             k: DMatrix::zeros(m, m),
             k_o: Matrix6::zeros(),
             want_k: true,
-            y: DMatrix::zeros(m, 6),
+            y_t: DMatrix::zeros(6, m),
             kgt: DMatrix::zeros(m, 6),
+            kgt_t: DMatrix::zeros(6, m),
             chol: DMatrix::zeros(m, m),
             blocks: Vec::with_capacity(m.max(1)),
             couplings: Vec::new(),
@@ -397,27 +402,29 @@ pub fn stiffness(gd: &mut GraspData) -> Result<()> {
         c,
         g,
         chol,
-        y,
+        y_t,
         kgt,
+        kgt_t,
         k_o,
         blocks,
         ..
     } = gd;
     diagonal_blocks(m, c.as_slice(), blocks);
     let (c, g) = (c.as_slice(), g.as_slice());
-    let (l, y, kgt) = (chol.as_mut_slice(), y.as_mut_slice(), kgt.as_mut_slice());
+    let (l, y, kgt) = (chol.as_mut_slice(), y_t.as_mut_slice(), kgt.as_mut_slice());
+    let kgt_t = kgt_t.as_mut_slice();
     // The usual contact counts get a copy of the kernel with m a constant: its loops
     // unroll, which on these tiny matrices matters more than the arithmetic (8: two
     // soft contacts, the parallel gripper's).
     let b = &blocks[..];
     let ok = match m {
-        6 => stiffness_kernel(6, b, c, g, l, y, kgt, k_o),
-        8 => stiffness_kernel(8, b, c, g, l, y, kgt, k_o),
-        9 => stiffness_kernel(9, b, c, g, l, y, kgt, k_o),
-        12 => stiffness_kernel(12, b, c, g, l, y, kgt, k_o),
-        15 => stiffness_kernel(15, b, c, g, l, y, kgt, k_o),
-        16 => stiffness_kernel(16, b, c, g, l, y, kgt, k_o),
-        _ => stiffness_kernel(m, b, c, g, l, y, kgt, k_o),
+        6 => stiffness_kernel(6, b, c, g, l, y, kgt, kgt_t, k_o),
+        8 => stiffness_kernel(8, b, c, g, l, y, kgt, kgt_t, k_o),
+        9 => stiffness_kernel(9, b, c, g, l, y, kgt, kgt_t, k_o),
+        12 => stiffness_kernel(12, b, c, g, l, y, kgt, kgt_t, k_o),
+        15 => stiffness_kernel(15, b, c, g, l, y, kgt, kgt_t, k_o),
+        16 => stiffness_kernel(16, b, c, g, l, y, kgt, kgt_t, k_o),
+        _ => stiffness_kernel(m, b, c, g, l, y, kgt, kgt_t, k_o),
     };
     if let Err(pivot) = ok {
         let (contact, axis) = layout.locate(pivot);
@@ -455,8 +462,11 @@ fn diagonal_blocks(m: usize, c: &[f64], blocks: &mut Vec<(usize, usize)>) {
 
 /// The work of [`stiffness`] on column-major slices, m contact wrench components:
 /// the Cholesky factor L of C into `l` (lower triangle; the strict upper triangle keeps
-/// C's entries), Y = L^-1 G^T into `y` (m x 6), K_O = Y^T Y and K G^T = L^-T Y into
-/// `kgt` (m x 6); six triangular solves, no inverse. C is block-diagonal with the
+/// C's entries), Y^T = (L^-1 G^T)^T into `y_t` (6 x m), K_O = Y^T Y and K G^T = L^-T Y
+/// into `kgt` (m x 6, by way of its transpose in `kgt_t`); triangular solves, no
+/// inverse. The solves run on Y's and K G^T's rows (six entries, one per column of
+/// G^T, contiguous) so that each step updates all six columns at once, in the same
+/// order of operations per column as column by column. C is block-diagonal with the
 /// `blocks` of [`diagonal_blocks`], and so is L: every inner product runs over its
 /// block only, which drops terms that are exact zeros (the result is that of the
 /// dense factorisation, to the sign of a zero). Returns the index of the failing
@@ -471,18 +481,22 @@ fn stiffness_kernel(
     c: &[f64],
     g: &[f64],
     l: &mut [f64],
-    y: &mut [f64],
+    y_t: &mut [f64],
     kgt: &mut [f64],
+    kgt_t: &mut [f64],
     k_o: &mut Matrix6<f64>,
 ) -> std::result::Result<(), usize> {
     let (c, g) = (&c[..m * m], &g[..6 * m]);
-    let (l, y, kgt) = (&mut l[..m * m], &mut y[..6 * m], &mut kgt[..6 * m]);
+    let (l, y_t) = (&mut l[..m * m], &mut y_t[..6 * m]);
+    let (kgt, kgt_t) = (&mut kgt[..6 * m], &mut kgt_t[..6 * m]);
     l.copy_from_slice(c);
     let scale = (0..m).map(|i| l[i * m + i].abs()).fold(0.0, f64::max);
     if !(scale.is_finite() && scale > 0.0) {
         return Err((0..m).find(|&i| !l[i * m + i].is_finite()).unwrap_or(0));
     }
     let tol = 1e-13 * scale;
+    // Row r of Y (or of K G^T) as six contiguous entries.
+    let row = |r: usize| 6 * r..6 * r + 6;
     for &(a, len) in blocks {
         let e = a + len;
         // L(i, j) is l[j * m + i].
@@ -504,35 +518,56 @@ fn stiffness_kernel(
                 l[j * m + i] = s / d;
             }
         }
-        // Y = L^-1 G^T: column c of Y from row c of G (G is 6 x m).
-        for col in 0..6 {
-            for r in a..e {
-                let mut v = g[6 * r + col];
-                for k in a..r {
-                    v -= l[k * m + r] * y[col * m + k];
+        // Y = L^-1 G^T, row r of Y from column r of G (G is 6 x m).
+        for r in a..e {
+            let mut v = [0.0; 6];
+            v.copy_from_slice(&g[row(r)]);
+            for k in a..r {
+                let lrk = l[k * m + r];
+                for (vc, yc) in v.iter_mut().zip(&y_t[row(k)]) {
+                    *vc -= lrk * yc;
                 }
-                y[col * m + r] = v / l[r * m + r];
+            }
+            let d = l[r * m + r];
+            for (yc, vc) in y_t[row(r)].iter_mut().zip(&v) {
+                *yc = vc / d;
             }
         }
         // K G^T = L^-T Y: back substitution, L^T's row r is L's column r.
-        for col in 0..6 {
-            for r in (a..e).rev() {
-                let mut v = y[col * m + r];
-                for k in r + 1..e {
-                    v -= l[r * m + k] * kgt[col * m + k];
+        for r in (a..e).rev() {
+            let mut v = [0.0; 6];
+            v.copy_from_slice(&y_t[row(r)]);
+            for k in r + 1..e {
+                let lkr = l[r * m + k];
+                for (vc, xc) in v.iter_mut().zip(&kgt_t[row(k)]) {
+                    *vc -= lkr * xc;
                 }
-                kgt[col * m + r] = v / l[r * m + r];
+            }
+            let d = l[r * m + r];
+            for (xc, vc) in kgt_t[row(r)].iter_mut().zip(&v) {
+                *xc = vc / d;
+            }
+        }
+    }
+    for r in 0..m {
+        for col in 0..6 {
+            kgt[col * m + r] = kgt_t[6 * r + col];
+        }
+    }
+    // K_O = Y^T Y, summed over Y's rows in order.
+    let mut ko = [[0.0; 6]; 6];
+    for k in 0..m {
+        let yk = &y_t[row(k)];
+        for (r, ko_r) in ko.iter_mut().enumerate() {
+            for (col, v) in ko_r.iter_mut().enumerate().skip(r) {
+                *v += yk[r] * yk[col];
             }
         }
     }
     for r in 0..6 {
         for col in r..6 {
-            let mut v = 0.0;
-            for k in 0..m {
-                v += y[r * m + k] * y[col * m + k];
-            }
-            k_o[(r, col)] = v;
-            k_o[(col, r)] = v;
+            k_o[(r, col)] = ko[r][col];
+            k_o[(col, r)] = ko[r][col];
         }
     }
     Ok(())
