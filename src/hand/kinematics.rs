@@ -4,9 +4,7 @@
 //! by [`HandData::new`] is filled in place by free functions, and none of them
 //! allocates after that.
 
-use nalgebra::{
-    DMatrix, DVector, Isometry3, Matrix3xX, Point3, Translation3, UnitQuaternion, Vector3,
-};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3xX, Point3, UnitQuaternion, Vector3};
 
 use super::model::{HandModel, JointKind, MAX_JOINT_VALUE};
 use crate::error::{Error, Result};
@@ -92,23 +90,21 @@ pub fn forward_kinematics(model: &HandModel, data: &mut HandData, q: &[f64]) {
     assert_eq!(q.len(), model.nq(), "q has the wrong length");
     for (k, finger) in model.fingers.iter().enumerate() {
         let mut x = Isometry3::identity();
-        for (i, j) in finger.joints.iter().enumerate() {
+        let (axes, origins) = (&mut data.axis_w[k], &mut data.origin_w[k]);
+        for ((j, axis_w), origin_w) in finger.joints.iter().zip(axes).zip(origins) {
             x *= j.x_prev_j;
-            let axis_w = x.rotation * j.axis_j.into_inner();
-            data.axis_w[k][i] = axis_w;
-            data.origin_w[k][i] = Point3::from(x.translation.vector);
+            *axis_w = x.rotation * j.axis_j.into_inner();
+            *origin_w = Point3::from(x.translation.vector);
             let v = joint_value(j, q);
-            let motion = match j.kind {
-                JointKind::Revolute => Isometry3::from_parts(
-                    Translation3::identity(),
-                    UnitQuaternion::from_axis_angle(&j.axis_j, v),
-                ),
-                JointKind::Prismatic => Isometry3::from_parts(
-                    Translation3::from(j.axis_j.into_inner() * v),
-                    UnitQuaternion::identity(),
-                ),
-            };
-            x *= motion;
+            // The joint's motion composed on its own part of x (a pure turn leaves the
+            // translation, a pure slide the rotation): the same values as composing
+            // the whole isometry, without the products by zero and one.
+            match j.kind {
+                JointKind::Revolute => x.rotation *= UnitQuaternion::from_axis_angle(&j.axis_j, v),
+                JointKind::Prismatic => {
+                    x.translation.vector += x.rotation * (j.axis_j.into_inner() * v)
+                }
+            }
         }
         x *= finger.x_last_t;
         data.x_wt[k] = x;
