@@ -145,11 +145,18 @@ pub(super) fn cheap_bracket(
     hi_margins: &mut [f64],
 ) -> Result<Option<(f64, f64, usize)>> {
     let mut il = Illinois::new(h, kb, lo_margins, hi_margins);
+    // The followed margin at the trial before the bracket's ends, for inverse quadratic
+    // interpolation (`None` until there is one, or after the margin followed changed).
+    let mut third: Option<(f64, f64)> = None;
     for _ in 0..CHEAP_TRIALS {
         if il.hi - il.lo <= width {
             return Ok((il.lo > 0.0).then_some((il.lo, il.hi, il.kb)));
         }
-        let s = il.point(width);
+        let (lo, hi, g_lo, g_hi) = (il.lo, il.hi, lo_margins[il.kb], hi_margins[il.kb]);
+        let s = third
+            .and_then(|(s3, g3)| inverse_quadratic(lo, g_lo, hi, g_hi, s3, g3))
+            .unwrap_or_else(|| il.point(width));
+        let kb_before = il.kb;
         cheap_trial(grasp, eval, p, cons, s, h, f_scale, frozen)?;
         let mut worst: Option<(usize, f64)> = None;
         for (k, (id, &m)) in cons.ids.iter().zip(&cons.margin).enumerate() {
@@ -161,14 +168,33 @@ pub(super) fn cheap_bracket(
             return Ok(None);
         };
         if mw >= 0.0 {
+            third = Some((lo, g_lo));
             lo_margins.copy_from_slice(&cons.margin);
             il.feasible(s, lo_margins);
         } else {
+            third = Some((hi, g_hi));
             hi_margins.copy_from_slice(&cons.margin);
             il.infeasible(s, hi_margins, lo_margins, kw);
         }
+        if il.kb != kb_before {
+            third = None;
+        }
     }
     Ok(None)
+}
+
+/// The zero of the quadratic in g through (g_lo, lo), (g_hi, hi), (g3, s3) (inverse
+/// quadratic interpolation, as in Brent's method: on a smooth margin it converges at
+/// order 1.8 where regula falsi's Illinois variant has 1.44), if the three margins are
+/// distinct and the zero lies strictly inside the bracket (lo, hi); `None` otherwise.
+fn inverse_quadratic(lo: f64, g_lo: f64, hi: f64, g_hi: f64, s3: f64, g3: f64) -> Option<f64> {
+    let (d12, d13, d23) = (g_lo - g_hi, g_lo - g3, g_hi - g3);
+    if d12 == 0.0 || d13 == 0.0 || d23 == 0.0 {
+        return None;
+    }
+    let s = lo * g_hi * g3 / (d12 * d13) - hi * g_lo * g3 / (d12 * d23)
+        + s3 * g_lo * g_hi / (d13 * d23);
+    (s > lo && s < hi).then_some(s)
 }
 
 /// Once the crossing's bracket is closed (width <= `alpha_tolerance`), one more trial at

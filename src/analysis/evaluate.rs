@@ -2,7 +2,9 @@
 //! section 2), on a preallocated [`Workspace`]: contact frames, G, J, C, K, K_O and
 //! the tangent of the quasi-static path.
 
-use nalgebra::{Cholesky, DVector, Isometry3, Matrix3, Matrix6, SymmetricEigen, U6, Vector3, Vector6};
+use nalgebra::{
+    Cholesky, DVector, Isometry3, Matrix3, Matrix6, SymmetricEigen, U6, Vector3, Vector6,
+};
 
 use super::{Direction, Grasp};
 use crate::contact::ContactLayout;
