@@ -115,8 +115,8 @@ pub struct Settings {
     /// embedded fourth-order result while the path advances with the fifth-order one
     /// (the Dormand-Prince pair, docs/model.md sections 2.6 and 2.7). The default 1e-7
     /// keeps the error in alpha_max, the bracket's included, at <= 5e-7 relative on
-    /// every benchmark set of tests/accuracy_tight.rs (worst 2.5e-7, on the Allegro
-    /// grasp of benches/hands.rs).
+    /// every benchmark set of tests/accuracy_tight.rs (worst 1.6e-7, on the LEAP hand's
+    /// sphere, which turns as it is loaded).
     pub step_tolerance: f64,
     /// Number of preload increments (docs/model.md section 4).
     pub preload_steps: usize,
