@@ -335,12 +335,26 @@ pub fn alpha_max(
     let mut h = f64::NAN;
     // Margins at path.y_n (feasible) and at a bracket's ends, for regula falsi.
     cons.evaluate(grasp, eval, &path.y_n.q, f_scale);
-    let mut margin_lo = cons.margin.clone();
-    let mut margin_hi = cons.margin.clone();
-    // The margins and alpha one accepted step back, for the step cap (`crossing_cap`).
-    let mut margin_prev = cons.margin.clone();
-    // Scratch margins of the cheap bracket.
-    let (mut cheap_lo, mut cheap_hi_m) = (cons.margin.clone(), cons.margin.clone());
+    // margin_lo and margin_hi; the margins one accepted step back, for the step cap
+    // (`crossing_cap`); the cheap bracket's scratch. The workspace's buffers, handed
+    // back on return (lost only on an error, and then allocated again).
+    let [
+        mut margin_lo,
+        mut margin_hi,
+        mut margin_prev,
+        mut cheap_lo,
+        mut cheap_hi_m,
+    ] = std::mem::take(&mut path.margins);
+    for m in [
+        &mut margin_lo,
+        &mut margin_hi,
+        &mut margin_prev,
+        &mut cheap_lo,
+        &mut cheap_hi_m,
+    ] {
+        m.clear();
+        m.extend_from_slice(&cons.margin);
+    }
     let mut alpha_prev = path.y_n.alpha;
     let mut w_n = eval.w_o;
     let mut at_floor = 0usize;
@@ -391,6 +405,7 @@ pub fn alpha_max(
                 margin_lo.copy_from_slice(&cons.margin);
                 steps += 1;
                 if path.y_n.alpha >= cap {
+                    path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
                     let binding = Binding::of(ConstraintKind::Cap);
                     let limit = limit_state(
                         grasp,
@@ -575,6 +590,7 @@ pub fn alpha_max(
                 }
             }
             active.sort_by_key(|b| b.kind);
+            path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
             return Ok(AlphaMax {
                 alpha_max: path.y_lo.alpha,
                 binding: bin,

@@ -144,6 +144,9 @@ pub(crate) struct PathBuffers {
     pub stages: Vec<Increment>,
     pub stage_pull: [Vector3<f64>; 7],
     pub stage_vel: [Vector3<f64>; 7],
+    /// Scratch margins of `continuation::alpha_max` (one per constraint each), kept
+    /// here so that a path allocates none.
+    pub margins: [Vec<f64>; 5],
 }
 
 /// Everything derived from one state (see [`evaluate`]).
@@ -249,6 +252,7 @@ impl Workspace {
                 stages: vec![Increment::new(lay, nq); 5],
                 stage_pull: [Vector3::zeros(); 7],
                 stage_vel: [Vector3::zeros(); 7],
+                margins: Default::default(),
             },
         }
     }

@@ -172,7 +172,12 @@ pub(crate) use stress::stress_limited;
 
 impl Constraints {
     pub fn new(grasp: &Grasp) -> Self {
-        let mut ids = Vec::new();
+        // At most: two per contact, the energy, the stress sections, the stability,
+        // and a limit and an effort per joint variable (one allocation per path).
+        let n_c = grasp.n_contacts();
+        let mut ids = Vec::with_capacity(
+            2 * n_c + 2 + crate::object::FeContacts::sections(n_c) + 2 * grasp.hand.nq(),
+        );
         for c in 0..grasp.n_contacts() {
             ids.push(Binding {
                 contact: Some(c),
