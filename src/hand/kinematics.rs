@@ -25,7 +25,6 @@ pub struct HandData {
 
 #[derive(Debug, Clone, Default)]
 struct IkWorkspace {
-    jac_finger: Matrix3xX<f64>,
     /// Stacked Jacobian, transposed: n_q x 3 m for m targets.
     jac_t: DMatrix<f64>,
     jjt: DMatrix<f64>,
@@ -57,7 +56,6 @@ impl HandData {
                 .map(|f| vec![Point3::origin(); f.joints.len()])
                 .collect(),
             ik: IkWorkspace {
-                jac_finger: Matrix3xX::zeros(nq),
                 jac_t: DMatrix::zeros(nq, 3 * nf),
                 jjt: DMatrix::zeros(3 * nf, 3 * nf),
                 err: DVector::zeros(3 * nf),
@@ -437,12 +435,15 @@ fn residual(
         worst = worst.max(e.norm());
         ws.err.fixed_rows_mut::<3>(3 * r).copy_from(&e);
         if with_jac {
-            point_jacobian(model, data, t.finger, &points_t[r], &mut ws.jac_finger);
-            for v in 0..model.nq() {
+            // The finger's chain columns straight into J^T (the others are zero): the
+            // same sums as `point_jacobian` and a transposed copy, without either.
+            ws.jac_t.columns_mut(3 * r, 3).fill(0.0);
+            let jac_t = &mut ws.jac_t;
+            for_each_point_jacobian_column(model, data, t.finger, &points_t[r], |v, col| {
                 for c in 0..3 {
-                    ws.jac_t[(v, 3 * r + c)] = ws.jac_finger[(c, v)];
+                    jac_t[(v, 3 * r + c)] += col[c];
                 }
-            }
+            });
         }
     }
     worst
