@@ -372,11 +372,23 @@ fn frames_change(a: &[Isometry3<f64>], b: &[Isometry3<f64>], length: f64) -> f64
 }
 
 /// Orthogonal projection of `v` onto null(G): v - G^T (G G^T)^+ G v, the pseudo-inverse
-/// taken on the `rank` largest eigenvalues of G G^T (6 x 6, so no SVD of G is needed).
+/// taken on the `rank` largest eigenvalues of G G^T (6 x 6, so no SVD of G is needed),
+/// or at full rank the inverse, by Cholesky.
 fn project_onto_null(g: &DMatrix<f64>, rank: usize, v: &DVector<f64>) -> DVector<f64> {
     let gv = g * v;
     let ggt = g * g.transpose();
     let ggt6 = nalgebra::Matrix6::from_fn(|r, c| ggt[(r, c)]);
+    // Full rank (every grasp that immobilises its object): the pseudo-inverse is the
+    // inverse, and a Cholesky solve costs a fraction of the eigendecomposition (this
+    // runs at every preload increment of every planner candidate).
+    if rank == 6 {
+        if let Some(ch) = nalgebra::Cholesky::new(ggt6) {
+            let gv6 = nalgebra::Vector6::from_fn(|r, _| gv[r]);
+            let y = ch.solve(&gv6);
+            let y = DVector::from_column_slice(y.as_slice());
+            return v - g.transpose() * y;
+        }
+    }
     let eig = nalgebra::SymmetricEigen::new(ggt6);
     let mut idx = [0usize, 1, 2, 3, 4, 5];
     idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
