@@ -1,7 +1,8 @@
 //! Steps and evaluations per alpha_max on the scenarios of real work (issue 15 items 1
 //! and 2; `tests/support/step_sets.rs`): for each set, over a fixed set of 128
 //! directions (100 unit forces and 28 moments on Fibonacci spheres), the median and
-//! worst number of accepted steps and of state evaluations per alpha_max, printed as a
+//! worst number of accepted steps and of state evaluations per alpha_max (and the
+//! evaluations' mean, which throughput follows), printed as a
 //! table (machine-independent), then the time of one alpha_max (criterion, over the
 //! first 16 directions, throughput per alpha_max).
 //!
@@ -22,16 +23,23 @@ fn steps(c: &mut Criterion) {
     let dirs = bench_directions();
     let all = sets();
     println!(
-        "\n| set | paths | steps median | steps worst | evaluations median | evaluations worst | per alpha_max |"
+        "\n| set | paths | steps median | steps worst | evaluations median | evaluations mean | evaluations worst | per alpha_max |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
     for set in &all {
         let t = Instant::now();
         let r = run(set, &dirs, None);
         let dt = t.elapsed().as_secs_f64() / dirs.len() as f64;
         let (n, sm, sw, em, ew) = step_stats(&r);
+        // The mean is what throughput follows (the median hides the tail).
+        let integrated: Vec<usize> = r
+            .iter()
+            .filter(|a| a.evaluations > 1)
+            .map(|a| a.evaluations)
+            .collect();
+        let mean = integrated.iter().sum::<usize>() as f64 / integrated.len().max(1) as f64;
         println!(
-            "| {} | {n} | {sm} | {sw} | {em} | {ew} | {:.3} ms |",
+            "| {} | {n} | {sm} | {sw} | {em} | {mean:.1} | {ew} | {:.3} ms |",
             set.name,
             dt * 1e3
         );
