@@ -2,9 +2,7 @@
 //! section 2), on a preallocated [`Workspace`]: contact frames, G, J, C, K, K_O and
 //! the tangent of the quasi-static path.
 
-use nalgebra::{
-    Cholesky, DVector, Isometry3, Matrix3, Matrix6, SymmetricEigen, U6, Vector3, Vector6,
-};
+use nalgebra::{Cholesky, DVector, Isometry3, Matrix6, SymmetricEigen, U6, Vector3, Vector6};
 
 use super::{Direction, Grasp};
 use crate::contact::ContactLayout;
@@ -190,7 +188,6 @@ pub struct Evaluation {
     // Scratch.
     frames_tmp: Vec<Isometry3<f64>>,
     dp_tmp: Vec<Vector3<f64>>,
-    rot_tmp: Vec<Matrix3<f64>>,
     basis_inc: Increment,
     /// Rolling at the contacts (docs/model.md 11.4), `None` when the object does not
     /// roll.
@@ -232,7 +229,6 @@ impl Workspace {
             evaluated_once: false,
             frames_tmp: grasp.object.x0_oc.clone(),
             dp_tmp: vec![Vector3::zeros(); n],
-            rot_tmp: vec![Matrix3::identity(); n],
             basis_inc: Increment::new(lay, nq),
             rolling: super::rolling::RollingContacts::new(grasp),
         };
@@ -606,14 +602,6 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
     if ws.ko_chol.is_none() {
         return Err(Error::GraspStiffnessNotPositiveDefinite);
     }
-    // What every column below shares, once: the load's skews and the contact frames'
-    // rotations as matrices (this runs at every evaluated state of a path).
-    let (sk_f, sk_m) = (skew(&w_f), skew(&w_m));
-    for (r, x) in ws.rot_tmp.iter_mut().zip(&ws.frames) {
-        *r = x.rotation.to_rotation_matrix().into_inner();
-    }
-    let kgt = ws.grasp.kgt.as_slice();
-    let dim = ws.grasp.layout.dim();
     let mut m = Matrix6::identity();
     for k in 0..6 {
         let mut e = Vector6::zeros();
@@ -622,23 +610,15 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
         // change dF enter Gamma.
         let dx: Vector6<f64> = ws.kinv_p.column(k).into();
         let dth = Vector3::new(dx[3], dx[4], dx[5]);
-        let lf = sk_f * dth;
-        let lm = sk_m * dth;
+        let lf = skew(&w_f) * dth;
+        let lm = skew(&w_m) * dth;
         let mut gamma = Vector6::new(lf.x, lf.y, lf.z, lm.x, lm.y, lm.z);
         if !rigid {
             let b = &mut ws.basis_inc;
-            // df_c = -K G^T dx, on K G^T's column-major slice (dim x 6).
-            let df_c = b.df_c.as_mut_slice();
-            df_c.fill(0.0);
-            for (c, &x) in dx.iter().enumerate() {
-                let col = &kgt[c * dim..(c + 1) * dim];
-                for (d, a) in df_c.iter_mut().zip(col) {
-                    *d += -x * a;
-                }
-            }
+            b.df_c.gemv(-1.0, &ws.grasp.kgt, &dx, 0.0);
             for i in 0..n {
-                let o = ws.grasp.layout.offset(i);
-                b.df_o[i] = ws.rot_tmp[i] * Vector3::new(df_c[o], df_c[o + 1], df_c[o + 2]);
+                b.df_o[i] =
+                    ws.frames[i].rotation * b.df_c.fixed_rows::<3>(ws.grasp.layout.offset(i));
             }
             grasp
                 .object
