@@ -270,14 +270,14 @@ pub fn hand_jacobian(
     p_tc: &[Vector3<f64>],
     gd: &mut GraspData,
 ) {
+    // Contact i's rows are nonzero only in its finger's chain: zero J once (contiguous)
+    // and rotate those columns alone (this runs at every state of a path).
+    gd.j.as_mut_slice().fill(0.0);
     for (i, &k) in fingers.iter().enumerate() {
         let r_cw = (x_wo.rotation * x_oc[i].rotation)
             .inverse()
             .to_rotation_matrix();
-        // Contact i's rows are nonzero only in its finger's chain: rotate those columns
-        // alone (this runs at every state of a path).
         let o = gd.layout.offset(i);
-        gd.j.rows_mut(o, gd.layout.model(i).dim()).fill(0.0);
         let j = &mut gd.j;
         for_each_point_jacobian_column(model, data, k, &p_tc[i], |var, col_w| {
             let mut c = j.fixed_view_mut::<3, 1>(o, var);
@@ -311,7 +311,7 @@ pub fn contact_compliance(
 ) {
     let lay = &gd.layout;
     match c_obj {
-        Some(co) if lay.dim() == co.nrows() => gd.c.copy_from(co),
+        Some(co) if lay.dim() == co.nrows() => gd.c.as_mut_slice().copy_from_slice(co.as_slice()),
         Some(co) => {
             // Object blocks are 3 x 3 per pair of contacts; a soft contact's moment
             // row and column get none.
@@ -355,14 +355,55 @@ pub fn contact_compliance(
         let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
         let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
         let jv = &gd.j.as_slice()[v * m..(v + 1) * m];
-        for a in 0..di {
-            let ja = jv[oi + a] * inv_kp;
-            for b in 0..dj {
-                let jb = jv[oj + b];
-                c[(oj + b) * m + oi + a] += ja * jb;
-                if i != j {
-                    c[(oi + a) * m + oj + b] += ja * jb;
+        if di == 3 && dj == 3 {
+            // Point contacts, and soft ones: fixed-size loops, which unroll.
+            add_coupling::<3, 3>(c, m, jv, oi, oj, inv_kp, i != j);
+        } else if di == 4 && dj == 4 {
+            add_coupling::<4, 4>(c, m, jv, oi, oj, inv_kp, i != j);
+        } else {
+            for a in 0..di {
+                let ja = jv[oi + a] * inv_kp;
+                for b in 0..dj {
+                    let jb = jv[oj + b];
+                    c[(oj + b) * m + oi + a] += ja * jb;
+                    if i != j {
+                        c[(oi + a) * m + oj + b] += ja * jb;
+                    }
                 }
+            }
+        }
+    }
+}
+
+/// One coupling's term of J C_q J^T, (J_iv / k_p) J_jv^T, added to block (i, j) of the
+/// column-major m x m `c` and, off the diagonal (`mirror`), to block (j, i): the sums
+/// of [`contact_compliance`]'s general loop, entry by entry in the same order.
+#[inline(always)]
+fn add_coupling<const DI: usize, const DJ: usize>(
+    c: &mut [f64],
+    m: usize,
+    jv: &[f64],
+    oi: usize,
+    oj: usize,
+    inv_kp: f64,
+    mirror: bool,
+) {
+    let mut ja = [0.0; DI];
+    for (a, x) in ja.iter_mut().enumerate() {
+        *x = jv[oi + a] * inv_kp;
+    }
+    let jb: [f64; DJ] = jv[oj..oj + DJ].try_into().unwrap();
+    for (b, &y) in jb.iter().enumerate() {
+        let col = &mut c[(oj + b) * m + oi..][..DI];
+        for (e, &x) in col.iter_mut().zip(&ja) {
+            *e += x * y;
+        }
+    }
+    if mirror {
+        for (a, &x) in ja.iter().enumerate() {
+            let col = &mut c[(oi + a) * m + oj..][..DJ];
+            for (e, &y) in col.iter_mut().zip(&jb) {
+                *e += x * y;
             }
         }
     }

@@ -355,7 +355,11 @@ pub(crate) fn evaluate(
             // range(G) when G has rank r < 6, the projector's block scaled like K_O
             // keeping the null directions' pivots of order 1.
             ws.stability = super::constraints::stability::measure(&k_mod, ch.l_dirty());
-            ws.kinv_p = cholesky_inverse(ch.l_dirty()) * ws.p_range;
+            // P = I at full rank: its product would only add exact zeros.
+            ws.kinv_p = cholesky_inverse(ch.l_dirty());
+            if g_rank < 6 {
+                ws.kinv_p *= ws.p_range;
+            }
             ws.ko_chol = Some(ch);
         }
         None => {
