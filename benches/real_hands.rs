@@ -7,10 +7,13 @@
 //! - `<case>/state_evaluation`: one state evaluation at the preloaded state (load in O,
 //!   contact frames, forward kinematics, G, J, C, K_O and its factorisation);
 //! - `<case>/preload`: placement IK and preload of one candidate (the scenario's grasp);
-//! - `<case>/alpha_max_{1,2}_threads`: alpha_max along every task direction from 16
-//!   preloaded candidates of the search space on a pool of 1 or 2 threads, one
-//!   workspace per thread (as the planner does); throughput in alpha_max per second;
-//! - `<case>/plan_5000_2_threads`: a full 5000-candidate plan on 2 threads.
+//! - `<case>/alpha_max_{1,2}_threads`: alpha_max along every task direction from one
+//!   planner batch of preloaded candidates of the search space ([`DEFAULT_BATCH`],
+//!   128) on a pool of 1 or 2 threads, one workspace per thread and each candidate's
+//!   directions on one thread (as the planner does); throughput in alpha_max per
+//!   second;
+//! - `<case>/plan_5000_{1,2}_threads`: a full 5000-candidate plan on 1 thread (paper
+//!   hand only, for the planner's own 2-thread speed-up) and on 2 threads.
 //!
 //! The soft gripper and the FE rod have no `[search]` table: their plans vary the gain
 //! scale in [0.5, 2] and lambda in [0.5, 1.5] times the scenario's squeeze.
@@ -34,7 +37,7 @@ use graspwell::error::Source;
 use graspwell::grasp::{GraspData, compute_grasp, contact_frame};
 use graspwell::hand::{FingerSpec, HandData, Pad, build_hand, forward_kinematics};
 use graspwell::io::{Scenario, load_scenario, load_task};
-use graspwell::planner::{Interval, Planner, PreparedGrasp, SearchSpace, workspace};
+use graspwell::planner::{DEFAULT_BATCH, Interval, Planner, PreparedGrasp, SearchSpace, workspace};
 use nalgebra::{Isometry3, Point3, Vector3};
 use rayon::prelude::*;
 
@@ -159,13 +162,24 @@ fn real_hands(c: &mut Criterion) {
         });
 
         let sp = space(&sc);
+        // A sweep as long as one of the planner's batches: with only a few candidates per
+        // thread, the last one's six directions run alone and the 2-thread figure measures
+        // that tail rather than alpha_max.
         let grasps: Vec<PreparedGrasp> = sp
-            .global_designs(&sc, 1, 400)
+            .global_designs(&sc, 1, 4 * DEFAULT_BATCH)
             .unwrap()
             .iter()
             .filter_map(|d| PreparedGrasp::new(&sc, d).ok())
-            .take(16)
+            .take(DEFAULT_BATCH)
             .collect();
+        if grasps.len() < DEFAULT_BATCH {
+            eprintln!(
+                "real_hands/{}: {} preloaded candidates of {} designs",
+                case.name,
+                grasps.len(),
+                4 * DEFAULT_BATCH
+            );
+        }
         let per_sweep = sweep_count(&grasps, &dirs, &sc);
         for threads in [1usize, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -183,15 +197,18 @@ fn real_hands(c: &mut Criterion) {
         g.throughput(Throughput::Elements(5000));
         let mut sp5000 = sp.clone();
         sp5000.budget = 5000;
-        g.bench_function(format!("{}/plan_5000_2_threads", case.name), |b| {
-            b.iter(|| {
-                let plan = Planner::new(&sc, &dirs, sp5000.clone())
-                    .threads(2)
-                    .run()
-                    .unwrap();
-                black_box(plan)
-            })
-        });
+        let threads: &[usize] = if case.name == "paper" { &[1, 2] } else { &[2] };
+        for &t in threads {
+            g.bench_function(format!("{}/plan_5000_{t}_threads", case.name), |b| {
+                b.iter(|| {
+                    let plan = Planner::new(&sc, &dirs, sp5000.clone())
+                        .threads(t)
+                        .run()
+                        .unwrap();
+                    black_box(plan)
+                })
+            });
+        }
     }
     g.finish();
     scaling(c);
