@@ -169,6 +169,9 @@ pub struct Evaluation {
     pub stability: f64,
     /// Projector on range(G) (identity when G has full rank).
     pub(crate) p_range: Matrix6<f64>,
+    /// Whether G has full rank 6, so that `p_range` is the identity and products by it
+    /// are skipped (they would only add exact zeros).
+    full_rank: bool,
     ko_chol: Option<Cholesky<f64, U6>>,
     /// K_O^-1 P on range(G) (6 x 6): the object twist per unit load, dX = kinv_p u.
     kinv_p: Matrix6<f64>,
@@ -219,6 +222,7 @@ impl Workspace {
             a_o: Vector6::zeros(),
             stability: 0.0,
             p_range: Matrix6::identity(),
+            full_rank: true,
             ko_chol: None,
             kinv_p: Matrix6::zeros(),
             m_lu: None,
@@ -327,6 +331,7 @@ pub(crate) fn evaluate(
     let scale = (0..6).map(|i| k_o[(i, i)]).fold(0.0, f64::max);
     let k_mod = if g_rank >= 6 {
         ws.p_range = Matrix6::identity();
+        ws.full_rank = true;
         k_o
     } else {
         // Work on range(G): add the projector on null(G^T), scaled like K_O, so the
@@ -347,6 +352,7 @@ pub(crate) fn evaluate(
             p_null += v * v.transpose();
         }
         ws.p_range = Matrix6::identity() - p_null;
+        ws.full_rank = false;
         k_o + p_null * scale
     };
     match Cholesky::new(k_mod) {
@@ -355,9 +361,8 @@ pub(crate) fn evaluate(
             // range(G) when G has rank r < 6, the projector's block scaled like K_O
             // keeping the null directions' pivots of order 1.
             ws.stability = super::constraints::stability::measure(&k_mod, ch.l_dirty());
-            // P = I at full rank: its product would only add exact zeros.
             ws.kinv_p = cholesky_inverse(ch.l_dirty());
-            if g_rank < 6 {
+            if !ws.full_rank {
                 ws.kinv_p *= ws.p_range;
             }
             ws.ko_chol = Some(ch);
@@ -580,7 +585,7 @@ pub(crate) fn respond_geometric(
     w: &Vector6<f64>,
     out: &mut Increment,
 ) -> Result<()> {
-    let pw = ws.p_range * w;
+    let pw = if ws.full_rank { *w } else { ws.p_range * w };
     let u = if ws.frozen {
         pw
     } else {
@@ -606,6 +611,9 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
     if ws.ko_chol.is_none() {
         return Err(Error::GraspStiffnessNotPositiveDefinite);
     }
+    // The beam's linearised frames depend on the state only: prepared once for the six
+    // columns.
+    let jvp = (!rigid).then(|| grasp.object.points_jvp_at(&ws.frames, &s.f_o, &w_f));
     let mut m = Matrix6::identity();
     for k in 0..6 {
         let mut e = Vector6::zeros();
@@ -617,7 +625,7 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
         let lf = skew(&w_f) * dth;
         let lm = skew(&w_m) * dth;
         let mut gamma = Vector6::new(lf.x, lf.y, lf.z, lm.x, lm.y, lm.z);
-        if !rigid {
+        if let Some(jvp) = &jvp {
             let b = &mut ws.basis_inc;
             b.df_c.gemv(-1.0, &ws.grasp.kgt, &dx, 0.0);
             for i in 0..n {
@@ -626,7 +634,7 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
             }
             grasp
                 .object
-                .contact_points_jvp(&ws.frames, &s.f_o, &w_f, &b.df_o, &lf, &mut ws.dp_tmp);
+                .apply_points_jvp(jvp, &b.df_o, &lf, &mut ws.dp_tmp);
             let mut mom = Vector3::zeros();
             for i in 0..n {
                 mom += ws.dp_tmp[i].cross(&s.f_o[i]);
@@ -635,7 +643,11 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
             gamma[4] += mom.y;
             gamma[5] += mom.z;
         }
-        m.set_column(k, &(e - ws.p_range * gamma));
+        if ws.full_rank {
+            m.set_column(k, &(e - gamma));
+        } else {
+            m.set_column(k, &(e - ws.p_range * gamma));
+        }
     }
     let lu = m.lu();
     ws.path_det = lu.determinant();

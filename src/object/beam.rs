@@ -284,28 +284,86 @@ impl Beam {
         dw_f: &Vector3<f64>,
         out: &mut [Vector3<f64>],
     ) {
+        let jvp = self.points_jvp_at(x0_oc, frames, f_o, w_f_o);
+        self.apply_points_jvp(&jvp, df_o, dw_f, out);
+    }
+
+    /// The part of [`Beam::contact_points_jvp`] that depends on the state alone (forces
+    /// `f_o`, `w_f_o`, deformed `frames`), computed once for the several directions the
+    /// tangent applies it to (six per state).
+    pub fn points_jvp_at(
+        &self,
+        x0_oc: &[Isometry3<f64>],
+        frames: &[Isometry3<f64>],
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+    ) -> BeamJvp {
         let ld = self.layout.load;
         let e_d = self.layout.e_d.into_inner();
-        let (w_d, dw_d) = (w_f_o.dot(&e_d), dw_f.dot(&e_d));
-        // Each normal once: this runs six times per tangent.
-        let zs: [Vector3<f64>; 3] = std::array::from_fn(|i| frames[i].rotation * Vector3::z());
-        let z = |i: usize| zs[i];
-        let f1z = z(ld).dot(&f_o[ld]);
-        // d theta_i = (s_push,i d f1z + s_ext,i d w_d) / (1 + v'_i^2).
-        let dtheta = |i: usize, df1z: f64| {
+        let w_d = w_f_o.dot(&e_d);
+        let z: [Vector3<f64>; 3] = std::array::from_fn(|i| frames[i].rotation * Vector3::z());
+        let f1z = z[ld].dot(&f_o[ld]);
+        let slope_den = std::array::from_fn(|i| {
             let v = self.slope(i, f1z, w_d);
-            (self.slope_per_push[i] * df1z + self.slope_per_external[i] * dw_d) / (1.0 + v * v)
-        };
-        let t1 = self.e_a.cross(&z(ld)).dot(&f_o[ld]);
-        // d f1z = z_1 . dF_1 + (e_a x z_1) . F_1 d theta_1, solved for d f1z.
+            1.0 + v * v
+        });
+        let turn_force: [f64; 3] = std::array::from_fn(|i| self.e_a.cross(&z[i]).dot(&f_o[i]));
+        let t1 = turn_force[ld];
         let v1 = self.slope(ld, f1z, w_d);
         let g = 1.0 / (1.0 + v1 * v1);
-        let df1z = (z(ld).dot(&df_o[ld]) + t1 * self.slope_per_external[ld] * dw_d * g)
-            / (1.0 - t1 * self.slope_per_push[ld] * g);
-        for i in 0..3 {
-            let zi = z(i);
-            let dfz = zi.dot(&df_o[i]) + self.e_a.cross(&zi).dot(&f_o[i]) * dtheta(i, df1z);
-            out[i] = (x0_oc[i].rotation * Vector3::z()) * (self.k_inv[i] * dfz);
+        BeamJvp {
+            z,
+            z0: std::array::from_fn(|i| x0_oc[i].rotation * Vector3::z()),
+            turn_force,
+            slope_den,
+            e_d,
+            t1_ext: t1 * self.slope_per_external[ld],
+            g,
+            den: 1.0 - t1 * self.slope_per_push[ld] * g,
         }
     }
+
+    /// [`Beam::contact_points_jvp`] along `df_o` (N, vectors in O) and `dw_f` (N, in
+    /// O) from its state's part `jvp` ([`Beam::points_jvp_at`]).
+    pub fn apply_points_jvp(
+        &self,
+        jvp: &BeamJvp,
+        df_o: &[Vector3<f64>],
+        dw_f: &Vector3<f64>,
+        out: &mut [Vector3<f64>],
+    ) {
+        let ld = self.layout.load;
+        let dw_d = dw_f.dot(&jvp.e_d);
+        // d f1z = z_1 . dF_1 + (e_a x z_1) . F_1 d theta_1, solved for d f1z.
+        let df1z = (jvp.z[ld].dot(&df_o[ld]) + jvp.t1_ext * dw_d * jvp.g) / jvp.den;
+        for i in 0..3 {
+            // d theta_i = (s_push,i d f1z + s_ext,i d w_d) / (1 + v'_i^2).
+            let dtheta = (self.slope_per_push[i] * df1z + self.slope_per_external[i] * dw_d)
+                / jvp.slope_den[i];
+            let dfz = jvp.z[i].dot(&df_o[i]) + jvp.turn_force[i] * dtheta;
+            out[i] = jvp.z0[i] * (self.k_inv[i] * dfz);
+        }
+    }
+}
+
+/// The state's part of [`Beam::contact_points_jvp`] (from [`Beam::points_jvp_at`]).
+#[derive(Debug, Clone, Copy)]
+pub struct BeamJvp {
+    /// Deformed inward normals z_i (in O).
+    z: [Vector3<f64>; 3],
+    /// Undeformed inward normals z0_i (in O), along which the points move.
+    z0: [Vector3<f64>; 3],
+    /// (e_a x z_i) . F_i (N): the normal force's change per radian of turn.
+    turn_force: [f64; 3],
+    /// 1 + v'_i^2 at the state.
+    slope_den: [f64; 3],
+    /// e_d, the external force's direction that bends the beam.
+    e_d: Vector3<f64>,
+    /// (e_a x z_1) . F_1 s_ext,1 (N per N).
+    t1_ext: f64,
+    /// 1 / (1 + v'_1^2).
+    g: f64,
+    /// 1 - (e_a x z_1) . F_1 s_push,1 / (1 + v'_1^2): the linearised fixed point's
+    /// divisor.
+    den: f64,
 }

@@ -308,14 +308,48 @@ impl ObjectModel {
         dw_f: &Vector3<f64>,
         out: &mut [Vector3<f64>],
     ) {
+        let jvp = self.points_jvp_at(frames, f_o, w_f_o);
+        self.apply_points_jvp(&jvp, df_o, dw_f, out);
+    }
+
+    /// The part of [`ObjectModel::contact_points_jvp`] that depends on the state alone,
+    /// for applying it along several directions at one state
+    /// ([`ObjectModel::apply_points_jvp`]); the same values as calling it for each.
+    pub fn points_jvp_at(
+        &self,
+        frames: &[Isometry3<f64>],
+        f_o: &[Vector3<f64>],
+        w_f_o: &Vector3<f64>,
+    ) -> PointsJvp {
         match &self.kind {
-            ObjectKind::Rigid => out.fill(Vector3::zeros()),
             ObjectKind::Beam(b) => {
-                b.contact_points_jvp(&self.x0_oc, frames, f_o, w_f_o, df_o, dw_f, out)
+                PointsJvp::Beam(b.points_jvp_at(&self.x0_oc, frames, f_o, w_f_o))
             }
-            ObjectKind::Fe(fe) => fe.points_jvp(df_o, out),
+            _ => PointsJvp::Linear,
+        }
+    }
+
+    /// [`ObjectModel::contact_points_jvp`] along `df_o`, `dw_f` from its state's part
+    /// `jvp` (from [`ObjectModel::points_jvp_at`] on this object).
+    ///
+    /// # Panics
+    /// If `jvp` came from another kind of object (a beam's from a matrix object's).
+    pub fn apply_points_jvp(
+        &self,
+        jvp: &PointsJvp,
+        df_o: &[Vector3<f64>],
+        dw_f: &Vector3<f64>,
+        out: &mut [Vector3<f64>],
+    ) {
+        match (&self.kind, jvp) {
+            (ObjectKind::Rigid, _) => out.fill(Vector3::zeros()),
+            (ObjectKind::Beam(b), PointsJvp::Beam(j)) => b.apply_points_jvp(j, df_o, dw_f, out),
+            (ObjectKind::Beam(_), PointsJvp::Linear) => {
+                unreachable!("a beam's points_jvp_at is PointsJvp::Beam")
+            }
+            (ObjectKind::Fe(fe), _) => fe.points_jvp(df_o, out),
             // The displacement is linear in the forces: its derivative is itself.
-            ObjectKind::Matrix => {
+            (ObjectKind::Matrix, _) => {
                 for (i, o) in out.iter_mut().enumerate() {
                     *o = self.matrix_displacement(i, df_o);
                 }
@@ -351,4 +385,16 @@ impl ObjectModel {
             }
         }
     }
+}
+
+/// The state's part of [`ObjectModel::contact_points_jvp`] ([`ObjectModel::points_jvp_at`]).
+// Made once per tangent on the stack: boxing the beam's variant would allocate in
+// the inner loop.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy)]
+pub enum PointsJvp {
+    /// The beam's linearised frame fixed point at the state.
+    Beam(beam::BeamJvp),
+    /// Nothing: the points are linear in the forces (or fixed).
+    Linear,
 }
