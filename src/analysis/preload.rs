@@ -1,6 +1,6 @@
 //! Placement and preload (docs/model.md section 4, the paper's Algorithm 1).
 
-use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Point3, Vector3, Vector6};
 
 use super::evaluate::State;
 use super::{Grasp, Settings};
@@ -185,6 +185,7 @@ pub fn preload(
     let mut m_n = vec![0.0; n];
     let mut f_c = DVector::zeros(m);
     let f_hat_v = DVector::from_column_slice(&f_hat);
+    let mut projected = DVector::zeros(m);
     let zero = Vector3::zeros();
     let mut targets: Vec<IkTarget> = Vec::with_capacity(n);
     let mut frames_prev = x0.clone();
@@ -207,16 +208,16 @@ pub fn preload(
             // The pattern was checked on the undeformed contacts above: if it fails
             // here, the squeeze has bent the object so far (or past the range of f64)
             // that its deformed contacts admit none.
-            let pattern =
-                normalise(&layout, &project_onto_null(&g, g_rank, &f_hat_v)).map_err(|_| {
-                    Error::SqueezeUnbounded {
-                        lambda,
-                        increment: k,
-                        steps,
-                        frames_finite: true,
-                    }
-                })?;
-            f_c = DVector::from_vec(pattern) * lambda;
+            project_onto_null(&g, g_rank, &f_hat_v, &mut projected);
+            let pattern = normalise(&layout, &projected).map_err(|_| Error::SqueezeUnbounded {
+                lambda,
+                increment: k,
+                steps,
+                frames_finite: true,
+            })?;
+            for (f, p) in f_c.iter_mut().zip(&pattern) {
+                *f = p * lambda;
+            }
             for i in 0..n {
                 f_o[i] = frames[i].rotation * f_c.fixed_rows::<3>(layout.offset(i));
                 m_n[i] = layout.torsion(f_c.as_slice(), i);
@@ -371,36 +372,40 @@ fn frames_change(a: &[Isometry3<f64>], b: &[Isometry3<f64>], length: f64) -> f64
     m
 }
 
-/// Orthogonal projection of `v` onto null(G): v - G^T (G G^T)^+ G v, the pseudo-inverse
-/// taken on the `rank` largest eigenvalues of G G^T (6 x 6, so no SVD of G is needed),
-/// or at full rank the inverse, by Cholesky.
-fn project_onto_null(g: &DMatrix<f64>, rank: usize, v: &DVector<f64>) -> DVector<f64> {
-    let gv = g * v;
-    let ggt = g * g.transpose();
-    let ggt6 = nalgebra::Matrix6::from_fn(|r, c| ggt[(r, c)]);
+/// Orthogonal projection of `v` onto null(G), into `out` (the length of `v`):
+/// v - G^T (G G^T)^+ G v, the pseudo-inverse taken on the `rank` largest eigenvalues of
+/// G G^T (6 x 6, so no SVD of G is needed), or at full rank the inverse, by Cholesky.
+/// On fixed-size products without allocation: this runs at every frame pass of every
+/// preload increment of every planner candidate.
+fn project_onto_null(g: &DMatrix<f64>, rank: usize, v: &DVector<f64>, out: &mut DVector<f64>) {
+    let col = |k: usize| -> Vector6<f64> { g.fixed_view::<6, 1>(0, k).into() };
+    let mut gv = Vector6::zeros();
+    let mut ggt = Matrix6::zeros();
+    for k in 0..g.ncols() {
+        let gk = col(k);
+        gv += gk * v[k];
+        ggt += gk * gk.transpose();
+    }
     // Full rank (every grasp that immobilises its object): the pseudo-inverse is the
-    // inverse, and a Cholesky solve costs a fraction of the eigendecomposition (this
-    // runs at every preload increment of every planner candidate).
-    if rank == 6 {
-        if let Some(ch) = nalgebra::Cholesky::new(ggt6) {
-            let gv6 = nalgebra::Vector6::from_fn(|r, _| gv[r]);
-            let y = ch.solve(&gv6);
-            let y = DVector::from_column_slice(y.as_slice());
-            return v - g.transpose() * y;
+    // inverse, and a Cholesky solve costs a fraction of the eigendecomposition.
+    let full = (rank == 6)
+        .then(|| nalgebra::Cholesky::new(ggt))
+        .flatten()
+        .map(|ch| ch.solve(&gv));
+    let y = full.unwrap_or_else(|| {
+        let eig = nalgebra::SymmetricEigen::new(ggt);
+        let mut idx = [0usize, 1, 2, 3, 4, 5];
+        idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+        let mut y = Vector6::zeros();
+        for &k in &idx[..rank] {
+            let u = eig.eigenvectors.column(k);
+            y += u * (u.dot(&gv) / eig.eigenvalues[k]);
         }
+        y
+    });
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = v[k] - col(k).dot(&y);
     }
-    let eig = nalgebra::SymmetricEigen::new(ggt6);
-    let mut idx = [0usize, 1, 2, 3, 4, 5];
-    idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-    let mut y = DVector::zeros(6);
-    for &k in &idx[..rank] {
-        let u = eig.eigenvectors.column(k);
-        let c = (0..6).map(|r| u[r] * gv[r]).sum::<f64>() / eig.eigenvalues[k];
-        for r in 0..6 {
-            y[r] += c * u[r];
-        }
-    }
-    v - g.transpose() * y
 }
 
 /// Scale a pattern (components of `layout`) so that its largest normal component is 1.

@@ -475,10 +475,12 @@ fn lm_solve(
         }
         // Freeze variables at a limit that the descent direction J^T e pushes outward.
         for v in 0..nq {
-            let g = ws
-                .jac_t
-                .view((v, 0), (1, m))
-                .dot(&ws.err.rows(0, m).transpose());
+            // Row v of J^T times e, without the owned transpose a view's dot with a
+            // row would allocate (nine times per iteration).
+            let mut g = 0.0;
+            for i in 0..m {
+                g += ws.jac_t[(v, i)] * ws.err[i];
+            }
             let jv = &model.joints[v];
             if (ws.q_try[v] <= jv.lower && g < 0.0) || (ws.q_try[v] >= jv.upper && g > 0.0) {
                 ws.jac_t.view_mut((v, 0), (1, m)).fill(0.0);
