@@ -495,7 +495,16 @@ fn lm_solve(
         let mut accepted = false;
         for _ in 0..40 {
             let mut a = ws.jjt.view_mut((0, 0), (m, m));
-            a.gemm_tr(1.0, &ws.jac_t.columns(0, m), &ws.jac_t.columns(0, m), 0.0);
+            // J J^T is symmetric: each entry on and below the diagonal once, as the
+            // same dot product of J^T's columns that gemm_tr takes (its operands
+            // commute exactly, so the entry above is the same number).
+            for c in 0..m {
+                for r in c..m {
+                    let d = ws.jac_t.column(r).dot(&ws.jac_t.column(c));
+                    a[(r, c)] = d;
+                    a[(c, r)] = d;
+                }
+            }
             for i in 0..m {
                 a[(i, i)] += lambda;
             }
