@@ -355,8 +355,8 @@ pub fn contact_compliance(
         let (oi, oj) = (gd.layout.offset(i), gd.layout.offset(j));
         let (di, dj) = (gd.layout.model(i).dim(), gd.layout.model(j).dim());
         let jv = &gd.j.as_slice()[v * m..(v + 1) * m];
+        // Two point contacts, or two soft ones: fixed-size loops, which unroll.
         if di == 3 && dj == 3 {
-            // Point contacts, and soft ones: fixed-size loops, which unroll.
             add_coupling::<3, 3>(c, m, jv, oi, oj, inv_kp, i != j);
         } else if di == 4 && dj == 4 {
             add_coupling::<4, 4>(c, m, jv, oi, oj, inv_kp, i != j);
