@@ -1091,7 +1091,9 @@ impl Counts {
             c: self.c.by_reason,
         }
     }
-    /// alpha_max evaluations made in all.
+    /// alpha_max evaluations the candidates needed (each up to the direction at which
+    /// it was pruned, or all): the same for any thread count; directions that grouped
+    /// batches ran further before their own batch's threshold was known are not counted.
     #[getter]
     fn alpha_max_evaluations(&self) -> usize {
         self.c.alpha_max_evaluations

@@ -992,7 +992,11 @@ pub struct Counts {
     pub infeasible: usize,
     /// The infeasible ones by reason.
     pub by_reason: InfeasibleCounts,
-    /// alpha_max evaluations made in all.
+    /// alpha_max evaluations the candidates needed: each candidate's directions up to
+    /// the one at which it was pruned, or all of them. A group of batches evaluated in
+    /// one parallel call ([`Planner::batch_group`]) can run some directions past that
+    /// point before its batch's own threshold is known; those are not counted, so that
+    /// the count, like the result, is the same for any group size and thread count.
     pub alpha_max_evaluations: usize,
 }
 
