@@ -265,32 +265,15 @@ impl Beam {
 }
 
 impl Beam {
-    /// Directional derivative of the contact points of [`Beam::deformed_frames`]: the
-    /// change of p_OCi (m, in O) for a change `df_o` of the contact forces (N, vectors
-    /// in O) and `dw_f` of the external force (N, in O), at forces `f_o`, `w_f_o` whose
-    /// deformed frames are `frames`.
+    /// Directional derivative of the contact points of [`Beam::deformed_frames`] (the
+    /// change of p_OCi, m, in O, for changes of the contact forces and the external
+    /// force), its part that depends on the state alone: forces `f_o`, `w_f_o` whose
+    /// deformed frames are `frames`. Computed once for the several directions the
+    /// tangent applies it to (six per state) by [`Beam::apply_points_jvp`].
     ///
     /// p_i = p0_i + z0_i k_i^-1 f_iz with f_iz = z_i . F_i; z_i turns by
     /// theta_i = atan(v'_i), v'_i linear in the load push f_1z and the external force, and
     /// f_1z depends on its own frame (the fixed point, linearised).
-    #[allow(clippy::too_many_arguments)]
-    pub fn contact_points_jvp(
-        &self,
-        x0_oc: &[Isometry3<f64>],
-        frames: &[Isometry3<f64>],
-        f_o: &[Vector3<f64>],
-        w_f_o: &Vector3<f64>,
-        df_o: &[Vector3<f64>],
-        dw_f: &Vector3<f64>,
-        out: &mut [Vector3<f64>],
-    ) {
-        let jvp = self.points_jvp_at(x0_oc, frames, f_o, w_f_o);
-        self.apply_points_jvp(&jvp, df_o, dw_f, out);
-    }
-
-    /// The part of [`Beam::contact_points_jvp`] that depends on the state alone (forces
-    /// `f_o`, `w_f_o`, deformed `frames`), computed once for the several directions the
-    /// tangent applies it to (six per state).
     pub fn points_jvp_at(
         &self,
         x0_oc: &[Isometry3<f64>],
@@ -323,8 +306,8 @@ impl Beam {
         }
     }
 
-    /// [`Beam::contact_points_jvp`] along `df_o` (N, vectors in O) and `dw_f` (N, in
-    /// O) from its state's part `jvp` ([`Beam::points_jvp_at`]).
+    /// The contact points' derivative (m, in O) along `df_o` (N, vectors in O) and
+    /// `dw_f` (N, in O) from its state's part `jvp` ([`Beam::points_jvp_at`]).
     pub fn apply_points_jvp(
         &self,
         jvp: &BeamJvp,
@@ -346,7 +329,7 @@ impl Beam {
     }
 }
 
-/// The state's part of [`Beam::contact_points_jvp`] (from [`Beam::points_jvp_at`]).
+/// The state's part of the beam's contact-point derivative ([`Beam::points_jvp_at`]).
 #[derive(Debug, Clone, Copy)]
 pub struct BeamJvp {
     /// Deformed inward normals z_i (in O).
