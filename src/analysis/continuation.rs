@@ -118,10 +118,10 @@ pub(crate) fn uncontrollable(
     cons: &mut Constraints,
     f_scale: f64,
 ) -> Option<AlphaMax> {
-    let outside = (ws.a_o - ws.p_range * ws.a_o).norm();
+    let outside = (ws.a_o - ws.project(&ws.a_o)).norm();
     let min0 = cons.evaluate(grasp, ws, &pre.state.q, f_scale);
     let unresisted = (outside > 1e-9 * ws.a_o.norm()).then(|| {
-        let u = (ws.a_o - ws.p_range * ws.a_o) / outside;
+        let u = (ws.a_o - ws.project(&ws.a_o)) / outside;
         let r_wo = pre.state.x_wo.rotation;
         let f = r_wo * Vector3::new(u[0], u[1], u[2]);
         let m = r_wo * Vector3::new(u[3], u[4], u[5]);

@@ -167,11 +167,9 @@ pub struct Evaluation {
     /// (on range(G)) symmetrically normalised by its diagonal, dimensionless in (0, 1];
     /// 0 when the factorisation fails.
     pub stability: f64,
-    /// Projector on range(G) (identity when G has full rank).
-    pub(crate) p_range: Matrix6<f64>,
-    /// Whether G has full rank 6, so that `p_range` is the identity and products by it
-    /// are skipped (they would only add exact zeros).
-    full_rank: bool,
+    /// Projector on range(G); `None` when G has full rank and it is the identity (its
+    /// products would only add exact zeros: [`Evaluation::project`] skips them).
+    p_range: Option<Matrix6<f64>>,
     ko_chol: Option<Cholesky<f64, U6>>,
     /// K_O^-1 P on range(G) (6 x 6): the object twist per unit load, dX = kinv_p u.
     kinv_p: Matrix6<f64>,
@@ -221,8 +219,7 @@ impl Workspace {
             w_o: Vector6::zeros(),
             a_o: Vector6::zeros(),
             stability: 0.0,
-            p_range: Matrix6::identity(),
-            full_rank: true,
+            p_range: None,
             ko_chol: None,
             kinv_p: Matrix6::zeros(),
             m_lu: None,
@@ -259,6 +256,15 @@ impl Workspace {
 }
 
 impl Evaluation {
+    /// P v: `v` (in O) projected on range(G) at the evaluated state; `v` itself at full
+    /// rank, where P is the identity.
+    pub(crate) fn project(&self, v: &Vector6<f64>) -> Vector6<f64> {
+        match &self.p_range {
+            Some(p) => p * v,
+            None => *v,
+        }
+    }
+
     /// Prepare for a path along `dir`; `frozen` freezes the geometry at the first
     /// evaluation (linear mode).
     pub(crate) fn start_path(&mut self, dir: Direction, frozen: bool) {
@@ -330,8 +336,7 @@ pub(crate) fn evaluate(
     let k_o = ws.grasp.k_o;
     let scale = (0..6).map(|i| k_o[(i, i)]).fold(0.0, f64::max);
     let k_mod = if g_rank >= 6 {
-        ws.p_range = Matrix6::identity();
-        ws.full_rank = true;
+        ws.p_range = None;
         k_o
     } else {
         // Work on range(G): add the projector on null(G^T), scaled like K_O, so the
@@ -351,8 +356,7 @@ pub(crate) fn evaluate(
             let v = eig.eigenvectors.column(k);
             p_null += v * v.transpose();
         }
-        ws.p_range = Matrix6::identity() - p_null;
-        ws.full_rank = false;
+        ws.p_range = Some(Matrix6::identity() - p_null);
         k_o + p_null * scale
     };
     match Cholesky::new(k_mod) {
@@ -362,8 +366,8 @@ pub(crate) fn evaluate(
             // keeping the null directions' pivots of order 1.
             ws.stability = super::constraints::stability::measure(&k_mod, ch.l_dirty());
             ws.kinv_p = cholesky_inverse(ch.l_dirty());
-            if !ws.full_rank {
-                ws.kinv_p *= ws.p_range;
+            if let Some(p) = &ws.p_range {
+                ws.kinv_p *= p;
             }
             ws.ko_chol = Some(ch);
         }
@@ -585,7 +589,7 @@ pub(crate) fn respond_geometric(
     w: &Vector6<f64>,
     out: &mut Increment,
 ) -> Result<()> {
-    let pw = if ws.full_rank { *w } else { ws.p_range * w };
+    let pw = ws.project(w);
     let u = if ws.frozen {
         pw
     } else {
@@ -643,11 +647,7 @@ pub(crate) fn build_geometric(grasp: &Grasp, s: &State, ws: &mut Evaluation) -> 
             gamma[4] += mom.y;
             gamma[5] += mom.z;
         }
-        if ws.full_rank {
-            m.set_column(k, &(e - gamma));
-        } else {
-            m.set_column(k, &(e - ws.p_range * gamma));
-        }
+        m.set_column(k, &(e - ws.project(&gamma)));
     }
     let lu = m.lu();
     ws.path_det = lu.determinant();

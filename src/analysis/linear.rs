@@ -35,7 +35,7 @@ pub fn alpha_max_linear(
     let nq = grasp.hand.nq();
     let lay = ws.grasp.layout.clone();
     let mut d1 = Increment::new(&lay, nq);
-    let a = ws.p_range * ws.a_o;
+    let a = ws.project(&ws.a_o);
     respond(grasp, ws, &a, &mut d1)?;
     let f0 = ws.f_c.clone();
     let q0 = pre.state.q.clone();

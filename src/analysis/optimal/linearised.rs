@@ -121,7 +121,7 @@ pub(super) fn linearise(
         let af = r_ow * Vector3::new(w[0], w[1], w[2]);
         let am = r_ow * Vector3::new(w[3], w[4], w[5]);
         let a_o = Vector6::new(af.x, af.y, af.z, am.x, am.y, am.z);
-        let a = ev.p_range * a_o;
+        let a = ev.project(&a_o);
         uncontrollable.push((a_o - a).norm() > 1e-9 * a_o.norm());
         respond(grasp, ev, &a, &mut inc)?;
         df.push(inc.df_c.clone());
