@@ -10,7 +10,7 @@ use super::crossing::{
     CAP_FLOOR, DENSE_TRUSTED, FIRST_REACH, Illinois, OVERSHOOT, POLISH, TRUST_END, bracket_floor,
     cheap_bracket, crossing_cap, follows_state, probe_cap,
 };
-use super::dopri::{EVALS_PER_STEP, EVALS_PER_TRIAL, dense_trial, dp5_step};
+use super::dopri::{EVALS_PER_STEP, EVALS_PER_TRIAL, StepOutcome, dense_trial, dp5_step};
 use super::evaluate::{
     Evaluation, Increment, PathBuffers, State, Workspace, build_geometric, evaluate, object_energy,
     rate, residual, residual_at, respond_geometric,
@@ -160,8 +160,9 @@ pub(crate) fn uncontrollable(
 
 /// Steps ([`dp5_step`]) from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
 /// is within `tol` (no control when `None`, or once `h` reaches `h_floor`); a step
-/// within round-off of `h_cap` is taken as `h_cap`. Returns the step taken and its
-/// error estimate; `p.y_next` holds its end, evaluated.
+/// within round-off of `h_cap` is taken as `h_cap`. With `first` (and `tol`), the first
+/// try is checked for the turn of its tangent at the second stage ([`FIRST_TURN`]).
+/// Returns the step taken and its error estimate; `p.y_next` holds its end, evaluated.
 #[allow(clippy::too_many_arguments)]
 fn controlled_step(
     grasp: &Grasp,
@@ -175,6 +176,7 @@ fn controlled_step(
     f_scale: f64,
     frozen: bool,
     evaluations: &mut usize,
+    mut first: bool,
 ) -> Result<(f64, f64)> {
     loop {
         let h_eff = if *h >= h_cap * (1.0 - 1e-12) {
@@ -182,7 +184,15 @@ fn controlled_step(
         } else {
             *h
         };
-        let err = dp5_step(grasp, pre, eval, p, h_eff, f_scale, frozen)?;
+        let max_turn = (std::mem::take(&mut first) && tol.is_some()).then_some(FIRST_TURN);
+        let err = match dp5_step(grasp, pre, eval, p, h_eff, f_scale, frozen, max_turn)? {
+            StepOutcome::Taken(err) => err,
+            StepOutcome::Turning(turn) => {
+                *evaluations += 1;
+                *h = h_eff * (FIRST_TURN / turn).max(0.1);
+                continue;
+            }
+        };
         *evaluations += EVALS_PER_STEP;
         match tol {
             Some(tol) if err > tol && h_eff > h_floor => *h = h_eff * step_factor(err, tol),
@@ -299,6 +309,52 @@ fn step_factor(err: f64, tol: f64) -> f64 {
     }
 }
 
+/// The first step of alpha_max is abandoned after its second stage (the Euler point at
+/// a fifth of the step) when the tangent there differs from the first by more than this
+/// fraction of its size (largest contact force rate, as in (M8)), and tried again at
+/// the size that makes that difference this fraction (the difference grows in
+/// proportion to the step), at least a tenth of the first (as [`step_factor`]). The first step has no error estimate to go by, and the
+/// reach of [`FIRST_REACH`] first steps that a nearly straight path (the paper hand's)
+/// needs to cross in one step is three times too long on a path that curves (the
+/// Allegro sphere's: every first step rejected, at err/tol 5 to 1000). As Hairer's
+/// initial step (`hinit` of DOPRI5) sizes it from the second derivative seen on an Euler
+/// step, but on the step's own second stage: a first step that passes costs nothing
+/// more, one that fails costs one evaluation instead of six. Over the benchmark sets
+/// (README "Steps per alpha_max") 0.02 to 0.06 give the same mean evaluations to 2 %.
+const FIRST_TURN: f64 = 0.03;
+
+/// Step control after an accepted step: the standard step ([`step_factor`]), or the
+/// smaller one that Gustafsson's predictive controller gives (Gustafsson 1994, as in
+/// Hairer and Wanner's RADAU5), which also extrapolates the trend of the error's
+/// constant over the last two accepted steps: h_{n+1} = h_n factor(e_n) (h_n /
+/// h_{n-1}) (e_{n-1} / e_n)^(1/5). On the real hands' paths that constant grows two to
+/// three times per step as the load turns the object (the path's curvature grows), so
+/// the standard step, sized on the last error alone, was rejected after a third of the
+/// Allegro sphere's accepted steps. Only where both estimates are above 1 % of the
+/// tolerance (below that they carry too little of the path to extrapolate).
+#[derive(Debug, Default)]
+struct StepControl {
+    /// The last accepted step and its error estimate.
+    last: Option<(f64, f64)>,
+}
+
+impl StepControl {
+    /// The step after the accepted step `h` with error estimate `err` (tolerance `tol`).
+    fn next(&mut self, h: f64, err: f64, tol: f64) -> f64 {
+        let standard = h * step_factor(err, tol);
+        let mut next = standard;
+        if let Some((h_prev, err_prev)) = self.last
+            && err >= 1e-2 * tol
+            && err_prev >= 1e-2 * tol
+        {
+            let predicted = standard * (h / h_prev) * (err_prev / err).powf(0.2);
+            next = next.min(predicted.max(0.1 * h));
+        }
+        self.last = Some((h, err));
+        next
+    }
+}
+
 /// alpha_max along `dir` from the preloaded state (docs/model.md section 5).
 ///
 /// Integrates the quasi-static path with geometry updates (unless
@@ -358,6 +414,8 @@ pub fn alpha_max(
     let mut alpha_prev = path.y_n.alpha;
     let mut w_n = eval.w_o;
     let mut at_floor = 0usize;
+    let mut control = StepControl::default();
+    let mut first_try = true;
     loop {
         if h.is_nan() {
             let h0 = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
@@ -391,6 +449,7 @@ pub fn alpha_max(
                 f_scale,
                 !settings.update_geometry,
                 &mut evaluations,
+                std::mem::take(&mut first_try),
             )?;
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
             let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
@@ -428,7 +487,7 @@ pub fn alpha_max(
                         unresisted: None,
                     });
                 }
-                h = h_eff * step_factor(err, tol);
+                h = control.next(h_eff, err, tol);
                 let a_n = path.y_n.alpha;
                 if let Some(c) = crossing_cap(&margin_prev, &margin_lo, a_n - alpha_prev) {
                     h = h.min(c.max(CAP_FLOOR * h));
@@ -697,6 +756,7 @@ pub fn integrate_to(
         Stepping::Fixed(_) => None,
     };
     let (mut at_floor, mut steps) = (0usize, 0usize);
+    let mut control = StepControl::default();
     while path.y_n.alpha < alpha_target {
         if h.is_nan() {
             h = first_step(
@@ -723,12 +783,13 @@ pub fn integrate_to(
             f_scale,
             !settings.update_geometry,
             &mut evaluations,
+            false,
         )?;
         if tol.is_some() {
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
         }
         if let Some(tol) = tol {
-            h = h_eff * step_factor(err, tol);
+            h = control.next(h_eff, err, tol);
         }
         std::mem::swap(&mut path.v1, &mut path.v_end);
         let rn = settle_with(grasp, eval, &path.y_next, &mut path.y_n, &mut path.corr)?;

@@ -206,8 +206,12 @@ pub(super) fn pull_back(
 /// be second order in the turn. The path advances with the fifth-order result; the
 /// error estimate is its difference to the embedded fourth-order one on the contact
 /// forces, h |sum_j e_j k_j| (and |.| / e on a soft contact's moment), O(h^5), relative
-/// to `f_scale`, which is returned. `step.dx` receives the step's twist from y_n (body
-/// frame of y_n).
+/// to `f_scale`, which is returned ([`StepOutcome::Taken`]). `step.dx` receives the
+/// step's twist from y_n (body frame of y_n). With `max_turn`, the step is abandoned
+/// after its second stage if the tangent there differs from `v1` by more than that
+/// fraction of `v1`'s largest contact force rate ([`StepOutcome::Turning`]; the caller
+/// retries it shorter).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn dp5_step(
     grasp: &Grasp,
     pre: &Preloaded,
@@ -216,7 +220,8 @@ pub(super) fn dp5_step(
     h: f64,
     f_scale: f64,
     frozen: bool,
-) -> Result<f64> {
+    max_turn: Option<f64>,
+) -> Result<StepOutcome> {
     let PathBuffers {
         y_n,
         y_star,
@@ -251,6 +256,15 @@ pub(super) fn dp5_step(
         evaluate(grasp, &pre.p_tc, pre.g_rank, y_star, eval)?;
         rate(grasp, y_star, eval, &mut stages[i - 1])?;
         (stage_pull[i], stage_vel[i]) = pull_back(&r_n, &stages[i - 1], &y_star.x_wo);
+        if let (1, Some(limit)) = (i, max_turn) {
+            let layout = &eval.grasp.layout;
+            let k1 = v1.largest_change(layout);
+            let turn =
+                Increment::largest_combination(layout, &[&stages[0], &*v1], &[1.0, -1.0]) / k1;
+            if k1 > 0.0 && turn > limit {
+                return Ok(StepOutcome::Turning(turn));
+            }
+        }
     }
     evaluate(grasp, &pre.p_tc, pre.g_rank, y_next, eval)?;
     // Put y_next back on the equilibrium manifold (the response with the last stage's
@@ -266,7 +280,16 @@ pub(super) fn dp5_step(
     *step_dx = twist(y_n, y_next);
     let k = Stages::of(y_n, corr, v1, stages, v_end, stage_pull, stage_vel).k;
     let err = Increment::largest_combination(&eval.grasp.layout, &k, &dp5::E);
-    Ok(err * h / f_scale)
+    Ok(StepOutcome::Taken(err * h / f_scale))
+}
+
+/// What [`dp5_step`] did.
+pub(super) enum StepOutcome {
+    /// The step was taken; its error estimate (M8).
+    Taken(f64),
+    /// Abandoned after its second stage: the tangent there differs from the step's first
+    /// by this fraction of its size, more than `max_turn`.
+    Turning(f64),
 }
 
 /// The twist of `y`'s object pose from `y_n`'s, (dp; rotation vector) in y_n's body
