@@ -800,3 +800,46 @@ pub fn integrate_to(
     }
     Ok((path.y_n.clone(), max_rel))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{StepControl, step_factor};
+
+    /// Errors e = c h^5 whose constant c grows by `g` per accepted step: the predictive
+    /// step is the one at which the next constant (g times the last) gives e = 0.9^5 tol,
+    /// where the standard step (sized on the last constant) would give g 0.9^5 tol.
+    #[test]
+    fn predictive_step_extrapolates_a_growing_error_constant() {
+        let tol = 1e-7;
+        let c0 = 0.5 * tol; // e = c0 h^5, h in units of the first step
+        for g in [1.5, 3.0, 10.0] {
+            let mut control = StepControl::default();
+            let h1 = 1.0;
+            let h2 = control.next(h1, c0 * h1.powi(5), tol);
+            // No history yet: the standard step.
+            assert_eq!(h2, h1 * step_factor(c0, tol));
+            let c2 = g * c0;
+            let h3 = control.next(h2, c2 * h2.powi(5), tol);
+            let e3 = g * c2 * h3.powi(5);
+            let want = 0.9f64.powi(5) * tol;
+            assert!(
+                (e3 / want - 1.0).abs() < 1e-12,
+                "g = {g}: predicted e {e3:e}, want {want:e}"
+            );
+        }
+    }
+
+    /// A falling or tiny error constant leaves the standard step.
+    #[test]
+    fn predictive_step_never_lengthens_the_standard_one() {
+        let tol = 1e-7;
+        let mut control = StepControl::default();
+        let h2 = control.next(1.0, 0.5 * tol, tol);
+        let e2 = 0.1 * tol * h2.powi(5);
+        assert_eq!(control.next(h2, e2, tol), h2 * step_factor(e2, tol));
+        let mut control = StepControl::default();
+        let h2 = control.next(1.0, 1e-3 * tol, tol);
+        let e2 = 0.9 * tol;
+        assert_eq!(control.next(h2, e2, tol), h2 * step_factor(e2, tol));
+    }
+}
