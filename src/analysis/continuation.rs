@@ -316,11 +316,12 @@ fn step_factor(err: f64, tol: f64) -> f64 {
 /// proportion to the step), at least a tenth of the first (as [`step_factor`]). The first step has no error estimate to go by, and the
 /// reach of [`FIRST_REACH`] first steps that a nearly straight path (the paper hand's)
 /// needs to cross in one step is three times too long on a path that curves (the
-/// Allegro sphere's: every first step rejected, at err/tol 5 to 1000). As Hairer's
+/// Allegro sphere's: every first step rejected, at err/tol 1.6 to 2800). As Hairer's
 /// initial step (`hinit` of DOPRI5) sizes it from the second derivative seen on an Euler
 /// step, but on the step's own second stage: a first step that passes costs nothing
 /// more, one that fails costs one evaluation instead of six. Over the benchmark sets
-/// (README "Steps per alpha_max") 0.02 to 0.06 give the same mean evaluations to 2 %.
+/// (README "Steps per alpha_max"), thresholds from 0.03 to 0.06 change the mean
+/// evaluations by at most 3 %.
 const FIRST_TURN: f64 = 0.03;
 
 /// Step control after an accepted step: the standard step ([`step_factor`]), or the
