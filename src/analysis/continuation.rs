@@ -536,7 +536,8 @@ pub fn alpha_max(
             // feasible): the limit state is then read off it as it is.
             let mut eval_at_lo = false;
             // First on cheap trials, to within POLISH of the bracket's width: then one
-            // exact trial at the feasible end usually closes the bracket, polished.
+            // exact trial just below the feasible end usually closes the bracket,
+            // polished.
             let mut seed = None;
             let mut cheap_hi = false;
             // (Not on a rolling object: a cheap trial's frames would carry the rolling
@@ -564,14 +565,35 @@ pub fn alpha_max(
                     margin_hi.copy_from_slice(&cheap_hi_m);
                     il = Illinois::new(c_hi, c_kb, &margin_lo, &margin_hi);
                     bin = cons.ids[c_kb];
-                    seed = Some(c_lo);
+                    // The exact trial goes POLISH of the bracket's width below the
+                    // cheap bracket's feasible end: that end may lie within round-off of
+                    // the crossing (inverse quadratic interpolation converges fast), and
+                    // the exact margin differs from the cheap one at round-off (1e-13 to
+                    // 1e-12 on the paper grasp), so a trial there read infeasible on a
+                    // third of the paths, costing another one or two trials. So offset,
+                    // the trial is the polish trial itself.
+                    let offset = POLISH
+                        * (settings.alpha_tolerance * (path.y_n.alpha + c_lo))
+                            .max(bracket_floor(path.y_n.alpha + h_eff));
+                    // (The polish trial itself only where the cheap bracket is no
+                    // wider than that offset: its width is relative to the step's end,
+                    // which on a crossing near the step's start is far wider than
+                    // alpha_tolerance there, and the polish then has work left.)
+                    seed = Some(if c_lo > offset {
+                        (c_lo - offset, c_hi - c_lo <= offset)
+                    } else {
+                        (c_lo, false)
+                    });
                     cheap_hi = true;
                 }
             }
             for _ in 0..200 {
                 let width_tol = (settings.alpha_tolerance * (path.y_n.alpha + il.lo))
                     .max(bracket_floor(path.y_n.alpha + h_eff));
-                let s = if let Some(s) = seed.take() {
+                // Whether this trial is the seed that stands for the polish trial.
+                let mut seeded = false;
+                let s = if let Some((s, polish)) = seed.take() {
+                    seeded = polish;
                     s
                 } else if il.hi - il.lo <= width_tol {
                     // Closed: one trial just below the secant's crossing (POLISH).
@@ -595,6 +617,9 @@ pub fn alpha_max(
                 evaluations += EVALS_PER_TRIAL;
                 let m = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
                 if m >= 0.0 {
+                    // A feasible seed is the polish trial (it is POLISH below the cheap
+                    // bracket's crossing).
+                    polished |= seeded;
                     margin_lo.copy_from_slice(&cons.margin);
                     il.feasible(s, &margin_lo);
                     path.y_lo.copy_from(&path.y_next);
