@@ -569,9 +569,9 @@ pub fn alpha_max(
                     // cheap bracket's feasible end: that end may lie within round-off of
                     // the crossing (inverse quadratic interpolation converges fast), and
                     // the exact margin differs from the cheap one at round-off (1e-13 to
-                    // 1e-12 on the paper grasp), so a trial there read infeasible on a
-                    // third of the paths, costing another one or two trials. So offset,
-                    // the trial is the polish trial itself.
+                    // 1e-12 on the paper grasp), so a trial there read infeasible on
+                    // more than half of the paper grasp's paths, costing another one or
+                    // two trials. So offset, the trial is the polish trial itself.
                     let offset = POLISH
                         * (settings.alpha_tolerance * (path.y_n.alpha + c_lo))
                             .max(bracket_floor(path.y_n.alpha + h_eff));
