@@ -313,10 +313,11 @@ fn step_factor(err: f64, tol: f64) -> f64 {
 /// a fifth of the step) when the tangent there differs from the first by more than this
 /// fraction of its size (largest contact force rate, as in (M8)), and tried again at
 /// the size that makes that difference this fraction (the difference grows in
-/// proportion to the step), at least a tenth of the first (as [`step_factor`]). The first step has no error estimate to go by, and the
-/// reach of [`FIRST_REACH`] first steps that a nearly straight path (the paper hand's)
-/// needs to cross in one step is three times too long on a path that curves (the
-/// Allegro sphere's: every first step rejected, at err/tol 1.6 to 2800). As Hairer's
+/// proportion to the step), at least a tenth of the first (as [`step_factor`]). The
+/// first step has no error estimate to go by, and the reach of [`FIRST_REACH`] first
+/// steps that a nearly straight path (the paper hand's) needs to cross in one step is
+/// three times too long on a path that curves (the Allegro sphere's: every first step
+/// rejected, at err/tol 1.6 to 2800). As Hairer's
 /// initial step (`hinit` of DOPRI5) sizes it from the second derivative seen on an Euler
 /// step, but on the step's own second stage: a first step that passes costs nothing
 /// more, one that fails costs one evaluation instead of six. Over the benchmark sets
@@ -330,8 +331,8 @@ const FIRST_TURN: f64 = 0.03;
 /// constant over the last two accepted steps: h_{n+1} = h_n factor(e_n) (h_n /
 /// h_{n-1}) (e_{n-1} / e_n)^(1/5). On the real hands' paths that constant grows two to
 /// three times per step as the load turns the object (the path's curvature grows), so
-/// the standard step, sized on the last error alone, was rejected after a third of the
-/// Allegro sphere's accepted steps. Only where both estimates are above 1 % of the
+/// the standard step, sized on the last error alone, was rejected about once per
+/// Allegro sphere path. Only where both estimates are above 1 % of the
 /// tolerance (below that they carry too little of the path to extrapolate).
 #[derive(Debug, Default)]
 struct StepControl {
