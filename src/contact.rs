@@ -106,7 +106,7 @@ impl ContactModel {
 
     /// Write the grasp matrix block G_i (6 x dim) of a contact with frame `x_oc` (in
     /// O) into columns `off..off + dim` of `g` (docs/model.md (M1) and section 11.3):
-    /// [R_OC; [p_OC]x R_OC] for the force, and (0; z_OC) for a soft contact's moment
+    /// `[R_OC; [p_OC]x R_OC]` for the force, and (0; z_OC) for a soft contact's moment
     /// about its normal.
     pub fn grasp_block(&self, x_oc: &Isometry3<f64>, g: &mut DMatrix<f64>, off: usize) {
         let r = x_oc.rotation.to_rotation_matrix().into_inner();

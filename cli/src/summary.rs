@@ -86,7 +86,7 @@ pub(crate) struct ChainJointReport {
     /// URDF name of this joint.
     pub name: String,
     pub kind: JointKind,
-    /// The entry of q that drives it: joint value = multiplier * q[q_index] + offset.
+    /// The entry of q that drives it: `joint value = multiplier * q[q_index] + offset`.
     pub q_index: usize,
     pub multiplier: f64,
     pub offset: f64,

@@ -26,7 +26,7 @@ pub struct LimitState {
     pub f_c: Vec<[f64; 3]>,
     /// Moment of each contact about its normal (N m): a soft-finger contact's m_n
     /// (docs/model.md section 11.3), 0 at a point contact. With `f_c`, contact i's
-    /// wrench in C_i is (f_c[i], m_n[i]).
+    /// wrench in C_i is (`f_c[i]`, `m_n[i]`).
     pub m_n: Vec<f64>,
     /// Object displacement from the preloaded pose: translation of O's origin, in the
     /// initial O frame (m)...

@@ -57,7 +57,7 @@ impl Interval {
 
 /// The range of the object's pose in the hand frame W that the planner searches
 /// (docs/model.md section 7): a box of positions p_WO (m) and a box of rotation vectors
-/// r (rad, in W), R_WO = exp([r]x) R_WO0 with R_WO0 the scenario's orientation (a
+/// r (rad, in W), `R_WO = exp([r]x) R_WO0` with R_WO0 the scenario's orientation (a
 /// rotation about O's origin, along W's axes). Contacts given in O move with the object;
 /// reach and collision are checked for each candidate's pose.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
