@@ -160,8 +160,9 @@ pub(crate) fn uncontrollable(
 
 /// Steps ([`dp5_step`]) from `p.y_n` of at most `h_cap`, shrinking `h` until the error estimate
 /// is within `tol` (no control when `None`, or once `h` reaches `h_floor`); a step
-/// within round-off of `h_cap` is taken as `h_cap`. With `first` (and `tol`), the first
-/// try is checked for the turn of its tangent at the second stage ([`FIRST_TURN`]).
+/// within round-off of `h_cap` is taken as `h_cap`. With `first_turn`, the first try is
+/// abandoned at its second stage if its tangent has turned by more than that fraction
+/// ([`FIRST_TURN`]), and retried where the turn would be that fraction.
 /// Returns the step taken and its error estimate; `p.y_next` holds its end, evaluated.
 #[allow(clippy::too_many_arguments)]
 fn controlled_step(
@@ -176,7 +177,7 @@ fn controlled_step(
     f_scale: f64,
     frozen: bool,
     evaluations: &mut usize,
-    mut first: bool,
+    mut first_turn: Option<f64>,
 ) -> Result<(f64, f64)> {
     loop {
         let h_eff = if *h >= h_cap * (1.0 - 1e-12) {
@@ -184,12 +185,12 @@ fn controlled_step(
         } else {
             *h
         };
-        let max_turn = (std::mem::take(&mut first) && tol.is_some()).then_some(FIRST_TURN);
-        let err = match dp5_step(grasp, pre, eval, p, h_eff, f_scale, frozen, max_turn)? {
+        let limit = first_turn.take();
+        let err = match dp5_step(grasp, pre, eval, p, h_eff, f_scale, frozen, limit)? {
             StepOutcome::Taken(err) => err,
             StepOutcome::Turning(turn) => {
                 *evaluations += 1;
-                *h = h_eff * (FIRST_TURN / turn).max(0.1);
+                *h = h_eff * (limit.unwrap_or(0.0) / turn).max(0.1);
                 continue;
             }
         };
@@ -317,12 +318,11 @@ fn step_factor(err: f64, tol: f64) -> f64 {
 /// first step has no error estimate to go by, and the reach of [`FIRST_REACH`] first
 /// steps that a nearly straight path (the paper hand's) needs to cross in one step is
 /// three times too long on a path that curves (the Allegro sphere's: every first step
-/// rejected, at err/tol 1.6 to 2800). As Hairer's
-/// initial step (`hinit` of DOPRI5) sizes it from the second derivative seen on an Euler
-/// step, but on the step's own second stage: a first step that passes costs nothing
-/// more, one that fails costs one evaluation instead of six. Over the benchmark sets
-/// (README "Steps per alpha_max"), thresholds from 0.03 to 0.06 change the mean
-/// evaluations by at most 3 %.
+/// rejected, at err/tol 1.6 to 2800). As Hairer's initial step (`hinit` of DOPRI5)
+/// sizes it from the second derivative seen on an Euler step, but on the step's own
+/// second stage: a first step that passes costs nothing more, one that fails costs one
+/// evaluation instead of six. Over the benchmark sets (README "Steps on real hands"),
+/// thresholds from 0.03 to 0.06 change the mean evaluations by at most 3 %.
 const FIRST_TURN: f64 = 0.03;
 
 /// Step control after an accepted step: the standard step ([`step_factor`]), or the
@@ -417,7 +417,7 @@ pub fn alpha_max(
     let mut w_n = eval.w_o;
     let mut at_floor = 0usize;
     let mut control = StepControl::default();
-    let mut first_try = true;
+    let mut first_turn = Some(FIRST_TURN);
     loop {
         if h.is_nan() {
             let h0 = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
@@ -451,7 +451,7 @@ pub fn alpha_max(
                 f_scale,
                 !settings.update_geometry,
                 &mut evaluations,
-                std::mem::take(&mut first_try),
+                first_turn.take(),
             )?;
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
             let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
@@ -540,6 +540,12 @@ pub fn alpha_max(
             // exact trial just below the feasible end usually closes the bracket,
             // polished.
             let mut seed = None;
+            // The bracket's target width with its feasible end at `lo` (into the step):
+            // alpha_tolerance relative to the crossing's alpha, at least
+            // [`bracket_floor`] of the step's end (y_n stays put during the search).
+            let (alpha_n, alpha_tol) = (path.y_n.alpha, settings.alpha_tolerance);
+            let width_at =
+                move |lo: f64| (alpha_tol * (alpha_n + lo)).max(bracket_floor(alpha_n + h_eff));
             let mut cheap_hi = false;
             // (Not on a rolling object: a cheap trial's frames would carry the rolling
             // of the last evaluation, up to a step away.)
@@ -548,8 +554,8 @@ pub fn alpha_max(
                 cheap_hi_m.copy_from_slice(&margin_hi);
                 // Relative to the crossing's alpha, which the step's end bounds (not to
                 // the step's start: on a first step that is 0).
-                let width = (POLISH * settings.alpha_tolerance * (path.y_n.alpha + h_eff))
-                    .max(bracket_floor(path.y_n.alpha + h_eff));
+                let width =
+                    (POLISH * alpha_tol * (alpha_n + h_eff)).max(bracket_floor(alpha_n + h_eff));
                 if let Some((c_lo, c_hi, c_kb)) = cheap_bracket(
                     grasp,
                     eval,
@@ -573,9 +579,7 @@ pub fn alpha_max(
                     // 1e-12 on the paper grasp), so a trial there read infeasible on
                     // more than half of the paper grasp's paths, costing another one or
                     // two trials. So offset, the trial is the polish trial itself.
-                    let offset = POLISH
-                        * (settings.alpha_tolerance * (path.y_n.alpha + c_lo))
-                            .max(bracket_floor(path.y_n.alpha + h_eff));
+                    let offset = POLISH * width_at(c_lo);
                     // (The polish trial itself only where the cheap bracket is no
                     // wider than that offset: its width is relative to the step's end,
                     // which on a crossing near the step's start is far wider than
@@ -589,8 +593,7 @@ pub fn alpha_max(
                 }
             }
             for _ in 0..200 {
-                let width_tol = (settings.alpha_tolerance * (path.y_n.alpha + il.lo))
-                    .max(bracket_floor(path.y_n.alpha + h_eff));
+                let width_tol = width_at(il.lo);
                 // Whether this trial is the seed that stands for the polish trial.
                 let mut seeded = false;
                 let s = if let Some((s, polish)) = seed.take() {
@@ -810,7 +813,7 @@ pub fn integrate_to(
             f_scale,
             !settings.update_geometry,
             &mut evaluations,
-            false,
+            None,
         )?;
         if tol.is_some() {
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;

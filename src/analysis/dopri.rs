@@ -259,10 +259,12 @@ pub(super) fn dp5_step(
         if let (1, Some(limit)) = (i, max_turn) {
             let layout = &eval.grasp.layout;
             let k1 = v1.largest_change(layout);
-            let turn =
-                Increment::largest_combination(layout, &[&stages[0], &*v1], &[1.0, -1.0]) / k1;
-            if k1 > 0.0 && turn > limit {
-                return Ok(StepOutcome::Turning(turn));
+            if k1 > 0.0 {
+                let turn =
+                    Increment::largest_combination(layout, &[&stages[0], &*v1], &[1.0, -1.0]) / k1;
+                if turn > limit {
+                    return Ok(StepOutcome::Turning(turn));
+                }
             }
         }
     }
