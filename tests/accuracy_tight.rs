@@ -15,7 +15,7 @@
 mod step_sets;
 
 use graspwell::analysis::{AlphaMax, Direction, Settings};
-use step_sets::{StepSet, bench_directions, run, sets};
+use step_sets::{StepSet, bench_directions, run, sets, taylor_radius};
 
 /// Relative difference of two alpha_max (0 when both are 0: an uncontrollable
 /// direction or a preload at a limit).
@@ -118,4 +118,37 @@ fn the_tight_reference_is_converged() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The radius estimate of `benches/steps.rs`' second table (README "Steps on real
+/// hands"), on closed forms sampled like a path there (12 intervals over [0, 1]): a
+/// pole 1 / (r - alpha), a fold's square-root branch point (r - alpha)^(1/2), and a
+/// complex pole at distance r, 60 degrees off the real axis. Each reads within 0.8
+/// below and 1.4 above the singularity's distance r from the start (the coefficients
+/// are largest on the grid's far end, nearer the singularity; a branch point's
+/// coefficient ratios approach rho from above), and a line reads as linear.
+#[test]
+fn the_taylor_radius_estimate_finds_closed_form_singularities() {
+    let sample = |f: &dyn Fn(f64) -> f64| -> Vec<Vec<f64>> {
+        (0..=12).map(|i| vec![f(i as f64 / 12.0), 0.5]).collect()
+    };
+    for r in [1.5, 2.0, 3.0, 5.0] {
+        let pole = sample(&|x| 1.0 / (r - x));
+        let branch = sample(&|x| (r - x).sqrt());
+        let (re, im) = (0.5 * r, 0.75f64.sqrt() * r);
+        let complex = sample(&|x| (re - x) / ((re - x).powi(2) + im * im));
+        for (name, g) in [
+            ("pole", pole),
+            ("branch point", branch),
+            ("complex pole", complex),
+        ] {
+            let rho = taylor_radius(&g, 1.0 / 12.0, 1.0);
+            assert!(
+                rho > r - 0.8 && rho < r + 1.4,
+                "{name} at {r}: radius read {rho}"
+            );
+        }
+    }
+    let line = sample(&|x| 2.0 + 3.0 * x);
+    assert_eq!(taylor_radius(&line, 1.0 / 12.0, 1.0), f64::INFINITY);
 }

@@ -204,3 +204,46 @@ pub fn step_stats(r: &[AlphaMax]) -> (usize, f64, usize, f64, usize) {
     let (em, ew) = median_max(&mut e);
     (n, sm, sw, em, ew)
 }
+
+/// A third-order Taylor coefficient (relative to the scale, per unit alpha cubed)
+/// below which a path counts as linear: its differences are round-off, with no radius
+/// to read.
+pub const LINEAR: f64 = 1e-12;
+
+/// The radius of convergence, in alpha, of the Taylor series of a path sampled at
+/// equal intervals `h` (`grid[i]`: every component at alpha = i h, at least 7
+/// samples): with a_n = max over windows and components of |n-th difference| / h^n /
+/// n! / `scale`, the geometric mean of a_n / a_(n+1) over n = 3..5, i.e.
+/// (a_3 / a_6)^(1/3); infinite when a_3 < [`LINEAR`]. The coefficients are largest on
+/// the part of the grid nearest the singularity, so this is roughly its distance from
+/// there.
+pub fn taylor_radius(grid: &[Vec<f64>], h: f64, scale: f64) -> f64 {
+    let a: Vec<f64> = (3..=6usize)
+        .map(|n| {
+            // Coefficients of the n-th forward difference, (-1)^(n-j) C(n, j).
+            let mut coef = vec![1.0f64];
+            for _ in 0..n {
+                let mut next = vec![0.0; coef.len() + 1];
+                for (j, c) in coef.iter().enumerate() {
+                    next[j] -= c;
+                    next[j + 1] += c;
+                }
+                coef = next;
+            }
+            let factorial: f64 = (1..=n).map(|k| k as f64).product();
+            let mut m: f64 = 0.0;
+            for window in grid.windows(n + 1) {
+                for c in 0..window[0].len() {
+                    let d: f64 = coef.iter().zip(window).map(|(w, y)| w * y[c]).sum();
+                    m = m.max(d.abs());
+                }
+            }
+            m / h.powi(n as i32) / factorial / scale
+        })
+        .collect();
+    if a[0] < LINEAR {
+        f64::INFINITY
+    } else {
+        (a[0] / a[3]).powf(1.0 / 3.0)
+    }
+}
