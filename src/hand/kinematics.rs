@@ -418,15 +418,14 @@ fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
 /// Fraction of the tolerance to which [`lm_solve`] iterates once it has met it.
 const POLISH: f64 = 1e-3;
 
-/// Stack residuals (and, with `with_jac`, transposed Jacobians) at `ws.q_try`;
-/// returns the largest pad-centre residual (m).
+/// Forward kinematics at `ws.q_try` and the stacked pad-centre residuals in `ws.err`;
+/// returns the largest of them (m).
 fn residual(
     model: &HandModel,
     data: &mut HandData,
     ws: &mut IkWorkspace,
     targets: &[IkTarget],
     points_t: &[Vector3<f64>],
-    with_jac: bool,
 ) -> f64 {
     forward_kinematics(model, data, &ws.q_try);
     let mut worst: f64 = 0.0;
@@ -434,19 +433,31 @@ fn residual(
         let e = t.p_w - data.x_wt[t.finger] * Point3::from(points_t[r]);
         worst = worst.max(e.norm());
         ws.err.fixed_rows_mut::<3>(3 * r).copy_from(&e);
-        if with_jac {
-            // The finger's chain columns straight into J^T (the others are zero): the
-            // same sums as `point_jacobian` and a transposed copy, without either.
-            ws.jac_t.columns_mut(3 * r, 3).fill(0.0);
-            let jac_t = &mut ws.jac_t;
-            for_each_point_jacobian_column(model, data, t.finger, &points_t[r], |v, col| {
-                for c in 0..3 {
-                    jac_t[(v, 3 * r + c)] += col[c];
-                }
-            });
-        }
     }
     worst
+}
+
+/// The stacked transposed point Jacobians in `ws.jac_t`, at the configuration of
+/// `data`'s last [`forward_kinematics`] (so a residual's kinematics are not recomputed
+/// for its Jacobian).
+fn stack_jacobian(
+    model: &HandModel,
+    data: &HandData,
+    ws: &mut IkWorkspace,
+    targets: &[IkTarget],
+    points_t: &[Vector3<f64>],
+) {
+    for (r, t) in targets.iter().enumerate() {
+        // The finger's chain columns straight into J^T (the others are zero): the
+        // same sums as `point_jacobian` and a transposed copy, without either.
+        ws.jac_t.columns_mut(3 * r, 3).fill(0.0);
+        let jac_t = &mut ws.jac_t;
+        for_each_point_jacobian_column(model, data, t.finger, &points_t[r], |v, col| {
+            for c in 0..3 {
+                jac_t[(v, 3 * r + c)] += col[c];
+            }
+        });
+    }
 }
 
 /// Levenberg-Marquardt from `ws.q_try`; leaves the best point there and returns its
@@ -461,7 +472,7 @@ fn lm_solve(
 ) -> f64 {
     let m = 3 * targets.len();
     let nq = model.nq();
-    let mut res = residual(model, data, ws, targets, points_t, true);
+    let mut res = residual(model, data, ws, targets, points_t);
     let mut cost = ws.err.rows(0, m).norm_squared();
     let mut lambda = -1.0;
     for _ in 0..s.max_iterations {
@@ -473,6 +484,8 @@ fn lm_solve(
         if res <= POLISH * s.tolerance {
             break;
         }
+        // `data` holds the kinematics at q_try: the start's, or the accepted trial's.
+        stack_jacobian(model, data, ws, targets, points_t);
         // Freeze variables at a limit that the descent direction J^T e pushes outward.
         for v in 0..nq {
             // Row v of J^T times e, without the owned transpose a view's dot with a
@@ -520,7 +533,7 @@ fn lm_solve(
                 let jv = &model.joints[v];
                 ws.q_try[v] = (ws.q_prev[v] + ws.dq[v]).clamp(jv.lower, jv.upper);
             }
-            let r_new = residual(model, data, ws, targets, points_t, false);
+            let r_new = residual(model, data, ws, targets, points_t);
             let c_new = ws.err.rows(0, m).norm_squared();
             if c_new < cost {
                 cost = c_new;
@@ -537,7 +550,6 @@ fn lm_solve(
             ws.err.copy_from(&ws.err_prev);
             break;
         }
-        residual(model, data, ws, targets, points_t, true);
     }
     res
 }
