@@ -49,17 +49,23 @@ use crate::shape::{
     on_surface, project, read_mesh, surface_frame,
 };
 
+mod contacts;
 mod fe;
 mod grasp;
+mod mechanics;
 mod parse;
+mod settings;
 mod surface;
 mod tables;
 mod types;
 mod variants;
 
+use contacts::*;
 pub use fe::beam_object;
 use fe::*;
+use mechanics::*;
 pub use parse::parse_scenario;
+use settings::*;
 use surface::*;
 use tables::*;
 pub use types::{NamedDirection, ObjectSpec, Scenario, Variant};
