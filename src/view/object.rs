@@ -144,13 +144,7 @@ pub(super) fn object_view(
     if !vmax.is_finite() {
         return v;
     }
-    let factor = exaggeration.unwrap_or_else(|| {
-        if vmax > 0.0 {
-            nice_floor(0.02 / vmax).max(1.0)
-        } else {
-            1.0
-        }
-    });
+    let factor = exaggeration_factor(exaggeration, vmax);
     v.exaggeration = factor;
     v.max_deflection = vmax;
     v.deformed_axis = xs
@@ -205,13 +199,7 @@ fn fe_axis(
     if !vmax.is_finite() {
         return;
     }
-    let factor = exaggeration.unwrap_or_else(|| {
-        if vmax > 0.0 {
-            nice_floor(0.02 / vmax).max(1.0)
-        } else {
-            1.0
-        }
-    });
+    let factor = exaggeration_factor(exaggeration, vmax);
     v.exaggeration = factor;
     v.max_deflection = vmax;
     v.deformed_axis = axis
@@ -221,4 +209,17 @@ fn fe_axis(
             [p.x, p.y, p.z]
         })
         .collect();
+}
+
+/// The drawing's exaggeration of a deflection whose largest size is `vmax` (m): the one
+/// given, or the largest 1, 2 or 5 times a power of ten (at least 1) that draws `vmax`
+/// at most 20 mm long.
+fn exaggeration_factor(given: Option<f64>, vmax: f64) -> f64 {
+    given.unwrap_or_else(|| {
+        if vmax > 0.0 {
+            nice_floor(0.02 / vmax).max(1.0)
+        } else {
+            1.0
+        }
+    })
 }
