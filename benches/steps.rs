@@ -8,13 +8,11 @@
 //!
 //! A second table says how far each set's paths are from linear, the cause of their
 //! steps (README "Steps on real hands"): on every eighth direction, the contact forces
-//! are integrated to 12 equal fractions of alpha_max at step tolerance 1e-10, their
-//! Taylor coefficients a_n = max |F^(n)| / n! / f_scale (n-th differences) give the
-//! series' radius of convergence in alpha, rho ~ a_n / a_(n+1) (geometric mean over
-//! n = 3..5; higher differences reach the integration's noise on the paper hand),
-//! printed relative to alpha_max (a path whose a_3 is below 1e-12 counts as linear); and the path is followed on to 4
-//! alpha_max ignoring the constraints, to find where it folds (det M = 0: the
-//! continuation stalls there, docs/model.md 5.1).
+//! are integrated to 12 equal fractions of alpha_max at step tolerance 1e-10, and
+//! their Taylor coefficients give the series' radius of convergence in alpha
+//! ([`step_sets::taylor_radius`]), printed relative to alpha_max; then the path is
+//! followed on to 4 alpha_max ignoring the constraints, to find where it folds
+//! (det M = 0: the continuation stalls there, docs/model.md 5.1).
 //!
 //! Run: `cargo bench --bench steps -- --warm-up-time 1 --measurement-time 3`. The
 //! Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
@@ -27,7 +25,9 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use graspwell::Error;
-use graspwell::analysis::{Stepping, Workspace, alpha_max, integrate_to, preload};
+use graspwell::analysis::{
+    Direction, Grasp, Preloaded, Settings, Stepping, Workspace, alpha_max, integrate_to, preload,
+};
 use step_sets::{bench_directions, run, sets, step_stats, taylor_radius};
 
 fn steps(c: &mut Criterion) {
@@ -81,47 +81,41 @@ fn steps(c: &mut Criterion) {
 }
 
 /// Grid intervals over [0, alpha_max] for the Taylor coefficients: wide enough that
-/// the integration error (tolerance 1e-10) stays below the 7th differences.
+/// the integration error (tolerance 1e-10) stays below the 6th differences used
+/// (with 16 the real hands' radii move by less than 10 %).
 const GRID: usize = 12;
 
 /// The radius of convergence of the contact forces' Taylor series in alpha along
-/// `dir`, relative to alpha_max (infinite for a path linear to round-off), and where the path folds within 4 alpha_max (relative;
-/// `None` if it does not).
+/// `dir`, relative to alpha_max (infinite for a path linear to round-off), and where
+/// the path folds within 4 alpha_max (relative; `None` if it does not). `None` for a
+/// direction with alpha_max = 0.
 fn radius_and_fold(
     set: &step_sets::StepSet,
-    dir: &graspwell::analysis::Direction,
+    grasp: &Grasp,
+    pre: &Preloaded,
+    dir: &Direction,
     ws: &mut Workspace,
 ) -> Option<(f64, Option<f64>)> {
-    let sc = &set.scenario;
-    let grasp = sc.grasp(set.young_modulus).unwrap();
-    let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
-    let am = alpha_max(&grasp, &pre, dir, &sc.settings, ws)
-        .unwrap()
-        .alpha_max;
+    let settings = &set.scenario.settings;
+    let am = alpha_max(grasp, pre, dir, settings, ws).unwrap().alpha_max;
     if am <= 0.0 {
         return None;
     }
     let f_scale = pre.state.f_o.iter().map(|f| f.norm()).fold(0.0, f64::max);
-    let mut tight = sc.settings;
-    tight.step_tolerance = 1e-10;
+    let tight = Settings {
+        step_tolerance: 1e-10,
+        ..*settings
+    };
     let grid: Vec<Vec<f64>> = (0..=GRID)
         .map(|i| {
             let alpha = am * i as f64 / GRID as f64;
             let (st, _) =
-                integrate_to(&grasp, &pre, dir, alpha, &tight, Stepping::Adaptive, ws).unwrap();
+                integrate_to(grasp, pre, dir, alpha, &tight, Stepping::Adaptive, ws).unwrap();
             st.f_o.iter().flat_map(|f| [f.x, f.y, f.z]).collect()
         })
         .collect();
     let rho = taylor_radius(&grid, am / GRID as f64, f_scale);
-    let fold = match integrate_to(
-        &grasp,
-        &pre,
-        dir,
-        4.0 * am,
-        &sc.settings,
-        Stepping::Adaptive,
-        ws,
-    ) {
+    let fold = match integrate_to(grasp, pre, dir, 4.0 * am, settings, Stepping::Adaptive, ws) {
         Err(Error::Stalled { alpha, .. }) => Some(alpha / am),
         Ok(_) => None,
         Err(e) => panic!("{}: {e}", set.name),
@@ -129,17 +123,20 @@ fn radius_and_fold(
     Some((rho / am, fold))
 }
 
-fn radius_table(all: &[step_sets::StepSet], dirs: &[graspwell::analysis::Direction]) {
+fn radius_table(all: &[step_sets::StepSet], dirs: &[Direction]) {
     println!(
         "| set | paths | linear | rho / alpha_max: q10 | median | q90 | folds within 4 alpha_max (at / alpha_max) |"
     );
     println!("| --- | --- | --- | --- | --- | --- | --- |");
     for set in all {
-        let mut ws = Workspace::new(&set.scenario.grasp(set.young_modulus).unwrap());
+        let sc = &set.scenario;
+        let grasp = sc.grasp(set.young_modulus).unwrap();
+        let pre = preload(&grasp, &sc.squeeze, &sc.q_start, &sc.settings).unwrap();
+        let mut ws = Workspace::new(&grasp);
         let r: Vec<(f64, Option<f64>)> = dirs
             .iter()
             .step_by(8)
-            .filter_map(|d| radius_and_fold(set, d, &mut ws))
+            .filter_map(|d| radius_and_fold(set, &grasp, &pre, d, &mut ws))
             .collect();
         let mut rho: Vec<f64> = r.iter().map(|x| x.0).filter(|x| x.is_finite()).collect();
         rho.sort_by(f64::total_cmp);
