@@ -103,7 +103,9 @@ def _batch_size(sc):
 
 
 @pytest.mark.parametrize("progress", [None, slice], ids=["no callback", "C callback"])
-def test_interrupt_main_stops_plan_promptly_and_interpreter_stays_usable(no_forced_switch, progress):
+def test_interrupt_main_stops_plan_promptly_and_interpreter_stays_usable(
+    no_forced_switch, sigint_default, progress
+):
     """Ctrl-C (simulated by _thread.interrupt_main from another thread) while the plan
     computes, with no Python code of the caller's to notice it: no callback, or a
     callback in C (`slice`, which runs no signal handlers). The plan's own check after
@@ -154,7 +156,7 @@ def test_keyboard_interrupt_from_callback_stops_plan():
     assert gw.plan(sc, TASK, budget=20, seed=3).to_json() == gw.plan(SC, TASK, budget=20, seed=3).to_json()
 
 
-def test_interrupt_main_stops_alpha_max_all_between_directions(no_forced_switch):
+def test_interrupt_main_stops_alpha_max_all_between_directions(no_forced_switch, sigint_default):
     """Ctrl-C during a long alpha_max_all (the paper scenario with its six directions
     repeated 50 times, from Python data) stops it between two directions: the exception
     says how many were done, fewer than all (a signal seen only when the call returned

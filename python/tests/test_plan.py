@@ -12,7 +12,7 @@ import pytest
 
 import graspwell as gw
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, SIGINT_DEFAULT, run_cli
 
 SC = str(ROOT / "examples/paper_plan.toml")
 TASK = str(ROOT / "examples/paper_task.toml")
@@ -58,6 +58,7 @@ def test_ctrl_c_interrupts_plan():
     the next batch through the cancel flag)."""
     code = textwrap.dedent(
         f"""
+        {SIGINT_DEFAULT}
         import sys, graspwell as gw
         def cb(done, total, best):
             if done and not getattr(cb, "said", False):
