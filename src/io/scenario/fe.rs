@@ -41,6 +41,20 @@ pub(super) fn fe_rod_field(r: &FeRodError) -> String {
     }
 }
 
+/// The object fields that only the FE rod (`model = "fe"`) reads, each with whether the
+/// file gives it: one list for the check that refuses them on other objects and the
+/// one that refuses them on the paper's beam.
+pub(super) fn fe_fields_given(o: &ObjectEntry) -> [(&'static str, bool); 6] {
+    [
+        ("elements", o.elements.is_some()),
+        ("accuracy", o.accuracy.is_some()),
+        ("shear", o.shear.is_some()),
+        ("inner_diameter", o.inner_diameter.is_some()),
+        ("poisson_ratio", o.poisson_ratio.is_some()),
+        ("allowable_stress", o.allowable_stress.is_some()),
+    ]
+}
+
 /// The FE rod of a beam entry, `None` for the paper's model (`model` absent or
 /// "paper"; then no FE field may be given). Every variant's rod is built on the
 /// layout, so a file is checked by the library's rules.
@@ -54,14 +68,7 @@ pub(super) fn fe_rod_spec(
 ) -> Result<Option<RodSpec>> {
     match o.model.as_deref() {
         Some("paper") => {
-            for (name, set) in [
-                ("elements", o.elements.is_some()),
-                ("accuracy", o.accuracy.is_some()),
-                ("shear", o.shear.is_some()),
-                ("inner_diameter", o.inner_diameter.is_some()),
-                ("poisson_ratio", o.poisson_ratio.is_some()),
-                ("allowable_stress", o.allowable_stress.is_some()),
-            ] {
+            for (name, set) in fe_fields_given(o) {
                 if set {
                     return Err(bad(
                         &format!("object.{name}"),

@@ -242,7 +242,7 @@ fn check_object_fields(
     shape_name: Option<&str>,
     bad: &Bad,
 ) -> Result<()> {
-    let given = [
+    let mut given = [
         ("length", o.length.is_some()),
         ("diameter", o.diameter.is_some()),
         ("size", o.size.is_some()),
@@ -257,13 +257,9 @@ fn check_object_fields(
         ("compliance", o.compliance.is_some()),
         ("contact_stiffness", o.contact_stiffness.is_some()),
         ("model", o.model.is_some()),
-        ("elements", o.elements.is_some()),
-        ("accuracy", o.accuracy.is_some()),
-        ("shear", o.shear.is_some()),
-        ("inner_diameter", o.inner_diameter.is_some()),
-        ("poisson_ratio", o.poisson_ratio.is_some()),
-        ("allowable_stress", o.allowable_stress.is_some()),
-    ];
+    ]
+    .into_iter()
+    .chain(fe_fields_given(o));
     let shape_fields: &[&str] = match shape_name {
         Some("box") => &["size"],
         Some("cylinder") | Some("capsule") => &["radius", "height"],
@@ -289,10 +285,7 @@ fn check_object_fields(
         _ => &[],
     };
     let allowed: Vec<&str> = shape_fields.iter().chain(model_fields).copied().collect();
-    if let Some((name, _)) = given
-        .iter()
-        .find(|(name, set)| *set && !allowed.contains(name))
-    {
+    if let Some((name, _)) = given.find(|(name, set)| *set && !allowed.contains(name)) {
         let what = match shape_name {
             Some(sh) if kind != "beam" => format!("a {kind} object of shape \"{sh}\""),
             _ => format!("a {kind} object"),
