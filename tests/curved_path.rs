@@ -97,37 +97,54 @@ fn alpha_max_stops_where_the_load_path_branches() {
         .unwrap_or_else(|e| panic!("alpha_max: {e}"));
     assert_eq!(r.binding.kind, ConstraintKind::Stability, "{:?}", r.binding);
     assert!(r.steps < 1000, "{} steps", r.steps);
-    let reference = analysis::alpha_max(&grasp, &pre, &d, &with(1e-10, 1e-10), &mut ws)
-        .unwrap()
-        .alpha_max;
-    // alpha_max converges on the reference as the step tolerance tightens (the limit is
-    // where det M crosses zero, so its error is that of det M along the path over the
-    // slope of det M).
-    let err_at = |tol: f64, ws: &mut Workspace| {
-        let a = analysis::alpha_max(&grasp, &pre, &d, &with(tol, 1e-10), ws).unwrap();
+    // Towards alpha* the path's rates grow as 1 / det M and the steps shrink with the
+    // distance left, so where the last steps fall, not the tolerance alone, decides the
+    // error. Each tolerance is therefore tried as a cluster of eight (1 to 2.15 times
+    // it), each with its own step sequence, and the worst of the cluster is what is
+    // checked.
+    const CLUSTER: [f64; 8] = [1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.15];
+    let run = |tol: f64, ws: &mut Workspace| {
+        let a = analysis::alpha_max(&grasp, &pre, &d, &with(tol, 1e-10), ws)
+            .unwrap_or_else(|e| panic!("{tol}: {e}"));
         assert_eq!(
             a.binding.kind,
             ConstraintKind::Stability,
             "{tol}: {:?}",
             a.binding
         );
-        ((a.alpha_max - reference) / reference).abs()
+        a.alpha_max
     };
-    let (e6, e7, e8, e9) = (
-        err_at(1e-6, &mut ws),
-        err_at(1e-7, &mut ws),
-        err_at(1e-8, &mut ws),
-        err_at(1e-9, &mut ws),
+    // The reference, at step tolerance 1e-10 and bracket 1e-10; how far the first four
+    // of the cluster at 1e-10 lie from it says how well the limit itself is known.
+    let reference = run(1e-10, &mut ws);
+    let worst = |tol: f64, members: &[f64], ws: &mut Workspace| {
+        members
+            .iter()
+            .map(|m| ((run(tol * m, ws) - reference) / reference).abs())
+            .fold(0.0, f64::max)
+    };
+    let spread = worst(1e-10, &CLUSTER[1..4], &mut ws);
+    let (e7, e8, e9) = (
+        worst(1e-7, &CLUSTER, &mut ws),
+        worst(1e-8, &CLUSTER, &mut ws),
+        worst(1e-9, &CLUSTER, &mut ws),
     );
-    println!("errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9");
-    // Step control bounds each step's error by the tolerance, so a fifth-order method's
-    // global error falls as tol^(4/5) (6.3 per decade) down to a floor: at least 4 is
-    // required from 1e-6 to 1e-7 (measured 40), then the floor, below 1e-8 relative
-    // (measured 2.5e-9 to 4.9e-9 from 1e-7 to 1e-9, the reference's own spread at
-    // 1e-9 against 1e-10).
+    println!(
+        "worst errors over the cluster: {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9; \
+         the reference's spread {spread:e}"
+    );
+    // The standards of tests/accuracy_tight.rs for the benchmark sets, whose limits are
+    // friction, contact and joint limits: within 5e-7 of the reference at the default
+    // tolerance, and a reference converged to within 5e-8 (here both the cluster at
+    // 1e-10 and the one at 1e-9). Between them, a fifth-order method's global error
+    // falls as tol^(4/5), 6.3 per decade: at least fourfold from 1e-7 to 1e-8 is
+    // required. (Measured 2.3e-7, 2.3e-8, 1.6e-8, spread 6.7e-9. Before the object's
+    // turn was in the step-error norm (M8), the same clusters gave 3.7e-7 and 1.4e-7 at
+    // 1e-7 and 1e-8: no convergence between them. The single runs this test checked
+    // then passed by the luck of their step sequence.)
     assert!(
-        e7 < 1e-6 && e7 < e6 / 4.0 && e8 < 1e-8 && e9 < 1e-8,
-        "errors {e6:e} at 1e-6, {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9"
+        spread <= 5e-8 && e7 <= 5e-7 && e8 <= e7 / 4.0 && e9 <= 5e-8,
+        "worst errors {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9; spread {spread:e}"
     );
     let a_star = r.alpha_max;
 

@@ -205,8 +205,9 @@ pub(super) fn pull_back(
 /// as body-frame vectors, the rates would lose their commutators and the method would
 /// be second order in the turn. The path advances with the fifth-order result; the
 /// error estimate is its difference to the embedded fourth-order one on the contact
-/// forces, h |sum_j e_j k_j| (and |.| / e on a soft contact's moment), O(h^5), relative
-/// to `f_scale`, which is returned ([`StepOutcome::Taken`]). `step.dx` receives the
+/// forces, h |sum_j e_j k_j| (and |.| / e on a soft contact's moment) relative to
+/// `f_scale`, and on the object's turn, h |sum_j e_j xi'_j| in rad, the larger of the
+/// two, O(h^5), which is returned ([`StepOutcome::Taken`]; docs/model.md (M8)). `step.dx` receives the
 /// step's twist from y_n (body frame of y_n). With `max_turn`, the step is abandoned
 /// after its second stage if the tangent there differs from `v1` by more than that
 /// fraction of `v1`'s largest contact force rate ([`StepOutcome::Turning`]; the caller
@@ -282,7 +283,15 @@ pub(super) fn dp5_step(
     *step_dx = twist(y_n, y_next);
     let k = Stages::of(y_n, corr, v1, stages, v_end, stage_pull, stage_vel).k;
     let err = Increment::largest_combination(&eval.grasp.layout, &k, &dp5::E);
-    Ok(StepOutcome::Taken(err * h / f_scale))
+    // The turn's own estimate, in rad: a turn off by delta turns the world-fixed load in
+    // O by delta, a relative load error of delta, so it is held to the same tolerance
+    // as the relative force error. Towards a stability limit the turn is what moves
+    // fastest, and the forces alone let its error through (tests/curved_path.rs).
+    let mut turn = Vector3::zeros();
+    for (pj, &ej) in stage_pull.iter().zip(&dp5::E) {
+        turn += pj * ej;
+    }
+    Ok(StepOutcome::Taken(h * (err / f_scale).max(turn.norm())))
 }
 
 /// What [`dp5_step`] did.
