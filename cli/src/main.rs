@@ -109,14 +109,14 @@ enum Command {
         #[arg(long)]
         linear: bool,
     },
-    /// Search contact placement, gains and squeeze for the grasp with the best
-    /// worst-case margin min_j alpha_max(d_j) / s_j over a task's directions; the
-    /// search space is the scenario's [search] table.
+    // The help texts that name the `[search]` table are attributes, not doc comments:
+    // rustdoc would read "[search]" in a doc comment as a link to an item.
     #[command(
+        about = "Search contact placement, gains and squeeze for the grasp with the best worst-case margin min_j alpha_max(d_j) / s_j over a task's directions; the search space is the scenario's [search] table",
         after_help = "Example:\n  graspwell plan examples/paper_plan.toml --task examples/paper_task.toml --budget 2000 --out best.json"
     )]
     Plan {
-        /// Scenario file (.toml) with a [search] table.
+        #[arg(help = "Scenario file (.toml) with a [search] table")]
         scenario: PathBuf,
         /// Task file (.toml): directions with required magnitudes, or a move.
         #[arg(long)]
