@@ -71,6 +71,64 @@ force = [0.0, 0.0, 1.0]
     )
 }
 
+/// The worst relative errors of alpha_max along `d`, stability binding at every run,
+/// against a reference at step tolerance 1e-10 and bracket 1e-10: `[spread, e7, e8,
+/// e9]`, the reference's own spread over three more runs at 1.1 to 1.35 times 1e-10,
+/// then the worst over a cluster of eight step tolerances (1 to 2.15 times 1e-7, 1e-8
+/// and 1e-9). Towards a stability limit the path's rates grow as 1 / det M and the
+/// steps shrink with the distance left, so where the last steps fall, not the
+/// tolerance alone, decides the error: each member of a cluster has its own step
+/// sequence, and the worst of them is what the callers check, against the standards of
+/// tests/accuracy_tight.rs for the benchmark sets (whose limits are friction, contact
+/// and joint limits): within 5e-7 of the reference at the default tolerance, and a
+/// reference converged to within 5e-8 (here both the reference's spread and the
+/// cluster at 1e-9). Between them a fifth-order method's global error falls as
+/// tol^(4/5), 6.3 per decade: at least fourfold from 1e-7 to 1e-8.
+fn cluster_errors(
+    grasp: &analysis::Grasp,
+    pre: &analysis::Preloaded,
+    d: &Direction,
+    settings: &Settings,
+    ws: &mut Workspace,
+) -> [f64; 4] {
+    const CLUSTER: [f64; 8] = [1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.15];
+    let mut run = |tol: f64| {
+        let with = Settings {
+            step_tolerance: tol,
+            alpha_tolerance: 1e-10,
+            ..*settings
+        };
+        let a =
+            analysis::alpha_max(grasp, pre, d, &with, ws).unwrap_or_else(|e| panic!("{tol}: {e}"));
+        assert_eq!(
+            a.binding.kind,
+            ConstraintKind::Stability,
+            "{tol}: {:?}",
+            a.binding
+        );
+        a.alpha_max
+    };
+    let reference = run(1e-10);
+    let mut worst = |tol: f64, members: &[f64]| {
+        members
+            .iter()
+            .map(|m| ((run(tol * m) - reference) / reference).abs())
+            .fold(0.0, f64::max)
+    };
+    let e = [
+        worst(1e-10, &CLUSTER[1..4]),
+        worst(1e-7, &CLUSTER),
+        worst(1e-8, &CLUSTER),
+        worst(1e-9, &CLUSTER),
+    ];
+    println!(
+        "worst errors over the cluster: {:e} at 1e-7, {:e} at 1e-8, {:e} at 1e-9; the \
+         reference's spread {:e}",
+        e[1], e[2], e[3], e[0]
+    );
+    e
+}
+
 #[test]
 fn alpha_max_stops_where_the_load_path_branches() {
     let urdf = root().join("../shared/robots/allegro_right.urdf");
@@ -97,51 +155,11 @@ fn alpha_max_stops_where_the_load_path_branches() {
         .unwrap_or_else(|e| panic!("alpha_max: {e}"));
     assert_eq!(r.binding.kind, ConstraintKind::Stability, "{:?}", r.binding);
     assert!(r.steps < 1000, "{} steps", r.steps);
-    // Towards alpha* the path's rates grow as 1 / det M and the steps shrink with the
-    // distance left, so where the last steps fall, not the tolerance alone, decides the
-    // error. Each tolerance is therefore tried as a cluster of eight (1 to 2.15 times
-    // it), each with its own step sequence, and the worst of the cluster is what is
-    // checked.
-    const CLUSTER: [f64; 8] = [1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.15];
-    let run = |tol: f64, ws: &mut Workspace| {
-        let a = analysis::alpha_max(&grasp, &pre, &d, &with(tol, 1e-10), ws)
-            .unwrap_or_else(|e| panic!("{tol}: {e}"));
-        assert_eq!(
-            a.binding.kind,
-            ConstraintKind::Stability,
-            "{tol}: {:?}",
-            a.binding
-        );
-        a.alpha_max
-    };
-    // The reference, at step tolerance 1e-10 and bracket 1e-10; how far the first four
-    // of the cluster at 1e-10 lie from it says how well the limit itself is known.
-    let reference = run(1e-10, &mut ws);
-    let worst = |tol: f64, members: &[f64], ws: &mut Workspace| {
-        members
-            .iter()
-            .map(|m| ((run(tol * m, ws) - reference) / reference).abs())
-            .fold(0.0, f64::max)
-    };
-    let spread = worst(1e-10, &CLUSTER[1..4], &mut ws);
-    let (e7, e8, e9) = (
-        worst(1e-7, &CLUSTER, &mut ws),
-        worst(1e-8, &CLUSTER, &mut ws),
-        worst(1e-9, &CLUSTER, &mut ws),
-    );
-    println!(
-        "worst errors over the cluster: {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9; \
-         the reference's spread {spread:e}"
-    );
-    // The standards of tests/accuracy_tight.rs for the benchmark sets, whose limits are
-    // friction, contact and joint limits: within 5e-7 of the reference at the default
-    // tolerance, and a reference converged to within 5e-8 (here both the cluster at
-    // 1e-10 and the one at 1e-9). Between them, a fifth-order method's global error
-    // falls as tol^(4/5), 6.3 per decade: at least fourfold from 1e-7 to 1e-8 is
-    // required. (Measured 2.3e-7, 2.3e-8, 1.6e-8, spread 6.7e-9. Before the object's
-    // turn was in the step-error norm (M8), the same clusters gave 3.7e-7 and 1.4e-7 at
-    // 1e-7 and 1e-8: no convergence between them. The single runs this test checked
-    // then passed by the luck of their step sequence.)
+    let [spread, e7, e8, e9] = cluster_errors(&grasp, &pre, &d, &sc.settings, &mut ws);
+    // (Measured 2.3e-7, 2.3e-8, 1.6e-8, spread 6.7e-9. Before the object's turn was in
+    // the step-error norm (M8), the same clusters gave 3.7e-7 and 1.4e-7 at 1e-7 and
+    // 1e-8: no convergence between them. The single runs this test checked then passed
+    // by the luck of their step sequence.)
     assert!(
         spread <= 5e-8 && e7 <= 5e-7 && e8 <= e7 / 4.0 && e9 <= 5e-8,
         "worst errors {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9; spread {spread:e}"
@@ -209,4 +227,78 @@ fn alpha_max_stops_where_the_load_path_branches() {
             other => panic!("expected a located input error, got {other:?}"),
         }
     }
+}
+
+/// The Allegro sphere of `examples/allegro_sphere.toml` with the contacts, gains and
+/// squeeze of a design its plan met (candidate 965 of `graspwell plan
+/// examples/allegro_sphere.toml --task examples/shape_task.toml --budget 1000`), loaded
+/// downwards (-z of W), its worst direction. Its stability limit is steep (det M falls
+/// at about 64 per N just short of it, against 0.1 on the pen), so the steps that
+/// approach it shrink to the floor of step control, 1e-14 alpha_cap, where a step is
+/// taken without error control. Such steps once landed on another branch of the load
+/// path, where det M is positive again, and the path went on past the limit: alpha_max
+/// came out 8e-4 high at the default step tolerance (44.597 N against 44.5615), 9e-5 high
+/// at 1e-8 before the turn was in the step-error norm, and the plan ranked the design by
+/// it. Checked: the same convergence as the pen's, on the same standards.
+#[test]
+fn a_steep_stability_limit_is_not_stepped_past() {
+    if !root().join("../shared/robots/allegro_right.urdf").is_file() {
+        eprintln!("skipped: ../shared/robots/allegro_right.urdf is absent");
+        return;
+    }
+    let text = format!(
+        r#"hand = "{}"
+
+[object]
+kind = "rigid"
+shape = "sphere"
+radius = 0.014935
+position = [0.100475, 0.022218, 0.012704]
+
+[[contact]]
+finger = "thumb"
+azimuth = 2.0023021281211837
+elevation = -1.2735912983381923
+kp = [7.174712045012127, 9.566282726682836, 7.174712045012127, 4.783141363341418]
+
+[[contact]]
+finger = "index"
+azimuth = 1.6453887384438248
+elevation = 0.48527445394407787
+kp = [2.835428994058492, 3.780571992077989, 2.835428994058492, 1.8902859960389946]
+
+[[contact]]
+finger = "middle"
+azimuth = -1.7142822859320932
+elevation = 0.6079648991888582
+kp = [6.0, 8.0, 6.0, 4.0]
+
+[squeeze]
+lambda = 15.0
+
+[analysis]
+q_start = [0,0.9,0.8,0.6,0,0.9,0.8,0.6,0,0.9,0.8,0.6,1.2,0.4,0.6,0.6]
+
+[[direction]]
+name = "-z"
+force = [0.0, 0.0, -1.0]
+"#,
+        root().join("examples/hands/allegro.toml").display()
+    );
+    let dir = std::env::temp_dir().join(format!("graspwell_steep_limit_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("sphere.toml");
+    std::fs::write(&path, text).unwrap();
+    let sc = graspwell::io::load_scenario(&path).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    let (grasp, squeeze) = sc.variant_grasp(0).unwrap();
+    let pre = analysis::preload(&grasp, &squeeze, &sc.q_start, &sc.settings).unwrap();
+    let d = Direction::force([0.0, 0.0, -1.0]);
+    let mut ws = Workspace::new(&grasp);
+    let [spread, e7, e8, e9] = cluster_errors(&grasp, &pre, &d, &sc.settings, &mut ws);
+    // (Measured 2.8e-7, 3.4e-8, 3.6e-9, spread 6.5e-11.)
+    assert!(
+        spread <= 5e-8 && e7 <= 5e-7 && e8 <= e7 / 4.0 && e9 <= 5e-8,
+        "worst errors {e7:e} at 1e-7, {e8:e} at 1e-8, {e9:e} at 1e-9; spread {spread:e}"
+    );
 }

@@ -418,6 +418,11 @@ pub fn alpha_max(
     let mut at_floor = 0usize;
     let mut control = StepControl::default();
     let mut first_turn = Some(FIRST_TURN);
+    let argmin = |m: &[f64]| {
+        (0..m.len())
+            .min_by(|&a, &b| m[a].total_cmp(&m[b]))
+            .unwrap_or(0)
+    };
     loop {
         if h.is_nan() {
             let h0 = first_step(&path.v1, &eval.grasp.layout, f_scale, tol, cap);
@@ -454,6 +459,49 @@ pub fn alpha_max(
                 first_turn.take(),
             )?;
             stall_guard(&mut at_floor, h_eff, floor, steps, path.y_n.alpha)?;
+            // An uncontrolled step (at or below the floor, its error above the
+            // tolerance) while the stability margin is the smallest at y_n: the path's
+            // rates grow as 1 / det M towards the stability limit, step control can no
+            // longer follow it, and such a step can land on another branch of the load
+            // path, where det M is positive again and the path goes on past the limit.
+            // The limit is y_n, within about a floor step of where det M reaches its
+            // bound (docs/model.md 5.1, item 4).
+            if err > tol && cons.ids[argmin(&margin_lo)].kind == ConstraintKind::Stability {
+                evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_n, eval)?;
+                let rn = residual(eval, &path.y_n).norm();
+                max_res = max_res.max(rn);
+                max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+                let limit = limit_state(
+                    grasp,
+                    pre,
+                    eval,
+                    &mut cons,
+                    &path.y_n,
+                    f_scale,
+                    work,
+                    max_res,
+                    max_res_rel,
+                );
+                let binding = cons.ids[argmin(&margin_lo)];
+                let near = 1e3 * settings.alpha_tolerance;
+                let mut active: Vec<Binding> = Vec::with_capacity(cons.ids.len());
+                for (b, m) in cons.ids.iter().zip(&margin_lo) {
+                    if *m <= near || *b == binding {
+                        active.push(*b);
+                    }
+                }
+                active.sort_by_key(|b| b.kind);
+                path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
+                return Ok(AlphaMax {
+                    alpha_max: path.y_n.alpha,
+                    binding,
+                    active,
+                    limit,
+                    steps,
+                    evaluations,
+                    unresisted: None,
+                });
+            }
             let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
             if min >= 0.0 {
                 work += 0.5 * (w_n + eval.w_o).dot(&path.step_dx);
@@ -500,11 +548,6 @@ pub fn alpha_max(
             // A constraint was crossed within this step: locate the crossing on the
             // partial path.step by Illinois regula falsi on the margin of the constraint
             // violated at the bracket's infeasible end.
-            let argmin = |m: &[f64]| {
-                (0..m.len())
-                    .min_by(|&a, &b| m[a].total_cmp(&m[b]))
-                    .unwrap_or(0)
-            };
             margin_hi.copy_from_slice(&cons.margin);
             let mut bin = cons
                 .binding()
