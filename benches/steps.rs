@@ -14,6 +14,11 @@
 //! followed on to 4 alpha_max ignoring the constraints, to find where it folds
 //! (det M = 0: the continuation stalls there, docs/model.md 5.1).
 //!
+//! A third table checks the default settings' accuracy where the planner works: the
+//! first [`AUDIT_DESIGNS`] global designs (seed 1) of six example plans, each
+//! preloaded and followed along its task's directions at the default settings and at
+//! step tolerance 1e-10, bracket 1e-10 (the reference), as [`candidate_audit`] says.
+//!
 //! Run: `cargo bench --bench steps -- --warm-up-time 1 --measurement-time 3`. The
 //! Allegro, LEAP and Franka sets need `../shared/robots` (skipped with a message).
 
@@ -57,6 +62,7 @@ fn steps(c: &mut Criterion) {
     }
     println!("(per alpha_max: wall time of the 128 directions over 128, preload included)\n");
     radius_table(&all, &dirs);
+    candidate_audit();
 
     let mut g = c.benchmark_group("steps");
     g.sample_size(10)
@@ -169,3 +175,78 @@ fn radius_table(all: &[step_sets::StepSet], dirs: &[Direction]) {
 
 criterion_group!(benches, steps);
 criterion_main!(benches);
+
+/// Designs per plan of the candidate audit.
+const AUDIT_DESIGNS: usize = 300;
+
+/// The default settings against a tight reference (step tolerance 1e-10, bracket 1e-10)
+/// on the planner's own candidates: the first [`AUDIT_DESIGNS`] global designs (seed 1)
+/// of six example plans that preload, along each direction of their task. Printed per
+/// plan: the paths compared (both runs above 1e-9, N or N m), their worst relative
+/// error and how many exceed 5e-7 (with the binding constraint of the worst), the paths
+/// where one run gives 0 and the other more than 1e-9, and those where either run
+/// stalls. The benchmark sets' directions are fixed and few; this says how the same
+/// settings fare over the grasps a plan meets.
+fn candidate_audit() {
+    use graspwell::io::{load_scenario, load_task};
+    use graspwell::planner::{PreparedGrasp, SearchSpace};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    println!(
+        "| plan (examples/) | paths | worst error (binding) | over 5e-7 | zero against non-zero | stalled |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- |");
+    for (plan, task, shared) in [
+        ("paper_plan.toml", "paper_task.toml", false),
+        ("box_plan.toml", "shape_task.toml", false),
+        ("bottle_plan.toml", "shape_task.toml", false),
+        ("allegro_sphere.toml", "shape_task.toml", true),
+        ("allegro_box.toml", "shape_task.toml", true),
+        ("allegro_pen_mesh.toml", "shape_task.toml", true),
+    ] {
+        if shared && !step_sets::shared_robots() {
+            println!("| {plan} | skipped: ../shared/robots is absent | | | | |");
+            continue;
+        }
+        let sc = load_scenario(&root.join(plan)).unwrap_or_else(|e| panic!("{e}"));
+        let task = load_task(&root.join(task)).unwrap_or_else(|e| panic!("{e}"));
+        let designs = SearchSpace::from_scenario(&sc)
+            .and_then(|sp| sp.global_designs(&sc, 1, AUDIT_DESIGNS))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let tight = Settings {
+            step_tolerance: 1e-10,
+            alpha_tolerance: 1e-10,
+            ..sc.settings
+        };
+        let (mut paths, mut over, mut zero, mut stalled) = (0, 0, 0, 0);
+        let (mut worst, mut worst_kind) = (0.0f64, String::new());
+        for d in &designs {
+            let Ok(p) = PreparedGrasp::new(&sc, d) else {
+                continue;
+            };
+            let mut ws = Workspace::new(&p.grasp);
+            for td in &task.directions {
+                let mut at =
+                    |s: &Settings| alpha_max(&p.grasp, &p.preloaded, &td.direction, s, &mut ws);
+                let (Ok(a), Ok(b)) = (at(&sc.settings), at(&tight)) else {
+                    stalled += 1;
+                    continue;
+                };
+                let (x, y) = (a.alpha_max, b.alpha_max);
+                if x <= 1e-9 || y <= 1e-9 {
+                    zero += usize::from(x.max(y) > 1e-9);
+                    continue;
+                }
+                paths += 1;
+                let e = ((x - y) / y).abs();
+                over += usize::from(e > 5e-7);
+                if e > worst {
+                    (worst, worst_kind) = (e, format!("{:?}", b.binding.kind));
+                }
+            }
+        }
+        println!("| {plan} | {paths} | {worst:.1e} ({worst_kind}) | {over} | {zero} | {stalled} |");
+    }
+    println!(
+        "(the first {AUDIT_DESIGNS} global designs of each plan, seed 1, along their task's directions)\n"
+    );
+}
