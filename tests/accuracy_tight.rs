@@ -152,3 +152,58 @@ fn the_taylor_radius_estimate_finds_closed_form_singularities() {
     let line = sample(&|x| 2.0 + 3.0 * x);
     assert_eq!(taylor_radius(&line, 1.0 / 12.0, 1.0), f64::INFINITY);
 }
+
+/// Two planner candidates whose friction crossing falls at 0.88 of a step taken at
+/// 0.74 to 0.83 of its error budget, where the step's dense output is not accurate
+/// enough (found by the candidate audit of `cargo bench --bench steps`): design 13 of
+/// examples/bottle_plan.toml along -z and design 60 of examples/allegro_sphere.toml
+/// along +y (the first global designs of each, seed 1; directions of
+/// examples/shape_task.toml). alpha_max at the default settings was 8.4e-7 and 7.4e-7
+/// from the tight reference; such a step is now retaken to just past the crossing
+/// (docs/model.md 5.2). Checked: within 5e-7 of the reference, at step tolerance 1e-10
+/// and bracket 1e-10, as the benchmark sets are.
+#[test]
+fn a_crossing_late_in_a_step_at_its_error_budget_is_within_5e_minus_7() {
+    use graspwell::analysis::{Workspace, alpha_max};
+    use graspwell::io::{load_scenario, load_task};
+    use graspwell::planner::{PreparedGrasp, SearchSpace};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for (plan, k, name, shared) in [
+        ("bottle_plan.toml", 13, "-z", false),
+        ("allegro_sphere.toml", 60, "+y", true),
+    ] {
+        if shared && !step_sets::shared_robots() {
+            eprintln!("{plan}: skipped, ../shared/robots is absent");
+            continue;
+        }
+        let sc = load_scenario(&root.join(plan)).unwrap_or_else(|e| panic!("{e}"));
+        let task = load_task(&root.join("shape_task.toml")).unwrap_or_else(|e| panic!("{e}"));
+        let designs = SearchSpace::from_scenario(&sc)
+            .and_then(|sp| sp.global_designs(&sc, 1, k + 1))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let p = PreparedGrasp::new(&sc, &designs[k]).unwrap_or_else(|e| panic!("{e}"));
+        let d = &task
+            .directions
+            .iter()
+            .find(|t| t.name == name)
+            .unwrap()
+            .direction;
+        let mut ws = Workspace::new(&p.grasp);
+        let reference = Settings {
+            step_tolerance: 1e-10,
+            alpha_tolerance: 1e-10,
+            ..sc.settings
+        };
+        let b = alpha_max(&p.grasp, &p.preloaded, d, &reference, &mut ws).unwrap();
+        let a = alpha_max(&p.grasp, &p.preloaded, d, &sc.settings, &mut ws).unwrap();
+        let e = rel(a.alpha_max, b.alpha_max);
+        println!(
+            "{plan} design {k} {name}: {} vs {} ({e:.2e})",
+            a.alpha_max, b.alpha_max
+        );
+        assert!(
+            b.alpha_max > 1.0 && e <= 5e-7,
+            "{plan} design {k} {name}: {e:e}"
+        );
+    }
+}

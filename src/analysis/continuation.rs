@@ -7,8 +7,8 @@
 
 use super::constraints::{Binding, ConstraintKind, Constraints};
 use super::crossing::{
-    CAP_FLOOR, DENSE_TRUSTED, FIRST_REACH, Illinois, OVERSHOOT, POLISH, TRUST_END, bracket_floor,
-    cheap_bracket, crossing_cap, follows_state, probe_cap,
+    CAP_FLOOR, DENSE_BUDGET, DENSE_TRUSTED, FIRST_REACH, Illinois, OVERSHOOT, POLISH, TRUST_END,
+    bracket_floor, cheap_bracket, crossing_cap, dense_error, follows_state, probe_cap,
 };
 use super::dopri::{EVALS_PER_STEP, EVALS_PER_TRIAL, StepOutcome, dense_trial, dp5_step};
 use super::evaluate::{
@@ -565,7 +565,13 @@ pub fn alpha_max(
                 f64::INFINITY
             };
             let retry = s_sec * (1.0 + OVERSHOOT);
-            if h_eff > DENSE_TRUSTED * h_err && s_sec.is_finite() && retry < TRUST_END * h_eff {
+            // Or one whose crossing falls where the dense output's error, estimated
+            // from the step's (`dense_error`), is more than DENSE_BUDGET of the
+            // tolerance: a step at its full error budget crossing at 0.88 of its length
+            // left alpha_max 8e-7 off.
+            let long = h_eff > DENSE_TRUSTED * h_err && retry < TRUST_END * h_eff;
+            let uncertain = dense_error(s_sec / h_eff, err) > DENSE_BUDGET * tol;
+            if s_sec.is_finite() && retry < h_eff && (long || uncertain) {
                 h = retry;
                 continue;
             }

@@ -228,6 +228,24 @@ pub(super) const OVERSHOOT: f64 = 0.1;
 /// 0.5^5 of the step's, whose estimate is below the tolerance).
 pub(super) const DENSE_TRUSTED: f64 = 0.5;
 
+/// The error of a step's dense output at the fraction `theta` of the step, estimated
+/// from the step's error estimate `err` (M8): 16 theta^2 (1 - theta)^2 err. The
+/// continuous extension (M8a) meets the step's ends in value and slope, so its own
+/// error vanishes to second order at both ends, as an interpolant's with those
+/// conditions does; the factor is 1 at mid-step. Its size there relative to `err` is
+/// not known, so [`DENSE_BUDGET`] is set by measurement.
+pub(super) fn dense_error(theta: f64, err: f64) -> f64 {
+    16.0 * theta * theta * (1.0 - theta) * (1.0 - theta) * err
+}
+
+/// A crossing step is retaken to just past the crossing when [`dense_error`] at the
+/// crossing exceeds this fraction of the step tolerance. Over the planner's candidates
+/// of six example plans (the third table of `cargo bench --bench steps`), 0.05 brings
+/// every friction crossing within 5e-7 of the tight reference (four of 8,619 paths were
+/// at 5.2e-7 to 9.0e-7, crossing at 0.88 of steps at 0.74 to 0.83 of the tolerance), at
+/// 0 to 6 % more evaluations per set; 0.02 gives the same accuracy at up to 8 %.
+pub(super) const DENSE_BUDGET: f64 = 0.05;
+
 /// A crossing at or past this fraction of its step is located on the step's dense
 /// output whatever the step's size (the output's error vanishes at the step's end,
 /// where it meets the end's exact value and tangent).
