@@ -484,13 +484,11 @@ pub fn alpha_max(
                 );
                 let binding = cons.ids[argmin(&margin_lo)];
                 let near = 1e3 * settings.alpha_tolerance;
-                let mut active: Vec<Binding> = Vec::with_capacity(cons.ids.len());
-                for (b, m) in cons.ids.iter().zip(&margin_lo) {
-                    if *m <= near || *b == binding {
-                        active.push(*b);
-                    }
+                let mut active = active_set(&cons.ids, &margin_lo, &margin_lo, near);
+                if !active.contains(&binding) {
+                    active.push(binding);
+                    active.sort_by_key(|b| b.kind);
                 }
-                active.sort_by_key(|b| b.kind);
                 path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
                 return Ok(AlphaMax {
                     alpha_max: path.y_n.alpha,
@@ -718,16 +716,12 @@ pub fn alpha_max(
                 max_res,
                 max_res_rel,
             );
-            let near = 1e3 * settings.alpha_tolerance;
-            // One allocation whatever the count (and sort_by_key is stable: the
-            // constraints' own order breaks ties within a kind).
-            let mut active: Vec<Binding> = Vec::with_capacity(cons.ids.len());
-            for (b, (m_l, m_h)) in cons.ids.iter().zip(margin_lo.iter().zip(&margin_hi)) {
-                if *m_h < 0.0 || *m_l <= near {
-                    active.push(*b);
-                }
-            }
-            active.sort_by_key(|b| b.kind);
+            let active = active_set(
+                &cons.ids,
+                &margin_lo,
+                &margin_hi,
+                1e3 * settings.alpha_tolerance,
+            );
             path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
             return Ok(AlphaMax {
                 alpha_max: path.y_lo.alpha,
@@ -740,6 +734,21 @@ pub fn alpha_max(
             });
         }
     }
+}
+
+/// The constraints active at a limit: violated at the bracket's infeasible end
+/// (margins `hi`) or within `near` of their bound at its feasible end (`lo`), in kind
+/// order. One allocation whatever the count, and sort_by_key is stable: the
+/// constraints' own order breaks ties within a kind.
+fn active_set(ids: &[Binding], lo: &[f64], hi: &[f64], near: f64) -> Vec<Binding> {
+    let mut active: Vec<Binding> = Vec::with_capacity(ids.len());
+    for (b, (m_l, m_h)) in ids.iter().zip(lo.iter().zip(hi)) {
+        if *m_h < 0.0 || *m_l <= near {
+            active.push(*b);
+        }
+    }
+    active.sort_by_key(|b| b.kind);
+    active
 }
 
 /// The report of the state `s` (evaluated in `eval`).

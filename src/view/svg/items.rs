@@ -50,6 +50,17 @@ fn at(p: &Pose, local: Vector3<f64>) -> Vector3<f64> {
     rot(p) * local + Vector3::from(p.translation)
 }
 
+/// At most about 2000 of a mesh's vertices (in its own frame, m), evenly through the
+/// list, placed by `x` into W: enough for the outline hull of a static picture.
+fn hull_sample(vertices: &[[f64; 3]], x: &Pose) -> Vec<Vector3<f64>> {
+    let step = (vertices.len() / 2000).max(1);
+    vertices
+        .iter()
+        .step_by(step)
+        .map(|p| at(x, Vector3::from(*p)))
+        .collect()
+}
+
 /// Outline points of a circle of radius `r` about axis `z` (unit, a column of R) at `c`.
 fn ring(c: Vector3<f64>, ex: Vector3<f64>, ey: Vector3<f64>, r: f64) -> Vec<Vector3<f64>> {
     (0..24)
@@ -129,14 +140,8 @@ pub(super) fn items(scene: &Scene) -> Vec<Item> {
                 Geometry::Mesh { mesh: Some(m), .. } => {
                     // The convex hull of the mesh's vertices: an outline, enough for a
                     // static picture (the page draws the triangles).
-                    let step = (m.vertices.len() / 2000).max(1);
                     out.push(Item::Hull {
-                        pts: m
-                            .vertices
-                            .iter()
-                            .step_by(step)
-                            .map(|p| at(&v.x_wv, Vector3::from(*p)))
-                            .collect(),
+                        pts: hull_sample(&m.vertices, &v.x_wv),
                         fill,
                         stroke,
                         opacity: 0.9,
@@ -165,15 +170,9 @@ pub(super) fn items(scene: &Scene) -> Vec<Item> {
         });
     }
     if let Some(m) = &scene.object.mesh {
-        // As the link meshes: the convex hull of (at most about 2000 of) its vertices.
-        let step = (m.vertices.len() / 2000).max(1);
+        // As the link meshes: the convex hull of its vertices.
         out.push(Item::Hull {
-            pts: m
-                .vertices
-                .iter()
-                .step_by(step)
-                .map(|p| at(&scene.object.x_wo, Vector3::from(*p)))
-                .collect(),
+            pts: hull_sample(&m.vertices, &scene.object.x_wo),
             fill: "#c8a165".into(),
             stroke: "#6b4f2a".into(),
             opacity: 0.85,
