@@ -389,7 +389,7 @@ pub fn alpha_max(
     let cap = settings.alpha_cap;
     let tol = settings.step_tolerance;
     let (mut steps, mut evaluations) = (0usize, 1usize);
-    let (mut work, mut max_res, mut max_res_rel) = (0.0, 0.0f64, 0.0f64);
+    let mut tally = Tally::default();
     let mut h = f64::NAN;
     // Margins at path.y_n (feasible) and at a bracket's ends, for regula falsi.
     cons.evaluate(grasp, eval, &path.y_n.q, f_scale);
@@ -469,19 +469,8 @@ pub fn alpha_max(
             if err > tol && cons.ids[argmin(&margin_lo)].kind == ConstraintKind::Stability {
                 evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_n, eval)?;
                 let rn = residual(eval, &path.y_n).norm();
-                max_res = max_res.max(rn);
-                max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
-                let limit = limit_state(
-                    grasp,
-                    pre,
-                    eval,
-                    &mut cons,
-                    &path.y_n,
-                    f_scale,
-                    work,
-                    max_res,
-                    max_res_rel,
-                );
+                tally.residual(rn, eval);
+                let limit = limit_state(grasp, pre, eval, &mut cons, &path.y_n, f_scale, &tally);
                 let binding = cons.ids[argmin(&margin_lo)];
                 let near = 1e3 * settings.alpha_tolerance;
                 let mut active = active_set(&cons.ids, &margin_lo, &margin_lo, near);
@@ -502,29 +491,19 @@ pub fn alpha_max(
             }
             let min = margins(grasp, eval, &mut cons, &path.y_next, f_scale)?;
             if min >= 0.0 {
-                work += 0.5 * (w_n + eval.w_o).dot(&path.step_dx);
+                tally.work += 0.5 * (w_n + eval.w_o).dot(&path.step_dx);
                 w_n = eval.w_o;
                 std::mem::swap(&mut path.v1, &mut path.v_end);
                 let rn = settle_with(grasp, eval, &path.y_next, &mut path.y_n, &mut path.corr)?;
-                max_res = max_res.max(rn);
-                max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+                tally.residual(rn, eval);
                 std::mem::swap(&mut margin_prev, &mut margin_lo);
                 margin_lo.copy_from_slice(&cons.margin);
                 steps += 1;
                 if path.y_n.alpha >= cap {
                     path.margins = [margin_lo, margin_hi, margin_prev, cheap_lo, cheap_hi_m];
                     let binding = Binding::of(ConstraintKind::Cap);
-                    let limit = limit_state(
-                        grasp,
-                        pre,
-                        eval,
-                        &mut cons,
-                        &path.y_n,
-                        f_scale,
-                        work,
-                        max_res,
-                        max_res_rel,
-                    );
+                    let limit =
+                        limit_state(grasp, pre, eval, &mut cons, &path.y_n, f_scale, &tally);
                     return Ok(AlphaMax {
                         alpha_max: cap,
                         binding,
@@ -696,26 +675,15 @@ pub fn alpha_max(
                 }
             }
             if il.lo > 0.0 {
-                work += 0.5 * (w_n + w_lo).dot(&dx_lo);
+                tally.work += 0.5 * (w_n + w_lo).dot(&dx_lo);
             }
             // The limit was corrected onto the equilibrium manifold by its trial.
             if !eval_at_lo {
                 evaluate(grasp, &pre.p_tc, pre.g_rank, &path.y_lo, eval)?;
             }
             let rn = residual(eval, &path.y_lo).norm();
-            max_res = max_res.max(rn);
-            max_res_rel = max_res_rel.max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
-            let limit = limit_state(
-                grasp,
-                pre,
-                eval,
-                &mut cons,
-                &path.y_lo,
-                f_scale,
-                work,
-                max_res,
-                max_res_rel,
-            );
+            tally.residual(rn, eval);
+            let limit = limit_state(grasp, pre, eval, &mut cons, &path.y_lo, f_scale, &tally);
             let active = active_set(
                 &cons.ids,
                 &margin_lo,
@@ -751,6 +719,26 @@ fn active_set(ids: &[Binding], lo: &[f64], hi: &[f64], near: f64) -> Vec<Binding
     active
 }
 
+/// What a path accumulates for its limit's report: the work done by the load (J,
+/// trapezoidal per accepted step) and the largest equilibrium residual at the states
+/// it settled on, absolute (N, N m) and relative to the load.
+#[derive(Default)]
+struct Tally {
+    work: f64,
+    max_residual: f64,
+    max_residual_rel: f64,
+}
+
+impl Tally {
+    /// Count the residual norm `rn` of the state evaluated in `eval`.
+    fn residual(&mut self, rn: f64, eval: &Evaluation) {
+        self.max_residual = self.max_residual.max(rn);
+        self.max_residual_rel = self
+            .max_residual_rel
+            .max(rn / eval.w_o.norm().max(f64::MIN_POSITIVE));
+    }
+}
+
 /// The report of the state `s` (evaluated in `eval`).
 #[allow(clippy::too_many_arguments)]
 fn limit_state(
@@ -760,9 +748,7 @@ fn limit_state(
     cons: &mut Constraints,
     s: &State,
     f_scale: f64,
-    work: f64,
-    max_residual: f64,
-    max_residual_rel: f64,
+    tally: &Tally,
 ) -> LimitState {
     cons.evaluate(grasp, eval, &s.q, f_scale);
     let n = grasp.n_contacts();
@@ -780,9 +766,9 @@ fn limit_state(
         q: s.q.clone(),
         torques: cons.torques().to_vec(),
         energy: object_energy(grasp, eval),
-        work,
-        max_residual,
-        max_residual_rel,
+        work: tally.work,
+        max_residual: tally.max_residual,
+        max_residual_rel: tally.max_residual_rel,
     }
 }
 
